@@ -1,0 +1,69 @@
+# thinfsi: thin flexible structures in high-speed compressible flow.
+# Tam, Radovitzky & Samtaney, "An algorithm for modeling the interaction of a flexible rod with a
+# two-dimensional high-speed flow" -- see ../shared/ALGORITHM.md and docs/.
+cmake_minimum_required(VERSION 3.20)
+project(thinfsi VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(THINFSI_NATIVE "Optimise for the building machine (-march=native)" ON)
+option(THINFSI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(THINFSI_BUILD_TESTS "Build the tests" ON)
+option(THINFSI_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Dependencies: Debian packages only (deploy/install-deps.sh installs them).
+find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(cppzmq REQUIRED)
+
+# Warnings for project code (targets opt in through thinfsi_warnings).
+add_library(thinfsi_warnings INTERFACE)
+target_compile_options(thinfsi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+
+add_library(thinfsi_flags INTERFACE)
+# No floating-point contraction (FMA): with it, a*b + c*d and c*d + a*b round differently, which
+# breaks the exact mirror symmetry and x/y equivalence of the scheme (tests/fluid/test_solver.cpp).
+# -fno-math-errno and -fno-trapping-math change no result; they let sqrt and guarded divisions
+# vectorise.
+target_compile_options(thinfsi_flags INTERFACE -ffp-contract=off -fno-math-errno -fno-trapping-math)
+if(THINFSI_NATIVE)
+  target_compile_options(thinfsi_flags INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-march=native>)
+endif()
+if(THINFSI_SANITIZE)
+  target_compile_options(thinfsi_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=undefined)
+  target_link_options(thinfsi_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(fluid_service)
+add_subdirectory(structure_service)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/CMakeLists.txt)
+  add_subdirectory(coupling)
+endif()
+add_subdirectory(coordinator)
+
+if(THINFSI_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(THINFSI_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

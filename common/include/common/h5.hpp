@@ -1,0 +1,65 @@
+// Minimal HDF5 writing and reading (C API) for results, time series and checkpoints.
+//
+// H5Writer writes into "<path>.partial" and renames it to `path` in commit(), so a crash or an
+// error mid-write never leaves a half-written file under the final name, and never destroys the
+// file that was there before. A writer destroyed without commit() removes its partial file.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace common {
+
+class H5Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class H5Writer {
+ public:
+  explicit H5Writer(std::string path);
+  ~H5Writer();
+  H5Writer(const H5Writer&) = delete;
+  H5Writer& operator=(const H5Writer&) = delete;
+
+  // Dataset `name` ("group/sub/data"; groups are created) of shape `dims` (row-major, the last
+  // index fastest). data.size() must equal the product of dims.
+  void write(const std::string& name, const std::vector<double>& data,
+             const std::vector<std::size_t>& dims);
+  void write_int(const std::string& name, const std::vector<long long>& data,
+             const std::vector<std::size_t>& dims);
+  // Attributes on an object ("/" is the file itself; the object must exist).
+  void write_attr(const std::string& object, const std::string& name, double value);
+  void write_attr(const std::string& object, const std::string& name, const std::string& value);
+
+  void commit();  // flush, close and rename into place
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, partial_;
+  long long file_ = -1;
+};
+
+// Reads what H5Writer wrote.
+class H5Reader {
+ public:
+  explicit H5Reader(const std::string& path);
+  ~H5Reader();
+  H5Reader(const H5Reader&) = delete;
+  H5Reader& operator=(const H5Reader&) = delete;
+
+  bool exists(const std::string& name) const;
+  std::vector<double> read(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
+  std::vector<long long> read_int(const std::string& name,
+                                  std::vector<std::size_t>* dims = nullptr) const;
+  double read_attr(const std::string& object, const std::string& name) const;
+  std::string read_attr_string(const std::string& object, const std::string& name) const;
+
+ private:
+  std::string path_;
+  long long file_ = -1;
+};
+
+}  // namespace common

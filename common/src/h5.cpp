@@ -1,0 +1,177 @@
+#include "common/h5.hpp"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <functional>
+#include <numeric>
+
+namespace common {
+namespace {
+
+// Closes an HDF5 handle on scope exit.
+struct Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+void check(bool ok, const std::string& what) {
+  if (!ok) throw H5Error(what);
+}
+
+std::size_t product(const std::vector<std::size_t>& dims) {
+  return std::accumulate(dims.begin(), dims.end(), std::size_t{1}, std::multiplies<>());
+}
+
+template <class T>
+void write_dataset(hid_t file, const std::string& path, const std::string& name, const T* data,
+                   std::size_t n, const std::vector<std::size_t>& dims, hid_t type) {
+  check(n == product(dims), path + ": dataset '" + name + "' has " + std::to_string(n) +
+                                " values but its shape holds " + std::to_string(product(dims)));
+  std::vector<hsize_t> hd(dims.begin(), dims.end());
+  Handle space{H5Screate_simple(int(hd.size()), hd.data(), nullptr), H5Sclose};
+  Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  Handle set{H5Dcreate2(file, name.c_str(), type, space.id, lcpl.id, H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose};
+  check(set.id >= 0, path + ": cannot create dataset '" + name + "' (does it exist already?)");
+  check(H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0,
+        path + ": cannot write dataset '" + name + "'");
+}
+
+template <class T>
+std::vector<T> read_dataset(hid_t file, const std::string& path, const std::string& name,
+                            std::vector<std::size_t>* dims, hid_t type) {
+  Handle set{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
+  check(set.id >= 0, path + ": no dataset '" + name + "'");
+  Handle space{H5Dget_space(set.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  std::vector<hsize_t> hd(std::size_t(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space.id, hd.data(), nullptr);
+  std::vector<std::size_t> d(hd.begin(), hd.end());
+  std::vector<T> out(product(d));
+  if (!out.empty())
+    check(H5Dread(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) >= 0,
+          path + ": cannot read dataset '" + name + "'");
+  if (dims) *dims = d;
+  return out;
+}
+
+}  // namespace
+
+H5Writer::H5Writer(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions here
+  file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  check(file_ >= 0, partial_ + ": cannot create the file (does the folder exist, is it writable?)");
+}
+
+H5Writer::~H5Writer() {
+  if (file_ >= 0) {
+    H5Fclose(hid_t(file_));
+    std::remove(partial_.c_str());
+  }
+}
+
+void H5Writer::write(const std::string& name, const std::vector<double>& data,
+                     const std::vector<std::size_t>& dims) {
+  write_dataset(hid_t(file_), path_, name, data.data(), data.size(), dims, H5T_NATIVE_DOUBLE);
+}
+
+void H5Writer::write_int(const std::string& name, const std::vector<long long>& data,
+                     const std::vector<std::size_t>& dims) {
+  write_dataset(hid_t(file_), path_, name, data.data(), data.size(), dims, H5T_NATIVE_LLONG);
+}
+
+void H5Writer::write_attr(const std::string& object, const std::string& name, double value) {
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  Handle attr{H5Acreate_by_name(hid_t(file_), object.c_str(), name.c_str(), H5T_NATIVE_DOUBLE,
+                                space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose};
+  check(attr.id >= 0, path_ + ": cannot create attribute '" + name + "' on '" + object + "'");
+  check(H5Awrite(attr.id, H5T_NATIVE_DOUBLE, &value) >= 0,
+        path_ + ": cannot write attribute '" + name + "'");
+}
+
+void H5Writer::write_attr(const std::string& object, const std::string& name,
+                          const std::string& value) {
+  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, std::max<std::size_t>(value.size(), 1));
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  Handle attr{H5Acreate_by_name(hid_t(file_), object.c_str(), name.c_str(), type.id, space.id,
+                                H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose};
+  check(attr.id >= 0, path_ + ": cannot create attribute '" + name + "' on '" + object + "'");
+  std::string padded = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(attr.id, type.id, padded.data()) >= 0,
+        path_ + ": cannot write attribute '" + name + "'");
+}
+
+void H5Writer::commit() {
+  check(file_ >= 0, path_ + ": commit() called twice");
+  check(H5Fflush(hid_t(file_), H5F_SCOPE_GLOBAL) >= 0, partial_ + ": flush failed");
+  check(H5Fclose(hid_t(file_)) >= 0, partial_ + ": close failed");
+  file_ = -1;
+  check(std::rename(partial_.c_str(), path_.c_str()) == 0,
+        partial_ + ": cannot rename to " + path_);
+}
+
+H5Reader::H5Reader(const std::string& path) : path_(path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  check(file_ >= 0, path + ": cannot open as HDF5 (missing, or not an HDF5 file)");
+}
+
+H5Reader::~H5Reader() {
+  if (file_ >= 0) H5Fclose(hid_t(file_));
+}
+
+bool H5Reader::exists(const std::string& name) const {
+  // H5Lexists needs each intermediate link to exist; walk the path.
+  std::string partial;
+  std::size_t start = name.front() == '/' ? 1 : 0;
+  while (start <= name.size()) {
+    const std::size_t end = name.find('/', start);
+    partial.push_back('/');
+    partial.append(name, start, end == std::string::npos ? std::string::npos : end - start);
+    if (H5Lexists(hid_t(file_), partial.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return true;
+}
+
+std::vector<double> H5Reader::read(const std::string& name, std::vector<std::size_t>* dims) const {
+  return read_dataset<double>(hid_t(file_), path_, name, dims, H5T_NATIVE_DOUBLE);
+}
+
+std::vector<long long> H5Reader::read_int(const std::string& name,
+                                          std::vector<std::size_t>* dims) const {
+  return read_dataset<long long>(hid_t(file_), path_, name, dims, H5T_NATIVE_LLONG);
+}
+
+double H5Reader::read_attr(const std::string& object, const std::string& name) const {
+  Handle attr{H5Aopen_by_name(hid_t(file_), object.c_str(), name.c_str(), H5P_DEFAULT,
+                              H5P_DEFAULT),
+              H5Aclose};
+  check(attr.id >= 0, path_ + ": no attribute '" + name + "' on '" + object + "'");
+  double v = 0;
+  check(H5Aread(attr.id, H5T_NATIVE_DOUBLE, &v) >= 0, path_ + ": cannot read '" + name + "'");
+  return v;
+}
+
+std::string H5Reader::read_attr_string(const std::string& object, const std::string& name) const {
+  Handle attr{H5Aopen_by_name(hid_t(file_), object.c_str(), name.c_str(), H5P_DEFAULT,
+                              H5P_DEFAULT),
+              H5Aclose};
+  check(attr.id >= 0, path_ + ": no attribute '" + name + "' on '" + object + "'");
+  Handle type{H5Aget_type(attr.id), H5Tclose};
+  std::string v(H5Tget_size(type.id), '\0');
+  check(H5Aread(attr.id, type.id, v.data()) >= 0, path_ + ": cannot read '" + name + "'");
+  while (!v.empty() && v.back() == '\0') v.pop_back();
+  return v;
+}
+
+}  // namespace common

@@ -1,0 +1,201 @@
+#include "case_setup.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/case_file.hpp"
+#include "fluid_case.pb.h"
+
+namespace fluid_app {
+namespace {
+
+using common::CaseError;
+
+// Collects the checks of one case so that the user sees every problem at once.
+class Checker {
+ public:
+  explicit Checker(std::string origin) : origin_(std::move(origin)) {}
+  void require(bool ok, const std::string& key, const std::string& problem) {
+    if (!ok) problems_ += "\n  " + key + ": " + problem;
+  }
+  void finish() const {
+    if (!problems_.empty()) throw CaseError(origin_ + ": invalid case:" + problems_);
+  }
+
+ private:
+  std::string origin_, problems_;
+};
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+fluid::Primitive state(const thinfsi::FlowState& s) { return {s.rho(), s.u(), s.v(), s.p()}; }
+
+void check_state(Checker& ck, const thinfsi::FlowState& s, const std::string& key) {
+  ck.require(s.rho() > 0 && std::isfinite(s.rho()), key + ".rho",
+             "the density must be positive (got " + num(s.rho()) + ")");
+  ck.require(s.p() > 0 && std::isfinite(s.p()), key + ".p",
+             "the pressure must be positive (got " + num(s.p()) + ")");
+  ck.require(std::isfinite(s.u()) && std::isfinite(s.v()), key, "the velocity must be finite");
+}
+
+fluid::SideBc side(Checker& ck, const thinfsi::BoundarySpec& b, const std::string& key) {
+  using K = thinfsi::BoundarySpec;
+  switch (b.kind()) {
+    case K::INFLOW:
+      check_state(ck, b.state(), key + ".state");
+      return {fluid::BcKind::kInflow, state(b.state())};
+    case K::OUTFLOW:
+      return {fluid::BcKind::kOutflow, {}};
+    case K::WALL:
+      return {fluid::BcKind::kWall, {}};
+    case K::PERIODIC:
+      return {fluid::BcKind::kPeriodic, {}};
+    default:
+      ck.require(false, key + ".kind", "missing; give one of INFLOW, OUTFLOW, WALL, PERIODIC");
+      return {};
+  }
+}
+
+// The isentropic vortex (Yee et al.): perturbations of a uniform state, exact solution of the
+// Euler equations advected with the background velocity.
+std::function<fluid::Primitive(double, double)> vortex(const thinfsi::InitialSpec::Vortex& v,
+                                                       double gamma) {
+  const fluid::Primitive bg = state(v.background());
+  const double xc = v.center().x(), yc = v.center().y(), beta = v.beta();
+  return [=](double x, double y) {
+    const double dx = x - xc, dy = y - yc, r2 = dx * dx + dy * dy;
+    const double f = beta / (2 * M_PI) * std::exp(0.5 * (1 - r2));
+    // Temperature-like quantity T = p / rho of the background, perturbed.
+    const double T0 = bg.p / bg.rho;
+    const double T = T0 - (gamma - 1) * beta * beta / (8 * gamma * M_PI * M_PI) * std::exp(1 - r2);
+    const double rho = bg.rho * std::pow(T / T0, 1 / (gamma - 1));
+    return fluid::Primitive{rho, bg.u - f * dy, bg.v + f * dx, rho * T};
+  };
+}
+
+}  // namespace
+
+FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& origin) {
+  Checker ck(origin);
+  FluidSetup s;
+  s.name = c.name().empty() ? "fluid" : c.name();
+  for (char ch : s.name)
+    ck.require(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.',
+               "name", "use letters, digits, '_', '-', '.' only (it names the output folder)");
+
+  s.gas.gamma = c.gas().gamma() == 0 ? 1.4 : c.gas().gamma();
+  ck.require(s.gas.gamma > 1, "gas.gamma", "must be greater than 1 (got " + num(s.gas.gamma) + ")");
+
+  const auto& g = c.grid();
+  ck.require(g.nx() >= 1, "grid.nx", "must be at least 1 (got " + std::to_string(g.nx()) + ")");
+  ck.require(g.ny() >= 1, "grid.ny", "must be at least 1 (got " + std::to_string(g.ny()) + ")");
+  ck.require(g.lx() > 0, "grid.lx", "the domain length must be positive (got " + num(g.lx()) + ")");
+  ck.require(g.ly() > 0, "grid.ly", "the domain height must be positive (got " + num(g.ly()) + ")");
+  s.grid = {g.nx(), g.ny(), g.origin().x(), g.origin().y(), g.nx() > 0 ? g.lx() / g.nx() : 0,
+            g.ny() > 0 ? g.ly() / g.ny() : 0};
+
+  const auto& b = c.boundaries();
+  s.boundaries = {side(ck, b.left(), "boundaries.left"), side(ck, b.right(), "boundaries.right"),
+                  side(ck, b.bottom(), "boundaries.bottom"), side(ck, b.top(), "boundaries.top")};
+  for (auto [lo, hi, name] : {std::tuple{&s.boundaries.left, &s.boundaries.right, "left/right"},
+                              std::tuple{&s.boundaries.bottom, &s.boundaries.top, "bottom/top"}})
+    ck.require((lo->kind == fluid::BcKind::kPeriodic) == (hi->kind == fluid::BcKind::kPeriodic),
+               std::string("boundaries.") + name,
+               "periodic sides come in pairs: make both PERIODIC or neither");
+
+  const auto& n = c.numerics();
+  try {
+    s.options.flux = fluid::parse_flux_kind(n.flux().empty() ? "roe" : n.flux());
+  } catch (const std::invalid_argument& e) {
+    ck.require(false, "numerics.flux", e.what());
+  }
+  s.options.cfl = n.cfl() == 0 ? 0.5 : n.cfl();
+  ck.require(s.options.cfl > 0 && s.options.cfl <= 1, "numerics.cfl",
+             "must be in (0, 1] (got " + num(s.options.cfl) + ")");
+  if (n.cfl_form().empty() || n.cfl_form() == "sum")
+    s.options.cfl_form = fluid::CflForm::kSum;
+  else if (n.cfl_form() == "max")
+    s.options.cfl_form = fluid::CflForm::kMax;
+  else
+    ck.require(false, "numerics.cfl_form", "'" + n.cfl_form() + "' is not one of: sum, max");
+  ck.require(n.threads() >= 0, "numerics.threads", "must be >= 0 (0: all cores)");
+  s.options.threads = n.threads();
+
+  const auto& ic = c.initial();
+  switch (ic.kind_case()) {
+    case thinfsi::InitialSpec::kUniform: {
+      check_state(ck, ic.uniform(), "initial.uniform");
+      const fluid::Primitive w = state(ic.uniform());
+      s.initial = [w](double, double) { return w; };
+      break;
+    }
+    case thinfsi::InitialSpec::kRiemann: {
+      const auto& r = ic.riemann();
+      check_state(ck, r.left(), "initial.riemann.left");
+      check_state(ck, r.right(), "initial.riemann.right");
+      const std::string dir = r.direction().empty() ? "x" : r.direction();
+      ck.require(dir == "x" || dir == "y", "initial.riemann.direction",
+                 "'" + dir + "' is not one of: x, y");
+      const bool along_x = dir == "x";
+      const double x0 = r.position();
+      const fluid::Primitive L = state(r.left()), R = state(r.right());
+      s.initial = [=](double x, double y) { return (along_x ? x : y) < x0 ? L : R; };
+      break;
+    }
+    case thinfsi::InitialSpec::kVortex:
+      check_state(ck, ic.vortex().background(), "initial.vortex.background");
+      s.initial = vortex(ic.vortex(), s.gas.gamma);
+      break;
+    default:
+      ck.require(false, "initial", "missing; give one of uniform, riemann, vortex");
+  }
+
+  if (c.has_body()) {
+    const auto& bs = c.body();
+    Body body;
+    for (const auto& p : bs.points()) body.points.push_back({p.x(), p.y()});
+    body.thickness = bs.thickness();
+    body.velocity = {bs.velocity().x(), bs.velocity().y()};
+    ck.require(body.points.size() >= 2, "body.points", "a body needs at least two points");
+    ck.require(body.thickness > 0, "body.thickness",
+               "must be positive (got " + num(body.thickness) + "); a few percent of a cell is "
+               "typical for a thin plate");
+    s.body = body;
+  }
+
+  const auto& st = c.stop();
+  s.stop = {st.end_time(), long(st.max_steps()), st.steady_tolerance()};
+  ck.require(st.end_time() >= 0, "stop.end_time", "must be >= 0");
+  ck.require(st.max_steps() >= 0, "stop.max_steps", "must be >= 0");
+  ck.require(st.steady_tolerance() >= 0, "stop.steady_tolerance", "must be >= 0");
+  ck.require(st.end_time() > 0 || st.max_steps() > 0 || st.steady_tolerance() > 0, "stop",
+             "the run would never stop: set end_time, max_steps or steady_tolerance");
+  ck.require(st.steady_tolerance() == 0 || c.has_body(), "stop.steady_tolerance",
+             "the steady criterion watches the body's load, and this case has no body");
+
+  s.output_directory = c.output().directory().empty() ? "runs/" + s.name : c.output().directory();
+  s.output_interval = c.output().interval();
+  ck.require(s.output_interval >= 0, "output.interval", "must be >= 0 (0: first and last only)");
+  ck.finish();
+  return s;
+}
+
+FluidSetup load_fluid_case(const std::string& path, const std::vector<std::string>& overrides) {
+  thinfsi::FluidCase c;
+  common::load_text_proto(path, c);
+  for (const auto& o : overrides) common::apply_override(c, o);
+  return fluid_setup_from(c, path);
+}
+
+std::string fluid_case_text(const std::string& path, const std::vector<std::string>& overrides) {
+  thinfsi::FluidCase c;
+  common::load_text_proto(path, c);
+  for (const auto& o : overrides) common::apply_override(c, o);
+  return common::to_text(c);
+}
+
+}  // namespace fluid_app

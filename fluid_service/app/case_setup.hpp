@@ -1,0 +1,55 @@
+// From a fluid case file (proto/fluid_case.proto) to the values the fluid library takes.
+//
+// Everything is checked here, before anything runs: a value out of range is refused with the
+// case file, the key, the value and what would be accepted.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fluid/solver.hpp"
+
+namespace thinfsi {
+class FluidCase;
+}
+
+namespace fluid_app {
+
+struct Body {  // a thin rigid body (BodySpec)
+  std::vector<std::array<double, 2>> points;
+  double thickness = 0;
+  std::array<double, 2> velocity{0, 0};
+};
+
+struct StopRule {
+  double end_time = 0;  // 0: no limit (then max_steps or steady_tolerance must be set)
+  long max_steps = 0;   // 0: no limit
+  double steady_tolerance = 0;
+};
+
+struct FluidSetup {
+  std::string name;
+  fluid::Grid grid;
+  fluid::Gas gas;
+  fluid::Boundaries boundaries;
+  fluid::SolverOptions options;
+  std::function<fluid::Primitive(double, double)> initial;
+  std::optional<Body> body;
+  StopRule stop;
+  std::string output_directory;
+  double output_interval = 0;
+};
+
+// Reads and checks a case file; `overrides` are "key=value" assignments applied in order.
+// Throws common::CaseError naming the file and the key.
+FluidSetup load_fluid_case(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The same from an already parsed message; `origin` names it in errors.
+FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& origin);
+
+// The case a run used, in text format, for the run's folder.
+std::string fluid_case_text(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace fluid_app

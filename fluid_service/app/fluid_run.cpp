@@ -1,0 +1,167 @@
+// fluid_run: a standalone fluid run from a case file.
+//
+//   fluid_run CASE.textproto [--set key=value]... [--out DIR] [--threads N] [--quiet]
+//
+// Writes DIR/fields_NNNNNN.h5 + DIR/fields.xmf (open fields.xmf in ParaView), DIR/case.textproto
+// (the case as run, overrides applied) and DIR/summary.json. Exit status: 0 done, 2 bad input,
+// 3 the flow went non-physical, 130 interrupted (the last state is still written).
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "case_setup.hpp"
+#include "common/case_file.hpp"
+#include "snapshot.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct Args {
+  std::string case_path, out;
+  std::vector<std::string> overrides;
+  int threads = -1;
+  bool quiet = false;
+};
+
+[[noreturn]] void usage(const std::string& problem) {
+  std::cerr << "fluid_run: " << problem << "\n"
+            << "usage: fluid_run CASE.textproto [--set key=value]... [--out DIR] [--threads N] "
+               "[--quiet]\n";
+  std::exit(2);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int k = 1; k < argc; ++k) {
+    const std::string s = argv[k];
+    auto value = [&](const char* flag) -> std::string {
+      if (k + 1 >= argc) usage(std::string(flag) + " needs a value");
+      return argv[++k];
+    };
+    if (s == "--set")
+      a.overrides.push_back(value("--set"));
+    else if (s == "--out")
+      a.out = value("--out");
+    else if (s == "--threads") {
+      try {
+        a.threads = std::stoi(value("--threads"));
+      } catch (const std::exception&) {
+        usage("--threads needs a whole number");
+      }
+    } else if (s == "--quiet")
+      a.quiet = true;
+    else if (s == "-h" || s == "--help")
+      usage("help");
+    else if (!s.empty() && s[0] == '-')
+      usage("unknown option '" + s + "'");
+    else if (a.case_path.empty())
+      a.case_path = s;
+    else
+      usage("more than one case file given ('" + a.case_path + "' and '" + s + "')");
+  }
+  if (a.case_path.empty()) usage("no case file given");
+  return a;
+}
+
+std::string json_number(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return std::isfinite(v) ? s.str() : "null";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  fluid_app::FluidSetup setup;
+  try {
+    setup = fluid_app::load_fluid_case(args.case_path, args.overrides);
+  } catch (const std::exception& e) {
+    std::cerr << "fluid_run: " << e.what() << "\n";
+    return 2;
+  }
+  if (args.threads >= 0) setup.options.threads = args.threads;
+  if (!args.out.empty()) setup.output_directory = args.out;
+  if (setup.body) {
+    std::cerr << "fluid_run: " << args.case_path
+              << ": body: thin bodies are run by plate_run for now (the ghost fluid method is "
+                 "not wired into fluid_run yet); remove the body section\n";
+    return 2;
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto wall0 = std::chrono::steady_clock::now();
+  try {
+    fluid::Solver solver(setup.grid, setup.gas, setup.boundaries, setup.options);
+    solver.set_initial(setup.initial);
+    std::filesystem::create_directories(setup.output_directory);
+    fluid_app::write_file_atomic(setup.output_directory + "/case.textproto",
+                                 fluid_app::fluid_case_text(args.case_path, args.overrides));
+    fluid_app::SnapshotSeries snapshots(setup.output_directory);
+    snapshots.write(solver);
+    const fluid::Conserved total0 = solver.totals();
+
+    const double t_end = setup.stop.end_time > 0 ? setup.stop.end_time : INFINITY;
+    const long max_steps = setup.stop.max_steps > 0 ? setup.stop.max_steps : -1;
+    double next_output = setup.output_interval > 0 ? setup.output_interval : INFINITY;
+    auto last_report = wall0;
+    std::string ended = "end_time";
+    while (solver.time() < t_end * (1 - 1e-14)) {
+      if (max_steps >= 0 && solver.steps() >= max_steps) {
+        ended = "max_steps";
+        break;
+      }
+      if (g_stop) {
+        ended = "interrupted";
+        break;
+      }
+      double dt = solver.stable_dt();
+      dt = std::min({dt, t_end - solver.time(), next_output - solver.time()});
+      solver.step(dt);
+      if (solver.time() >= next_output * (1 - 1e-14)) {
+        snapshots.write(solver);
+        next_output += setup.output_interval;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (!args.quiet && now - last_report > std::chrono::seconds(2)) {
+        std::printf("step %ld  t = %.6g  dt = %.3g\n", solver.steps(), solver.time(), dt);
+        std::fflush(stdout);
+        last_report = now;
+      }
+    }
+    if (snapshots.count() == 1 || solver.time() < next_output - setup.output_interval)
+      snapshots.write(solver);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const fluid::Conserved total = solver.totals();
+    std::ostringstream js;
+    js << "{\n  \"case\": \"" << setup.name << "\",\n  \"case_file\": \"" << args.case_path
+       << "\",\n  \"ended_by\": \"" << ended << "\",\n  \"steps\": " << solver.steps()
+       << ",\n  \"time\": " << json_number(solver.time())
+       << ",\n  \"wall_seconds\": " << json_number(wall) << ",\n  \"cells\": "
+       << long(setup.grid.nx) * setup.grid.ny << ",\n  \"flux\": \""
+       << fluid::flux_name(setup.options.flux) << "\",\n  \"snapshots\": " << snapshots.count()
+       << ",\n  \"mass_change\": " << json_number(total.rho - total0.rho)
+       << ",\n  \"energy_change\": " << json_number(total.E - total0.E) << "\n}\n";
+    fluid_app::write_file_atomic(setup.output_directory + "/summary.json", js.str());
+    if (!args.quiet)
+      std::printf("done: %ld steps to t = %.6g in %.2f s (%.3g cell-updates/s); results in %s\n",
+                  solver.steps(), solver.time(), wall,
+                  double(solver.steps()) * setup.grid.nx * setup.grid.ny / wall,
+                  setup.output_directory.c_str());
+    return ended == "interrupted" ? 130 : 0;
+  } catch (const fluid::NonPhysicalState& e) {
+    std::cerr << "fluid_run: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "fluid_run: " << e.what() << "\n";
+    return 2;
+  }
+}

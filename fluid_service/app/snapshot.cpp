@@ -1,0 +1,99 @@
+#include "snapshot.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/h5.hpp"
+
+namespace fluid_app {
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp + ": cannot write (is the folder writable?)");
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(tmp + ": write failed (disk full?)");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error(tmp + ": cannot rename to " + path);
+}
+
+SnapshotSeries::SnapshotSeries(std::string directory) : directory_(std::move(directory)) {
+  std::filesystem::create_directories(directory_);
+}
+
+std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector<Extra>& extra) {
+  const fluid::Grid& g = solver.grid();
+  const std::size_t n = std::size_t(g.nx) * std::size_t(g.ny);
+  std::vector<double> rho(n), u(n), v(n), p(n), mach(n);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = std::size_t(j) * std::size_t(g.nx) + std::size_t(i);
+      const fluid::Primitive w = solver.primitive(i, j);
+      rho[k] = w.rho, u[k] = w.u, v[k] = w.v, p[k] = w.p;
+      mach[k] = std::sqrt(w.u * w.u + w.v * w.v) / solver.gas().sound_speed(w.rho, w.p);
+    }
+  std::ostringstream name;
+  name << "fields_" << std::setw(6) << std::setfill('0') << entries_.size() << ".h5";
+  const std::string path = directory_ + "/" + name.str();
+  common::H5Writer h5(path);
+  std::vector<double> xn(std::size_t(g.nx) + 1), yn(std::size_t(g.ny) + 1);
+  for (int i = 0; i <= g.nx; ++i) xn[std::size_t(i)] = g.x0 + i * g.dx;
+  for (int j = 0; j <= g.ny; ++j) yn[std::size_t(j)] = g.y0 + j * g.dy;
+  h5.write("grid/x", xn, {xn.size()});
+  h5.write("grid/y", yn, {yn.size()});
+  const std::vector<std::size_t> dims{std::size_t(g.ny), std::size_t(g.nx)};
+  Entry e{name.str(), solver.time(), {"rho", "u", "v", "p", "mach"}};
+  h5.write("fields/rho", rho, dims);
+  h5.write("fields/u", u, dims);
+  h5.write("fields/v", v, dims);
+  h5.write("fields/p", p, dims);
+  h5.write("fields/mach", mach, dims);
+  for (const Extra& x : extra) {
+    h5.write("fields/" + x.name, x.values, dims);
+    e.fields.push_back(x.name);
+  }
+  h5.write_attr("/", "time", solver.time());
+  h5.write_attr("/", "step", double(solver.steps()));
+  h5.write_attr("/", "gamma", solver.gas().gamma);
+  h5.commit();
+  entries_.push_back(e);
+  write_xdmf(g);
+  return path;
+}
+
+void SnapshotSeries::write_xdmf(const fluid::Grid& g) const {
+  std::ostringstream x;
+  x << std::setprecision(17);
+  x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+    << "  <Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const Entry& e : entries_) {
+    x << "   <Grid Name=\"fluid\" GridType=\"Uniform\">\n"
+      << "    <Time Value=\"" << e.time << "\"/>\n"
+      << "    <Topology TopologyType=\"2DRectMesh\" Dimensions=\"" << g.ny + 1 << " " << g.nx + 1
+      << "\"/>\n"
+      << "    <Geometry GeometryType=\"VXVY\">\n"
+      << "     <DataItem Dimensions=\"" << g.nx + 1 << "\" NumberType=\"Float\" Precision=\"8\" "
+      << "Format=\"HDF\">" << e.file << ":/grid/x</DataItem>\n"
+      << "     <DataItem Dimensions=\"" << g.ny + 1 << "\" NumberType=\"Float\" Precision=\"8\" "
+      << "Format=\"HDF\">" << e.file << ":/grid/y</DataItem>\n"
+      << "    </Geometry>\n";
+    for (const std::string& f : e.fields)
+      x << "    <Attribute Name=\"" << f << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "     <DataItem Dimensions=\"" << g.ny << " " << g.nx
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << e.file << ":/fields/" << f
+        << "</DataItem>\n    </Attribute>\n";
+    x << "   </Grid>\n";
+  }
+  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  write_file_atomic(directory_ + "/fields.xmf", x.str());
+}
+
+}  // namespace fluid_app

@@ -1,0 +1,42 @@
+// Snapshots of the fluid fields in HDF5, and the XDMF file that makes them a time series for
+// ParaView and VisIt. The layout is in docs/output.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fluid/solver.hpp"
+
+namespace fluid_app {
+
+class SnapshotSeries {
+ public:
+  // Writes into `directory` (created if missing): fields_NNNNNN.h5 and fields.xmf.
+  explicit SnapshotSeries(std::string directory);
+
+  // Writes the current state of `solver` as the next snapshot and rewrites fields.xmf.
+  // `extra` fields (name, cell values nx*ny, row-major with x fastest) are written beside the
+  // standard ones (rho, u, v, p, mach).
+  struct Extra {
+    std::string name;
+    std::vector<double> values;
+  };
+  std::string write(const fluid::Solver& solver, const std::vector<Extra>& extra = {});
+
+  int count() const { return int(entries_.size()); }
+
+ private:
+  struct Entry {
+    std::string file;
+    double time;
+    std::vector<std::string> fields;
+  };
+  void write_xdmf(const fluid::Grid& grid) const;
+  std::string directory_;
+  std::vector<Entry> entries_;
+};
+
+// Writes `text` to `path` atomically (temp file + rename).
+void write_file_atomic(const std::string& path, const std::string& text);
+
+}  // namespace fluid_app

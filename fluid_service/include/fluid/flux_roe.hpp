@@ -1,0 +1,96 @@
+// Roe's flux with the Harten-Hyman entropy fix (Toro section 11.3 and 11.4.2; Harten & Hyman,
+// J. Comput. Phys. 50, 1983; LeVeque, "Finite Volume Methods", 15.3.5).
+//
+// Roe averages (Toro eq. 11.60), with R = sqrt(rho_R / rho_L) written as weights:
+//   u~ = (sqrt(rho_L) u_L + sqrt(rho_R) u_R) / (sqrt(rho_L) + sqrt(rho_R)), same for v~ and H~,
+//   c~^2 = (gamma - 1) (H~ - (u~^2 + v~^2) / 2),  rho~ = sqrt(rho_L rho_R).
+// Wave strengths (eqs. 11.68-11.70 for the 2D system), eigenvalues and right eigenvectors:
+//   a1 = (dp - rho~ c~ du) / (2 c~^2)  lambda1 = u~ - c~  K1 = (1, u~ - c~, v~, H~ - u~ c~)
+//   a2 = drho - dp / c~^2              lambda2 = u~      K2 = (1, u~, v~, (u~^2 + v~^2) / 2)
+//   a3 = rho~ dv                       lambda3 = u~      K3 = (0, 0, 1, v~)
+//   a4 = (dp + rho~ c~ du) / (2 c~^2)  lambda4 = u~ + c~  K4 = (1, u~ + c~, v~, H~ + u~ c~)
+//   F = (F_L + F_R) / 2 - (1/2) sum_k |lambda_k| a_k K_k                      (eq. 11.29).
+// Entropy fix (Harten-Hyman): for the acoustic wave k with the speeds lambda_k^- and lambda_k^+
+// of the states on its two sides (U_L and U*L = U_L + a1 K1 for k = 1, U*R = U_R - a4 K4 and U_R
+// for k = 4), a transonic rarefaction lambda^- < 0 < lambda^+ is split into a left-going part of
+// speed lambda^- and a right-going part of speed lambda^+ with beta = (lambda^+ - lambda~) /
+// (lambda^+ - lambda^-) of the strength going left; in the |lambda| form above this reads
+//   |lambda_k| -> lambda~ - 2 beta lambda^-
+//              = (lambda^+ (lambda~ - lambda^-) + lambda^- (lambda~ - lambda^+)) / (lambda^+ - lambda^-),
+// continuous with |lambda~| at lambda^- = 0 and at lambda^+ = 0.
+// It is selected by a ternary, so the function stays branch-free.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "fluid/flux.hpp"
+#include "fluid/gas.hpp"
+
+namespace fluid {
+
+namespace roe_detail {
+
+// |lambda~| with the Harten-Hyman fix, given the characteristic speeds on both sides of the wave.
+inline double fixed_abs(double lam, double lam_minus, double lam_plus) {
+  const bool transonic = lam_minus < 0.0 && lam_plus > 0.0;
+  const double width = std::max(lam_plus - lam_minus, 1e-300);
+  // lam - 2 beta lam^- written symmetrically (its mirror image swaps the two products)
+  const double hh = (lam_plus * (lam - lam_minus) + lam_minus * (lam - lam_plus)) / width;
+  return transonic ? hh : std::abs(lam);
+}
+
+// Sound speed of a conserved state (rho, m, n, E), clipped at zero for Roe's intermediate
+// states, which may be non-physical in strong rarefactions (Einfeldt et al. 1991).
+inline double sound_speed_of(double rho, double m, double n, double E, const Gas& gas) {
+  const double r = std::max(rho, 1e-300);
+  const double p = (gas.gamma - 1.0) * (E - 0.5 * (m * m + n * n) / r);
+  return std::sqrt(std::max(gas.gamma * p / r, 0.0));
+}
+
+}  // namespace roe_detail
+
+struct RoeFlux {
+  FluxResult operator()(const Primitive& l, const Primitive& r, const Gas& gas) const {
+    const double g = gas.gamma, gm1 = g - 1.0;
+    const double El = l.p / gm1 + 0.5 * l.rho * (l.u * l.u + l.v * l.v);
+    const double Er = r.p / gm1 + 0.5 * r.rho * (r.u * r.u + r.v * r.v);
+    const double Hl = (El + l.p) / l.rho, Hr = (Er + r.p) / r.rho;
+    const double cl = std::sqrt(g * l.p / l.rho), cr = std::sqrt(g * r.p / r.rho);
+    // Roe averages (eq. 11.60)
+    const double sl = std::sqrt(l.rho), sr = std::sqrt(r.rho), w = 1.0 / (sl + sr);
+    const double u = (sl * l.u + sr * r.u) * w, v = (sl * l.v + sr * r.v) * w;
+    const double H = (sl * Hl + sr * Hr) * w;
+    const double q2 = u * u + v * v;
+    const double c2 = gm1 * (H - 0.5 * q2), c = std::sqrt(c2);
+    const double rho = sl * sr;
+    // wave strengths (eqs. 11.68-11.70)
+    const double dr = r.rho - l.rho, du = r.u - l.u, dv = r.v - l.v, dp = r.p - l.p;
+    const double a1 = (dp - rho * c * du) / (2.0 * c2);
+    const double a2 = dr - dp / c2;
+    const double a3 = rho * dv;
+    const double a4 = (dp + rho * c * du) / (2.0 * c2);
+    // Harten-Hyman: speeds on both sides of the acoustic waves, from Roe's intermediate states
+    const double r1 = l.rho + a1, m1 = l.rho * l.u + a1 * (u - c), n1 = l.rho * l.v + a1 * v;
+    const double E1 = El + a1 * (H - u * c);
+    const double lam1_plus = m1 / std::max(r1, 1e-300) - roe_detail::sound_speed_of(r1, m1, n1, E1, gas);
+    const double r4 = r.rho - a4, m4 = r.rho * r.u - a4 * (u + c), n4 = r.rho * r.v - a4 * v;
+    const double E4 = Er - a4 * (H + u * c);
+    const double lam4_minus = m4 / std::max(r4, 1e-300) + roe_detail::sound_speed_of(r4, m4, n4, E4, gas);
+    const double l1 = roe_detail::fixed_abs(u - c, l.u - cl, lam1_plus);
+    const double l2 = std::abs(u);
+    const double l4 = roe_detail::fixed_abs(u + c, lam4_minus, r.u + cr);
+    // F = (F_L + F_R)/2 - (1/2) sum |lambda_k| a_k K_k (eq. 11.29)
+    const double b1 = l1 * a1, b2 = l2 * a2, b3 = l2 * a3, b4 = l4 * a4;
+    const Conserved fl = physical_flux(l, gas), fr = physical_flux(r, gas);
+    // grouped in mirror pairs (b1 <-> -b4 under x -> -x) so that, without FMA contraction, the
+    // flux is bitwise mirror-symmetric
+    const double s14 = b1 + b4, d41 = b4 - b1, sum = s14 + b2;
+    const Conserved d{sum, sum * u + d41 * c, sum * v + b3,
+                      (s14 * H + d41 * (u * c)) + (b2 * (0.5 * q2) + b3 * v)};
+    const double smax = std::max({std::abs(l.u) + cl, std::abs(r.u) + cr, std::abs(u) + c});
+    return {0.5 * (fl + fr - d), smax};
+  }
+};
+
+}  // namespace fluid

@@ -1,0 +1,116 @@
+// The 2D Euler finite-volume solver (ALGORITHM.md section 1): MUSCL with characteristic Van Leer
+// limiting, a selectable numerical flux, the paper's midpoint RK2, CFL time step.
+//
+//   dU_ij/dt = L(U)_ij = (F_{i-1/2,j} - F_{i+1/2,j}) / dx + (G_{i,j-1/2} - G_{i,j+1/2}) / dy
+//   U* = U^n + (dt/2) L(U^n),   U^{n+1} = U^n + dt L(U*)
+//
+// Results do not depend on the number of threads: every cell's residual is summed in a fixed
+// order and no reduction other than max() crosses threads.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "fluid/boundary.hpp"
+#include "fluid/flux.hpp"
+#include "fluid/gas.hpp"
+#include "fluid/grid.hpp"
+
+namespace fluid {
+
+enum class CflForm {
+  kSum,  // dt = CFL / max((|u| + c)/dx + (|v| + c)/dy): the 2D-stable form (default)
+  kMax,  // dt = CFL * min(dx, dy) / max(|u| + c, |v| + c): the paper's 1D-style form
+};
+
+struct SolverOptions {
+  FluxKind flux = FluxKind::kRoe;
+  double cfl = 0.5;
+  CflForm cfl_form = CflForm::kSum;
+  int threads = 0;  // 0: all the cores OpenMP offers
+};
+
+// Raised when a stage produces a negative density or pressure or a non-finite value.
+class NonPhysicalState : public std::runtime_error {
+ public:
+  NonPhysicalState(const std::string& what, int i, int j, double t, long step)
+      : std::runtime_error(what), i_(i), j_(j), t_(t), step_(step) {}
+  int i() const { return i_; }
+  int j() const { return j_; }
+  double time() const { return t_; }
+  long step() const { return step_; }
+
+ private:
+  int i_, j_;
+  double t_;
+  long step_;
+};
+
+// Hook for an immersed thin boundary (the ghost fluid method of ALGORITHM.md section 3). The
+// solver calls it in every RK stage; without a hook the solver is the plain Euler solver.
+class StageHook {
+ public:
+  virtual ~StageHook() = default;
+  // After the primitive field W (interior and halo) of the stage is known, before any flux.
+  virtual void before_fluxes(const Grid& grid, const Field4& W) = 0;
+  // After the standard residual R = L(U) of the stage is computed from W. The hook may replace
+  // entries of R (e.g. cells whose stencil crosses the rod, cells covered by the rod).
+  virtual void correct_residual(const Grid& grid, const Field4& W, Field4& R) = 0;
+  // After the stage update U = U0 + c dt R. The hook may overwrite cells it owns (covered cells).
+  virtual void after_update(const Grid& grid, Field4& U) { (void)grid, (void)U; }
+};
+
+class Solver {
+ public:
+  Solver(const Grid& grid, const Gas& gas, const Boundaries& bc, const SolverOptions& options);
+  ~Solver();
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  // Sets every interior cell from a primitive state at its center.
+  void set_initial(const std::function<Primitive(double x, double y)>& w0);
+
+  double stable_dt() const;  // CFL time step of the current state
+  void step(double dt);      // one midpoint RK2 step; throws NonPhysicalState
+  void set_stage_hook(StageHook* hook) { hook_ = hook; }  // not owned; nullptr removes it
+
+  const Grid& grid() const { return grid_; }
+  const Gas& gas() const { return gas_; }
+  const Boundaries& boundaries() const { return bc_; }
+  const SolverOptions& options() const { return options_; }
+  double time() const { return t_; }
+  long steps() const { return steps_; }
+  void set_time(double t, long steps) { t_ = t, steps_ = steps; }
+
+  Field4& state() { return U_; }  // conserved variables, interior and halo
+  const Field4& state() const { return U_; }
+  Primitive primitive(int i, int j) const { return to_primitive(U_.cons(i, j), gas_); }
+  Conserved totals() const;  // sum over interior cells of U * dx * dy
+
+  // The numerical flux of this solver's kind across an x-normal face, for code that works
+  // cell by cell near a boundary (the ghost fluid band). For a y face swap u and v around it.
+  FluxResult face_flux(const Primitive& left, const Primitive& right) const;
+  // Residual of one face direction from a 4-cell stencil (s0, s1 | s2, s3) in the x frame.
+  Conserved stencil_flux(const Primitive& s0, const Primitive& s1, const Primitive& s2,
+                         const Primitive& s3) const;
+
+ private:
+  void compute_residual(Field4& U, Field4& R);  // fills the halo of U first
+  void update(const Field4& U0, const Field4& R, double c_dt, Field4& U);  // U = U0 + c_dt R
+  void check_state(const Field4& U, int stage) const;
+
+  struct Impl;
+  Grid grid_;
+  Gas gas_;
+  Boundaries bc_;
+  SolverOptions options_;
+  Field4 U_, U0_, W_, R_;
+  StageHook* hook_ = nullptr;
+  double t_ = 0;
+  long steps_ = 0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fluid

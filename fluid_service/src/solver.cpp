@@ -1,0 +1,313 @@
+// The Euler solver: the row sweeps of the spatial operator L(U) and the midpoint RK2 step.
+//
+// One stage: fill the halo, convert to primitives W once, then per row j of the interior
+//   (a) y slopes of row j+1 and the y fluxes of face row j+1/2 (a rolling window of two rows),
+//   (b) x slopes and x fluxes of row j,
+//   (c) R_ij = (F_{i-1/2} - F_{i+1/2}) / dx + (G_{j-1/2} - G_{j+1/2}) / dy.
+// Threads take contiguous chunks of rows; a chunk recomputes the one face row it shares with its
+// neighbour, so each R_ij is the same sum in the same order whatever the thread count.
+#include "fluid/solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "fluid/flux_dispatch.hpp"
+#include "fluid/muscl.hpp"
+
+namespace fluid {
+namespace {
+
+using Row4 = std::array<std::vector<double>, 4>;
+
+void resize(Row4& r, int n) {
+  for (auto& a : r) a.assign(std::size_t(n), 0.0);
+}
+
+// Per-thread scratch rows. Index k of an x-slope row holds cell k - 1 (cells -1..nx).
+struct Scratch {
+  Row4 sx, fx, sy[2], gy[2];
+  explicit Scratch(int nx) {
+    resize(sx, nx + 2), resize(fx, nx + 1);
+    for (int k = 0; k < 2; ++k) resize(sy[k], nx), resize(gy[k], nx);
+  }
+};
+
+struct RowPtr {
+  const double *r, *u, *v, *p;  // pointers to cell (0, j); valid for i in [-ng, nx + ng)
+  RowPtr(const Field4& W, int j) {
+    const std::size_t n = W.ext.idx(0, j);
+    r = W[0] + n, u = W[1] + n, v = W[2] + n, p = W[3] + n;
+  }
+  Primitive at(int i) const { return {r[i], u[i], v[i], p[i]}; }
+  Primitive at_swapped(int i) const { return {r[i], v[i], u[i], p[i]}; }  // y frame
+};
+
+// The row kernels are flattened: every call in them (limiter, flux functor) is inlined, so
+// the loops vectorise.
+#define THINFSI_FLATTEN [[gnu::flatten]]
+
+// Limited y slopes of row j (in the y frame: u <-> v), from rows j-1, j, j+1.
+THINFSI_FLATTEN void y_slopes(const Field4& W, int j, const Gas& gas, Row4& s) {
+  const RowPtr m(W, j - 1), c(W, j), p(W, j + 1);
+  double *s0 = s[0].data(), *s1 = s[1].data(), *s2 = s[2].data(), *s3 = s[3].data();
+  const int nx = W.ext.nx;
+#pragma omp simd
+  for (int i = 0; i < nx; ++i) {
+    const Primitive d = limited_slope(m.at_swapped(i), c.at_swapped(i), p.at_swapped(i), gas);
+    s0[i] = d.rho, s1[i] = d.u, s2[i] = d.v, s3[i] = d.p;
+  }
+}
+
+// Fluxes G of the face row between rows j-1 (slopes sb) and j (slopes st), in the x frame.
+template <class Flux>
+THINFSI_FLATTEN void y_face_fluxes(const Field4& W, int j, const Row4& sb, const Row4& st, const Gas& gas,
+                   Row4& g) {
+  const Flux flux;
+  const RowPtr b(W, j - 1), t(W, j);
+  const double *b0 = sb[0].data(), *b1 = sb[1].data(), *b2 = sb[2].data(), *b3 = sb[3].data();
+  const double *t0 = st[0].data(), *t1 = st[1].data(), *t2 = st[2].data(), *t3 = st[3].data();
+  double *g0 = g[0].data(), *g1 = g[1].data(), *g2 = g[2].data(), *g3 = g[3].data();
+  const int nx = W.ext.nx;
+#pragma omp simd
+  for (int i = 0; i < nx; ++i) {
+    const Primitive wb = b.at_swapped(i), wt = t.at_swapped(i);
+    const Primitive L{wb.rho + 0.5 * b0[i], wb.u + 0.5 * b1[i], wb.v + 0.5 * b2[i],
+                      wb.p + 0.5 * b3[i]};
+    const Primitive R{wt.rho - 0.5 * t0[i], wt.u - 0.5 * t1[i], wt.v - 0.5 * t2[i],
+                      wt.p - 0.5 * t3[i]};
+    const FluxResult f = flux(L, R, gas);
+    g0[i] = f.flux.rho, g1[i] = f.flux.mv, g2[i] = f.flux.mu, g3[i] = f.flux.E;  // rotate back to (x, y)
+  }
+}
+
+// x slopes and x fluxes of row j: fx[f] is the flux through the face between cells f-1 and f.
+template <class Flux>
+THINFSI_FLATTEN void x_fluxes(const Field4& W, int j, const Gas& gas, Scratch& s) {
+  const Flux flux;
+  const RowPtr w(W, j);
+  const int nx = W.ext.nx;
+  double *s0 = s.sx[0].data() + 1, *s1 = s.sx[1].data() + 1, *s2 = s.sx[2].data() + 1,
+         *s3 = s.sx[3].data() + 1;
+#pragma omp simd
+  for (int i = -1; i <= nx; ++i) {
+    const Primitive d = limited_slope(w.at(i - 1), w.at(i), w.at(i + 1), gas);
+    s0[i] = d.rho, s1[i] = d.u, s2[i] = d.v, s3[i] = d.p;
+  }
+  double *f0 = s.fx[0].data(), *f1 = s.fx[1].data(), *f2 = s.fx[2].data(), *f3 = s.fx[3].data();
+#pragma omp simd
+  for (int f = 0; f <= nx; ++f) {
+    const Primitive wl = w.at(f - 1), wr = w.at(f);
+    const Primitive L{wl.rho + 0.5 * s0[f - 1], wl.u + 0.5 * s1[f - 1], wl.v + 0.5 * s2[f - 1],
+                      wl.p + 0.5 * s3[f - 1]};
+    const Primitive R{wr.rho - 0.5 * s0[f], wr.u - 0.5 * s1[f], wr.v - 0.5 * s2[f],
+                      wr.p - 0.5 * s3[f]};
+    const FluxResult q = flux(L, R, gas);
+    f0[f] = q.flux.rho, f1[f] = q.flux.mu, f2[f] = q.flux.mv, f3[f] = q.flux.E;
+  }
+}
+
+// Residual of rows [j0, j1).
+template <class Flux>
+void residual_rows(const Grid& grid, const Gas& gas, const Field4& W, Field4& R, int j0, int j1,
+                   Scratch& s) {
+  const double idx = 1.0 / grid.dx, idy = 1.0 / grid.dy;
+  const int nx = W.ext.nx;
+  int below = 0, here = 1;  // which of s.sy holds the slopes of row j-1 / row j
+  y_slopes(W, j0 - 1, gas, s.sy[below]);
+  y_slopes(W, j0, gas, s.sy[here]);
+  y_face_fluxes<Flux>(W, j0, s.sy[below], s.sy[here], gas, s.gy[0]);
+  for (int j = j0; j < j1; ++j) {
+    y_slopes(W, j + 1, gas, s.sy[below]);  // row j-1 is no longer needed
+    y_face_fluxes<Flux>(W, j + 1, s.sy[here], s.sy[below], gas, s.gy[1]);
+    x_fluxes<Flux>(W, j, gas, s);
+    const std::size_t n = R.ext.idx(0, j);
+    for (int k = 0; k < 4; ++k) {
+      const double* fx = s.fx[std::size_t(k)].data();
+      const double* glo = s.gy[0][std::size_t(k)].data();
+      const double* ghi = s.gy[1][std::size_t(k)].data();
+      double* r = R[k] + n;
+#pragma omp simd
+      for (int i = 0; i < nx; ++i) r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
+    }
+    std::swap(below, here);
+    std::swap(s.gy[0], s.gy[1]);
+  }
+}
+
+// Contiguous chunk of rows for thread t of nt.
+std::pair<int, int> chunk(int n, int t, int nt) {
+  return {int(std::int64_t(n) * t / nt), int(std::int64_t(n) * (t + 1) / nt)};
+}
+
+}  // namespace
+
+struct Solver::Impl {
+  int threads = 1;
+  std::vector<Scratch> scratch;
+};
+
+Solver::Solver(const Grid& grid, const Gas& gas, const Boundaries& bc,
+               const SolverOptions& options)
+    : grid_(grid), gas_(gas), bc_(bc), options_(options), impl_(std::make_unique<Impl>()) {
+  if (grid.nx < 1 || grid.ny < 1)
+    throw std::invalid_argument("grid: nx and ny must be at least 1 (got " +
+                                std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + ")");
+  if (!(grid.dx > 0) || !(grid.dy > 0))
+    throw std::invalid_argument("grid: the cell sizes dx and dy must be positive");
+  if (!(gas.gamma > 1)) throw std::invalid_argument("gas: gamma must be greater than 1");
+  if (!(options.cfl > 0 && options.cfl <= 1))
+    throw std::invalid_argument("numerics: cfl must be in (0, 1], got " +
+                                std::to_string(options.cfl));
+  check_boundaries(bc);
+  const Extent e{grid.nx, grid.ny, kHalo};
+  U_ = Field4(e), U0_ = Field4(e), W_ = Field4(e), R_ = Field4(e);
+  impl_->threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  impl_->threads = std::max(1, std::min(impl_->threads, grid.ny));
+  for (int t = 0; t < impl_->threads; ++t) impl_->scratch.emplace_back(grid.nx);
+}
+
+Solver::~Solver() = default;
+
+void Solver::set_initial(const std::function<Primitive(double, double)>& w0) {
+  for (int j = 0; j < grid_.ny; ++j)
+    for (int i = 0; i < grid_.nx; ++i) U_.set_cons(i, j, to_conserved(w0(grid_.xc(i), grid_.yc(j)), gas_));
+  check_state(U_, 0);
+}
+
+double Solver::stable_dt() const {
+  const Extent& e = U_.ext;
+  const double g = gas_.gamma, idx = 1.0 / grid_.dx, idy = 1.0 / grid_.dy;
+  const bool sum = options_.cfl_form == CflForm::kSum;
+  double rate = 0;  // largest signal speed over cell size
+#pragma omp parallel for num_threads(impl_->threads) reduction(max : rate) schedule(static)
+  for (int j = 0; j < e.ny; ++j) {
+    const std::size_t n = e.idx(0, j);
+    const double *r = U_[0] + n, *mu = U_[1] + n, *mv = U_[2] + n, *E = U_[3] + n;
+    for (int i = 0; i < e.nx; ++i) {
+      const double u = mu[i] / r[i], v = mv[i] / r[i];
+      const double p = (g - 1) * (E[i] - 0.5 * r[i] * (u * u + v * v));
+      const double c = std::sqrt(g * p / r[i]);
+      const double sx = (std::abs(u) + c) * idx, sy = (std::abs(v) + c) * idy;
+      rate = std::max(rate, sum ? sx + sy : std::max(sx, sy));
+    }
+  }
+  return rate > 0 ? options_.cfl / rate : std::numeric_limits<double>::infinity();
+}
+
+void Solver::compute_residual(Field4& U, Field4& R) {
+  fill_halo(bc_, gas_, U);
+  const Extent& e = U.ext;
+  const double g1 = gas_.gamma - 1;
+  const int rows = e.ny + 2 * e.ng;
+#pragma omp parallel for num_threads(impl_->threads) schedule(static)
+  for (int jj = 0; jj < rows; ++jj) {
+    const std::size_t n = std::size_t(jj) * std::size_t(e.stride());
+    const double *r = U[0] + n, *mu = U[1] + n, *mv = U[2] + n, *E = U[3] + n;
+    double *wu = W_[1] + n, *wv = W_[2] + n, *wp = W_[3] + n, *wr = W_[0] + n;
+#pragma omp simd
+    for (int i = 0; i < e.stride(); ++i) {
+      const double u = mu[i] / r[i], v = mv[i] / r[i];
+      wr[i] = r[i], wu[i] = u, wv[i] = v, wp[i] = g1 * (E[i] - 0.5 * r[i] * (u * u + v * v));
+    }
+  }
+  if (hook_) hook_->before_fluxes(grid_, W_);
+  with_flux(options_.flux, [&](auto flux) {
+    using Flux = decltype(flux);
+    const int nt = impl_->threads;
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      const auto [j0, j1] = chunk(e.ny, t, nt);
+      if (j1 > j0) residual_rows<Flux>(grid_, gas_, W_, R, j0, j1, impl_->scratch[std::size_t(t)]);
+    }
+  });
+  if (hook_) hook_->correct_residual(grid_, W_, R);
+}
+
+void Solver::update(const Field4& U0, const Field4& R, double c_dt, Field4& U) {
+  const Extent& e = U.ext;
+#pragma omp parallel for num_threads(impl_->threads) schedule(static)
+  for (int j = 0; j < e.ny; ++j) {
+    const std::size_t n = e.idx(0, j);
+    for (int k = 0; k < 4; ++k) {
+      const double* u0 = U0[k] + n;
+      const double* r = R[k] + n;
+      double* u = U[k] + n;
+#pragma omp simd
+      for (int i = 0; i < e.nx; ++i) u[i] = u0[i] + c_dt * r[i];
+    }
+  }
+}
+
+void Solver::check_state(const Field4& U, int stage) const {
+  const Extent& e = U.ext;
+  const double g1 = gas_.gamma - 1;
+  int bad_row = e.ny;
+#pragma omp parallel for num_threads(impl_->threads) reduction(min : bad_row) schedule(static)
+  for (int j = 0; j < e.ny; ++j) {
+    const std::size_t n = e.idx(0, j);
+    const double *r = U[0] + n, *mu = U[1] + n, *mv = U[2] + n, *E = U[3] + n;
+    bool ok = true;
+    for (int i = 0; i < e.nx; ++i) {
+      const double p = g1 * (E[i] - 0.5 * (mu[i] * mu[i] + mv[i] * mv[i]) / r[i]);
+      ok &= (r[i] > 0) & (p > 0) & std::isfinite(p) & std::isfinite(mu[i]) & std::isfinite(mv[i]);
+    }
+    if (!ok) bad_row = std::min(bad_row, j);
+  }
+  if (bad_row == e.ny) return;
+  for (int i = 0; i < e.nx; ++i) {
+    const Primitive w = to_primitive(U.cons(i, bad_row), gas_);
+    const bool ok = w.rho > 0 && w.p > 0 && std::isfinite(w.p) && std::isfinite(w.u) &&
+                    std::isfinite(w.v);
+    if (ok) continue;
+    std::ostringstream msg;
+    msg << "non-physical state in cell (" << i << ", " << bad_row << ") at x = " << grid_.xc(i)
+        << ", y = " << grid_.yc(bad_row) << ", time " << t_ << ", step " << steps_
+        << (stage ? ", RK stage " + std::to_string(stage) : std::string()) << ": rho = " << w.rho
+        << ", u = " << w.u << ", v = " << w.v << ", p = " << w.p
+        << ". Lower the CFL number, or check the initial and boundary states.";
+    throw NonPhysicalState(msg.str(), i, bad_row, t_, steps_);
+  }
+}
+
+void Solver::step(double dt) {
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw std::invalid_argument("Solver::step: dt must be positive and finite, got " +
+                                std::to_string(dt));
+  U0_.c = U_.c;
+  // U* = U^n + (dt/2) L(U^n)
+  compute_residual(U_, R_);
+  update(U0_, R_, 0.5 * dt, U_);
+  if (hook_) hook_->after_update(grid_, U_);
+  check_state(U_, 1);
+  // U^{n+1} = U^n + dt L(U*)
+  compute_residual(U_, R_);
+  update(U0_, R_, dt, U_);
+  if (hook_) hook_->after_update(grid_, U_);
+  t_ += dt, ++steps_;
+  check_state(U_, 2);
+}
+
+Conserved Solver::totals() const {
+  Conserved s;
+  for (int j = 0; j < grid_.ny; ++j)
+    for (int i = 0; i < grid_.nx; ++i) s += U_.cons(i, j);
+  return grid_.cell_volume() * s;
+}
+
+FluxResult Solver::face_flux(const Primitive& left, const Primitive& right) const {
+  return with_flux(options_.flux, [&](auto flux) { return flux(left, right, gas_); });
+}
+
+Conserved Solver::stencil_flux(const Primitive& s0, const Primitive& s1, const Primitive& s2,
+                               const Primitive& s3) const {
+  const FaceStates f = reconstruct_face(s0, s1, s2, s3, gas_);
+  return face_flux(f.left, f.right).flux;
+}
+
+}  // namespace fluid

@@ -1,0 +1,60 @@
+// HDF5 output: round trip, and a failed write never replaces the previous file.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "common/h5.hpp"
+
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("thinfsi_test_" + name)).string();
+}
+
+TEST(H5, WritesAndReadsDatasetsAndAttributes) {
+  const std::string path = temp_path("roundtrip.h5");
+  {
+    common::H5Writer w(path);
+    w.write("fields/rho", {1, 2, 3, 4, 5, 6}, {2, 3});
+    w.write_int("steps", {7, 8}, {2});
+    w.write_attr("/", "time", 0.125);
+    w.write_attr("fields/rho", "units", std::string("kg/m^3"));
+    w.commit();
+  }
+  common::H5Reader r(path);
+  std::vector<std::size_t> dims;
+  EXPECT_EQ(r.read("fields/rho", &dims), (std::vector<double>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(dims, (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(r.read_int("steps"), (std::vector<long long>{7, 8}));
+  EXPECT_DOUBLE_EQ(r.read_attr("/", "time"), 0.125);
+  EXPECT_EQ(r.read_attr_string("fields/rho", "units"), "kg/m^3");
+  EXPECT_TRUE(r.exists("fields/rho"));
+  EXPECT_FALSE(r.exists("fields/p"));
+  std::remove(path.c_str());
+}
+
+TEST(H5, AnUncommittedWriteLeavesThePreviousFileIntact) {
+  const std::string path = temp_path("keep.h5");
+  {
+    common::H5Writer w(path);
+    w.write("x", {1.0}, {1});
+    w.commit();
+  }
+  {
+    common::H5Writer w(path);
+    w.write("x", {2.0}, {1});
+    // destroyed without commit(): as if the run died mid-write
+  }
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  common::H5Reader r(path);
+  EXPECT_EQ(r.read("x"), std::vector<double>{1.0});
+  std::remove(path.c_str());
+}
+
+TEST(H5, AShapeMismatchIsAnError) {
+  common::H5Writer w(temp_path("bad.h5"));
+  EXPECT_THROW(w.write("x", {1.0, 2.0}, {3}), common::H5Error);
+}
+
+}  // namespace

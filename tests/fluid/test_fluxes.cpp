@@ -1,0 +1,239 @@
+// Properties every numerical flux must have: consistency, mirror symmetry, tangential-velocity
+// (Galilean) behaviour, agreement with the exact Godunov flux for weak waves, robustness.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "fluid/exact_riemann.hpp"
+#include "fluid/flux.hpp"
+#include "fluid/flux_efm.hpp"
+#include "fluid/flux_godunov.hpp"
+#include "fluid/flux_hllc.hpp"
+#include "fluid/flux_roe.hpp"
+
+namespace fluid {
+namespace {
+
+const Gas kAir{1.4};
+
+template <class F>
+class FluxTest : public ::testing::Test {};
+
+using AllFluxes = ::testing::Types<EfmFlux, GodunovFlux, RoeFlux, HllcFlux>;
+// Fluxes that resolve a stationary contact exactly (EFM, a kinetic splitting, does not).
+using ContactFluxes = ::testing::Types<GodunovFlux, RoeFlux, HllcFlux>;
+
+class FluxNames {
+ public:
+  template <class T>
+  static std::string GetName(int) {
+    if (std::is_same_v<T, EfmFlux>) return "Efm";
+    if (std::is_same_v<T, GodunovFlux>) return "Godunov";
+    if (std::is_same_v<T, RoeFlux>) return "Roe";
+    return "Hllc";
+  }
+};
+TYPED_TEST_SUITE(FluxTest, AllFluxes, FluxNames);
+
+template <class F>
+class ContactTest : public ::testing::Test {};
+TYPED_TEST_SUITE(ContactTest, ContactFluxes, FluxNames);
+
+Primitive random_state(std::mt19937_64& gen) {
+  std::uniform_real_distribution<double> logd(-2.0, 2.0), vel(-3.0, 3.0);
+  return {std::pow(10.0, logd(gen)), vel(gen), vel(gen), std::pow(10.0, logd(gen))};
+}
+
+Primitive mirror(Primitive w) { return {w.rho, -w.u, w.v, w.p}; }
+
+// Size of a flux vector for relative comparisons: rho c, rho c^2, rho c^3 scale the components.
+double flux_scale(const Primitive& w) {
+  const double c = kAir.sound_speed(w.rho, w.p) + std::abs(w.u) + std::abs(w.v);
+  return w.rho * c * c * c + w.rho * c * c + w.rho * c;
+}
+
+double max_diff(const Conserved& a, const Conserved& b) {
+  return std::max({std::abs(a.rho - b.rho), std::abs(a.mu - b.mu), std::abs(a.mv - b.mv),
+                   std::abs(a.E - b.E)});
+}
+
+TYPED_TEST(FluxTest, ConsistentWithThePhysicalFlux) {
+  const TypeParam flux;
+  std::mt19937_64 gen(12345);
+  for (int k = 0; k < 2000; ++k) {
+    const Primitive w = random_state(gen);
+    const FluxResult r = flux(w, w, kAir);
+    const Conserved f = physical_flux(w, kAir);
+    const double tol = 1e-14 * flux_scale(w);
+    EXPECT_NEAR(r.flux.rho, f.rho, tol);
+    EXPECT_NEAR(r.flux.mu, f.mu, tol);
+    EXPECT_NEAR(r.flux.mv, f.mv, tol);
+    EXPECT_NEAR(r.flux.E, f.E, tol);
+    EXPECT_NEAR(r.max_speed, std::abs(w.u) + kAir.sound_speed(w.rho, w.p), 1e-14 * flux_scale(w));
+  }
+}
+
+// x -> -x maps the problem (L, R) to (mirror R, mirror L), u -> -u, and the flux of every
+// component odd in u (mass, tangential momentum, energy) changes sign.
+TYPED_TEST(FluxTest, MirrorSymmetric) {
+  const TypeParam flux;
+  std::mt19937_64 gen(777);
+  for (int k = 0; k < 2000; ++k) {
+    const Primitive L = random_state(gen), R = random_state(gen);
+    const FluxResult a = flux(L, R, kAir);
+    const FluxResult b = flux(mirror(R), mirror(L), kAir);
+    const double tol = 1e-12 * std::max(flux_scale(L), flux_scale(R));
+    EXPECT_NEAR(a.flux.rho, -b.flux.rho, tol);
+    EXPECT_NEAR(a.flux.mu, b.flux.mu, tol);
+    EXPECT_NEAR(a.flux.mv, -b.flux.mv, tol);
+    EXPECT_NEAR(a.flux.E, -b.flux.E, tol);
+    EXPECT_NEAR(a.max_speed, b.max_speed, 1e-12 * a.max_speed);
+  }
+}
+
+// A common tangential velocity w is carried passively: with v -> v + w on both sides,
+// F_mv -> F_mv + w F_rho and F_E -> F_E + w F_mv + w^2 F_rho / 2, F_rho and F_mu unchanged.
+TYPED_TEST(FluxTest, CommonTangentialVelocityIsCarriedPassively) {
+  const TypeParam flux;
+  std::mt19937_64 gen(99);
+  for (int k = 0; k < 500; ++k) {
+    Primitive L = random_state(gen), R = random_state(gen);
+    L.v = R.v = 0.0;
+    const double w = 2.5;
+    const FluxResult a = flux(L, R, kAir);
+    L.v = R.v = w;
+    const FluxResult b = flux(L, R, kAir);
+    const double tol = 1e-12 * std::max(flux_scale(L), flux_scale(R));
+    EXPECT_NEAR(b.flux.rho, a.flux.rho, tol);
+    EXPECT_NEAR(b.flux.mu, a.flux.mu, tol);
+    EXPECT_NEAR(b.flux.mv, a.flux.mv + w * a.flux.rho, tol);
+    EXPECT_NEAR(b.flux.E, a.flux.E + w * a.flux.mv + 0.5 * w * w * a.flux.rho, tol);
+  }
+}
+
+// A stationary contact with shear, equal p and u = 0: no mass crosses, exactly.
+TYPED_TEST(ContactTest, StationaryShearContactHasZeroMassFlux) {
+  const TypeParam flux;
+  std::mt19937_64 gen(4242);
+  for (int k = 0; k < 500; ++k) {
+    Primitive L = random_state(gen), R = random_state(gen);
+    L.u = R.u = 0.0;
+    R.p = L.p;
+    const FluxResult r = flux(L, R, kAir);
+    EXPECT_EQ(r.flux.rho, 0.0);
+    EXPECT_EQ(r.flux.mv, 0.0);
+    EXPECT_NEAR(r.flux.E, 0.0, 1e-13 * flux_scale(L));  // HLLC: E/rho*rho rounds
+    EXPECT_NEAR(r.flux.mu, L.p, 1e-14 * L.p);
+  }
+}
+
+// A moving contact with shear (equal p, u): the flux is the upwind physical flux.
+TYPED_TEST(ContactTest, MovingShearContactIsUpwinded) {
+  const TypeParam flux;
+  std::mt19937_64 gen(4343);
+  for (int k = 0; k < 500; ++k) {
+    Primitive L = random_state(gen), R = random_state(gen);
+    R.u = L.u, R.p = L.p;
+    const FluxResult r = flux(L, R, kAir);
+    const Conserved f = physical_flux(L.u > 0.0 ? L : R, kAir);
+    EXPECT_LE(max_diff(r.flux, f), 1e-12 * std::max(flux_scale(L), flux_scale(R)));
+  }
+}
+
+TEST(EfmFlux, LeaksMassThroughAStationaryContact) {
+  // EFM is a flux-vector splitting: it keeps a uniform flow, but through a stationary density jump
+  // it lets the mass flux sqrt(p / (2 pi)) (sqrt(rho_L) - sqrt(rho_R)) pass. Documented here.
+  const EfmFlux flux;
+  const Primitive L{1.0, 0.0, 0.0, 1.0}, R{0.25, 0.0, 0.0, 1.0};
+  const double expected = std::sqrt(1.0 / (2.0 * std::acos(-1.0))) * (1.0 - 0.5);
+  EXPECT_NEAR(flux(L, R, kAir).flux.rho, expected, 1e-15);
+}
+
+// Weak waves: |F(L, R) - F_Godunov(L, R)| = O(eps^2) for Roe and HLLC (both linearise to the
+// exact upwind flux |A|); EFM's dissipation differs from |A|, so its difference is O(eps).
+TYPED_TEST(FluxTest, WeakWavesAgreeWithTheExactGodunovFlux) {
+  const TypeParam flux;
+  const GodunovFlux godunov;
+  std::mt19937_64 gen(2024);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const bool second_order = !std::is_same_v<TypeParam, EfmFlux>;
+  double worst_ratio = 1e300;
+  for (int k = 0; k < 200; ++k) {
+    const Primitive q = random_state(gen);
+    const double c = kAir.sound_speed(q.rho, q.p);
+    const Primitive d{q.rho * unit(gen), c * unit(gen), c * unit(gen), q.p * unit(gen)};
+    auto diff = [&](double eps) {
+      const Primitive L{q.rho - eps * d.rho, q.u - eps * d.u, q.v - eps * d.v, q.p - eps * d.p};
+      const Primitive R{q.rho + eps * d.rho, q.u + eps * d.u, q.v + eps * d.v, q.p + eps * d.p};
+      return max_diff(flux(L, R, kAir).flux, godunov(L, R, kAir).flux) / flux_scale(q);
+    };
+    const double e1 = diff(1e-2), e2 = diff(5e-3);
+    EXPECT_LT(e1, second_order ? 1e-3 : 2e-2);
+    // skip pairs where the difference is at round-off (e.g. sonic points where both are exact)
+    if (e1 > 1e-12) worst_ratio = std::min(worst_ratio, e1 / e2);
+  }
+  // halving the jump divides the difference by ~4 (second order) or ~2 (first order)
+  if (second_order) {
+    EXPECT_GT(worst_ratio, 3.0);
+  } else {
+    EXPECT_GT(worst_ratio, 1.7);
+  }
+}
+
+// Strong rarefactions (Toro test 2 and stronger, up to vacuum) must not give NaN or infinities.
+TYPED_TEST(FluxTest, StrongRarefactionsStayFinite) {
+  const TypeParam flux;
+  const double c = kAir.sound_speed(1.0, 0.4);
+  for (double u : {2.0, 0.9 * 2.0 * c / 0.4, 0.999 * 2.0 * c / 0.4, 1.5 * 2.0 * c / 0.4}) {
+    SCOPED_TRACE(u);
+    for (double shift : {0.0, 0.3, -1.0}) {
+      const Primitive L{1.0, shift - u, 0.5, 0.4}, R{1.0, shift + u, -0.5, 0.4};
+      const FluxResult r = flux(L, R, kAir);
+      EXPECT_TRUE(std::isfinite(r.flux.rho) && std::isfinite(r.flux.mu) &&
+                  std::isfinite(r.flux.mv) && std::isfinite(r.flux.E));
+      EXPECT_TRUE(std::isfinite(r.max_speed));
+      EXPECT_GE(r.max_speed, std::abs(shift) + u);
+    }
+  }
+  // Toro tests 3 to 5: strong shocks
+  const FluxResult r = flux(Primitive{1.0, 0.0, 0.0, 1000.0}, Primitive{1.0, 0.0, 0.0, 0.01}, kAir);
+  EXPECT_TRUE(std::isfinite(r.flux.E));
+}
+
+// Godunov's flux is the flux of the exact solution at x/t = 0.
+TEST(GodunovFlux, IsThePhysicalFluxOfTheExactSolutionOnTheFace) {
+  const GodunovFlux flux;
+  std::mt19937_64 gen(31);
+  for (int k = 0; k < 500; ++k) {
+    const Primitive L = random_state(gen), R = random_state(gen);
+    const RiemannSolution s = solve_riemann(L, R, kAir);
+    if (s.vacuum) continue;
+    const ExactRiemann rs(L, R, kAir);
+    EXPECT_LE(max_diff(flux(L, R, kAir).flux, physical_flux(rs.sample(0.0), kAir)),
+              1e-14 * std::max(flux_scale(L), flux_scale(R)));
+    EXPECT_GE(flux(L, R, kAir).max_speed, std::abs(rs.u_star()));
+  }
+}
+
+TEST(FluxKind, ParsesAndNamesEveryKind) {
+  for (FluxKind k : {FluxKind::kEfm, FluxKind::kGodunov, FluxKind::kRoe, FluxKind::kHllc}) {
+    EXPECT_EQ(parse_flux_kind(flux_name(k)), k);
+  }
+  EXPECT_EQ(flux_name(FluxKind::kRoe), "roe");
+  EXPECT_EQ(parse_flux_kind("hllc"), FluxKind::kHllc);
+  try {
+    parse_flux_kind("ausm");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'ausm'"), std::string::npos) << what;
+    EXPECT_NE(what.find("efm, godunov, roe, hllc"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace fluid
