@@ -29,9 +29,11 @@ void run(benchmark::State& state, FluxKind flux) {
   const SideBc out{BcKind::kOutflow, {}};
   Solver s(grid, Gas{}, {out, out, out, out}, {flux, 0.5, CflForm::kSum, threads});
   s.set_initial(quadrants);
-  for (int k = 0; k < 5; ++k) s.step(s.stable_dt());
+  for (int k = 0; k < 5; ++k)
+    s.step(s.stable_dt());
   const double dt = s.stable_dt();
-  for (auto _ : state) s.step(dt);
+  for (auto _ : state)
+    s.step(dt);
   state.counters["cell_updates_per_s"] =
       benchmark::Counter(double(n) * n, benchmark::Counter::kIsIterationInvariantRate);
   rusage ru{};
@@ -41,7 +43,8 @@ void run(benchmark::State& state, FluxKind flux) {
 
 void args(benchmark::internal::Benchmark* b) {
   for (int n : {400, 800})
-    for (int t : {1, 2}) b->Args({n, t});
+    for (int t : {1, 2})
+      b->Args({n, t});
   b->ArgNames({"n", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 }
 

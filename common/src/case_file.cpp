@@ -78,13 +78,15 @@ void parse_text_proto(const std::string& text, const std::string& origin, pb::Me
   parser.RecordErrorsTo(&errors);
   const bool ok = parser.ParseFromString(text, &msg);
   if (!ok || errors.any())
-    throw CaseError(errors.any() ? errors.text() : origin + ": could not be parsed as " +
-                                                       msg.GetDescriptor()->full_name());
+    throw CaseError(errors.any()
+                        ? errors.text()
+                        : origin + ": could not be parsed as " + msg.GetDescriptor()->full_name());
 }
 
 void load_text_proto(const std::string& path, pb::Message& msg) {
   std::ifstream in(path);
-  if (!in) throw CaseError(path + ": cannot open the case file (does it exist and is it readable?)");
+  if (!in)
+    throw CaseError(path + ": cannot open the case file (does it exist and is it readable?)");
   std::stringstream buf;
   buf << in.rdbuf();
   parse_text_proto(buf.str(), path, msg);
@@ -104,7 +106,8 @@ void apply_override(pb::Message& msg, const std::string& assignment) {
     const pb::FieldDescriptor* f = d->FindFieldByName(path[k]);
     if (!f) {
       std::string fields;
-      for (int n = 0; n < d->field_count(); ++n) fields += (n ? ", " : "") + d->field(n)->name();
+      for (int n = 0; n < d->field_count(); ++n)
+        fields += (n ? ", " : "") + d->field(n)->name();
       throw CaseError("override '" + assignment + "': '" + path[k] + "' is not a field of " +
                       d->name() + " (its fields: " + fields + ")");
     }

@@ -81,7 +81,7 @@ void H5Writer::write(const std::string& name, const std::vector<double>& data,
 }
 
 void H5Writer::write_int(const std::string& name, const std::vector<long long>& data,
-                     const std::vector<std::size_t>& dims) {
+                         const std::vector<std::size_t>& dims) {
   write_dataset(hid_t(file_), path_, name, data.data(), data.size(), dims, H5T_NATIVE_LLONG);
 }
 
@@ -153,8 +153,7 @@ std::vector<long long> H5Reader::read_int(const std::string& name,
 }
 
 double H5Reader::read_attr(const std::string& object, const std::string& name) const {
-  Handle attr{H5Aopen_by_name(hid_t(file_), object.c_str(), name.c_str(), H5P_DEFAULT,
-                              H5P_DEFAULT),
+  Handle attr{H5Aopen_by_name(hid_t(file_), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
               H5Aclose};
   check(attr.id >= 0, path_ + ": no attribute '" + name + "' on '" + object + "'");
   double v = 0;
@@ -163,14 +162,14 @@ double H5Reader::read_attr(const std::string& object, const std::string& name) c
 }
 
 std::string H5Reader::read_attr_string(const std::string& object, const std::string& name) const {
-  Handle attr{H5Aopen_by_name(hid_t(file_), object.c_str(), name.c_str(), H5P_DEFAULT,
-                              H5P_DEFAULT),
+  Handle attr{H5Aopen_by_name(hid_t(file_), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
               H5Aclose};
   check(attr.id >= 0, path_ + ": no attribute '" + name + "' on '" + object + "'");
   Handle type{H5Aget_type(attr.id), H5Tclose};
   std::string v(H5Tget_size(type.id), '\0');
   check(H5Aread(attr.id, type.id, v.data()) >= 0, path_ + ": cannot read '" + name + "'");
-  while (!v.empty() && v.back() == '\0') v.pop_back();
+  while (!v.empty() && v.back() == '\0')
+    v.pop_back();
   return v;
 }
 

@@ -32,7 +32,9 @@ std::string num(double v) {
   return s.str();
 }
 
-fluid::Primitive state(const thinfsi::FlowState& s) { return {s.rho(), s.u(), s.v(), s.p()}; }
+fluid::Primitive state(const thinfsi::FlowState& s) {
+  return {s.rho(), s.u(), s.v(), s.p()};
+}
 
 void check_state(Checker& ck, const thinfsi::FlowState& s, const std::string& key) {
   ck.require(s.rho() > 0 && std::isfinite(s.rho()), key + ".rho",
@@ -95,7 +97,11 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
   ck.require(g.ny() >= 1, "grid.ny", "must be at least 1 (got " + std::to_string(g.ny()) + ")");
   ck.require(g.lx() > 0, "grid.lx", "the domain length must be positive (got " + num(g.lx()) + ")");
   ck.require(g.ly() > 0, "grid.ly", "the domain height must be positive (got " + num(g.ly()) + ")");
-  s.grid = {g.nx(), g.ny(), g.origin().x(), g.origin().y(), g.nx() > 0 ? g.lx() / g.nx() : 0,
+  s.grid = {g.nx(),
+            g.ny(),
+            g.origin().x(),
+            g.origin().y(),
+            g.nx() > 0 ? g.lx() / g.nx() : 0,
             g.ny() > 0 ? g.ly() / g.ny() : 0};
 
   const auto& b = c.boundaries();
@@ -144,6 +150,7 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
       const double x0 = r.position();
       const fluid::Primitive L = state(r.left()), R = state(r.right());
       s.initial = [=](double x, double y) { return (along_x ? x : y) < x0 ? L : R; };
+      s.riemann = RiemannProblem{along_x, x0, L, R};
       break;
     }
     case thinfsi::InitialSpec::kVortex:
@@ -157,13 +164,15 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
   if (c.has_body()) {
     const auto& bs = c.body();
     Body body;
-    for (const auto& p : bs.points()) body.points.push_back({p.x(), p.y()});
+    for (const auto& p : bs.points())
+      body.points.push_back({p.x(), p.y()});
     body.thickness = bs.thickness();
     body.velocity = {bs.velocity().x(), bs.velocity().y()};
     ck.require(body.points.size() >= 2, "body.points", "a body needs at least two points");
     ck.require(body.thickness > 0, "body.thickness",
-               "must be positive (got " + num(body.thickness) + "); a few percent of a cell is "
-               "typical for a thin plate");
+               "must be positive (got " + num(body.thickness) +
+                   "); a few percent of a cell is "
+                   "typical for a thin plate");
     s.body = body;
   }
 
@@ -187,14 +196,16 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
 FluidSetup load_fluid_case(const std::string& path, const std::vector<std::string>& overrides) {
   thinfsi::FluidCase c;
   common::load_text_proto(path, c);
-  for (const auto& o : overrides) common::apply_override(c, o);
+  for (const auto& o : overrides)
+    common::apply_override(c, o);
   return fluid_setup_from(c, path);
 }
 
 std::string fluid_case_text(const std::string& path, const std::vector<std::string>& overrides) {
   thinfsi::FluidCase c;
   common::load_text_proto(path, c);
-  for (const auto& o : overrides) common::apply_override(c, o);
+  for (const auto& o : overrides)
+    common::apply_override(c, o);
   return common::to_text(c);
 }
 

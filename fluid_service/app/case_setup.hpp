@@ -23,6 +23,12 @@ struct Body {  // a thin rigid body (BodySpec)
   std::array<double, 2> velocity{0, 0};
 };
 
+struct RiemannProblem {  // initial.riemann, kept for the comparison with the exact solution
+  bool along_x = true;
+  double position = 0;
+  fluid::Primitive left, right;
+};
+
 struct StopRule {
   double end_time = 0;  // 0: no limit (then max_steps or steady_tolerance must be set)
   long max_steps = 0;   // 0: no limit
@@ -36,6 +42,7 @@ struct FluidSetup {
   fluid::Boundaries boundaries;
   fluid::SolverOptions options;
   std::function<fluid::Primitive(double, double)> initial;
+  std::optional<RiemannProblem> riemann;  // set when the initial condition is a Riemann problem
   std::optional<Body> body;
   StopRule stop;
   std::string output_directory;

@@ -14,12 +14,15 @@
 
 #include "case_setup.hpp"
 #include "common/case_file.hpp"
+#include "fluid/exact_riemann.hpp"
 #include "snapshot.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 struct Args {
   std::string case_path, out;
@@ -66,6 +69,22 @@ Args parse(int argc, char** argv) {
   }
   if (a.case_path.empty()) usage("no case file given");
   return a;
+}
+
+// L1 norm of the density error against the exact solution of the case's Riemann problem,
+// averaged over the domain: meaningful while no wave has reached a boundary.
+double riemann_l1_error(const fluid_app::RiemannProblem& r, const fluid::Solver& s) {
+  const fluid::Grid& g = s.grid();
+  const fluid::Primitive L = r.along_x ? r.left : fluid::swap_uv(r.left);
+  const fluid::Primitive R = r.along_x ? r.right : fluid::swap_uv(r.right);
+  const fluid::ExactRiemann exact(L, R, s.gas());
+  double sum = 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const double xi = (r.along_x ? g.xc(i) : g.yc(j)) - r.position;
+      sum += std::abs(s.primitive(i, j).rho - exact.sample(xi / s.time()).rho);
+    }
+  return sum / (double(g.nx) * g.ny);
 }
 
 std::string json_number(double v) {
@@ -145,17 +164,26 @@ int main(int argc, char** argv) {
     js << "{\n  \"case\": \"" << setup.name << "\",\n  \"case_file\": \"" << args.case_path
        << "\",\n  \"ended_by\": \"" << ended << "\",\n  \"steps\": " << solver.steps()
        << ",\n  \"time\": " << json_number(solver.time())
-       << ",\n  \"wall_seconds\": " << json_number(wall) << ",\n  \"cells\": "
-       << long(setup.grid.nx) * setup.grid.ny << ",\n  \"flux\": \""
+       << ",\n  \"wall_seconds\": " << json_number(wall)
+       << ",\n  \"cells\": " << long(setup.grid.nx) * setup.grid.ny << ",\n  \"flux\": \""
        << fluid::flux_name(setup.options.flux) << "\",\n  \"snapshots\": " << snapshots.count()
        << ",\n  \"mass_change\": " << json_number(total.rho - total0.rho)
-       << ",\n  \"energy_change\": " << json_number(total.E - total0.E) << "\n}\n";
+       << ",\n  \"energy_change\": " << json_number(total.E - total0.E);
+    double l1 = NAN;
+    if (setup.riemann && solver.time() > 0) {
+      l1 = riemann_l1_error(*setup.riemann, solver);
+      js << ",\n  \"riemann_l1_density_error\": " << json_number(l1);
+    }
+    js << "\n}\n";
     fluid_app::write_file_atomic(setup.output_directory + "/summary.json", js.str());
     if (!args.quiet)
       std::printf("done: %ld steps to t = %.6g in %.2f s (%.3g cell-updates/s); results in %s\n",
                   solver.steps(), solver.time(), wall,
                   double(solver.steps()) * setup.grid.nx * setup.grid.ny / wall,
                   setup.output_directory.c_str());
+    if (!args.quiet && std::isfinite(l1))
+      std::printf("L1 density error against the exact Riemann solution: %.4g (mean over cells)\n",
+                  l1);
     return ended == "interrupted" ? 130 : 0;
   } catch (const fluid::NonPhysicalState& e) {
     std::cerr << "fluid_run: " << e.what() << "\n";

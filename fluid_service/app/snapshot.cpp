@@ -45,8 +45,10 @@ std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector
   const std::string path = directory_ + "/" + name.str();
   common::H5Writer h5(path);
   std::vector<double> xn(std::size_t(g.nx) + 1), yn(std::size_t(g.ny) + 1);
-  for (int i = 0; i <= g.nx; ++i) xn[std::size_t(i)] = g.x0 + i * g.dx;
-  for (int j = 0; j <= g.ny; ++j) yn[std::size_t(j)] = g.y0 + j * g.dy;
+  for (int i = 0; i <= g.nx; ++i)
+    xn[std::size_t(i)] = g.x0 + i * g.dx;
+  for (int j = 0; j <= g.ny; ++j)
+    yn[std::size_t(j)] = g.y0 + j * g.dy;
   h5.write("grid/x", xn, {xn.size()});
   h5.write("grid/y", yn, {yn.size()});
   const std::vector<std::size_t> dims{std::size_t(g.ny), std::size_t(g.nx)};

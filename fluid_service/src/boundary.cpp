@@ -41,8 +41,8 @@ void check_boundaries(const Boundaries& bc) {
     const SideBc& b = *sides[s];
     const SideBc& opposite = *sides[s ^ 1];
     if ((b.kind == BcKind::kPeriodic) != (opposite.kind == BcKind::kPeriodic))
-      throw std::invalid_argument(std::string("boundary '") + side_name(s) +
-                                  "' is periodic but '" + side_name(s ^ 1) +
+      throw std::invalid_argument(std::string("boundary '") + side_name(s) + "' is periodic but '" +
+                                  side_name(s ^ 1) +
                                   "' is not: periodic sides come in pairs; make both periodic");
     if (b.kind == BcKind::kInflow && !(b.inflow.rho > 0 && b.inflow.p > 0))
       throw std::invalid_argument(std::string("boundary '") + side_name(s) +

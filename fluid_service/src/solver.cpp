@@ -25,7 +25,8 @@ namespace {
 using Row4 = std::array<std::vector<double>, 4>;
 
 void resize(Row4& r, int n) {
-  for (auto& a : r) a.assign(std::size_t(n), 0.0);
+  for (auto& a : r)
+    a.assign(std::size_t(n), 0.0);
 }
 
 // Per-thread scratch rows. Index k of an x-slope row holds cell k - 1 (cells -1..nx).
@@ -33,7 +34,8 @@ struct Scratch {
   Row4 sx, fx, sy[2], gy[2];
   explicit Scratch(int nx) {
     resize(sx, nx + 2), resize(fx, nx + 1);
-    for (int k = 0; k < 2; ++k) resize(sy[k], nx), resize(gy[k], nx);
+    for (int k = 0; k < 2; ++k)
+      resize(sy[k], nx), resize(gy[k], nx);
   }
 };
 
@@ -65,8 +67,8 @@ THINFSI_FLATTEN void y_slopes(const Field4& W, int j, const Gas& gas, Row4& s) {
 
 // Fluxes G of the face row between rows j-1 (slopes sb) and j (slopes st), in the x frame.
 template <class Flux>
-THINFSI_FLATTEN void y_face_fluxes(const Field4& W, int j, const Row4& sb, const Row4& st, const Gas& gas,
-                   Row4& g) {
+THINFSI_FLATTEN void y_face_fluxes(const Field4& W, int j, const Row4& sb, const Row4& st,
+                                   const Gas& gas, Row4& g) {
   const Flux flux;
   const RowPtr b(W, j - 1), t(W, j);
   const double *b0 = sb[0].data(), *b1 = sb[1].data(), *b2 = sb[2].data(), *b3 = sb[3].data();
@@ -81,7 +83,8 @@ THINFSI_FLATTEN void y_face_fluxes(const Field4& W, int j, const Row4& sb, const
     const Primitive R{wt.rho - 0.5 * t0[i], wt.u - 0.5 * t1[i], wt.v - 0.5 * t2[i],
                       wt.p - 0.5 * t3[i]};
     const FluxResult f = flux(L, R, gas);
-    g0[i] = f.flux.rho, g1[i] = f.flux.mv, g2[i] = f.flux.mu, g3[i] = f.flux.E;  // rotate back to (x, y)
+    g0[i] = f.flux.rho, g1[i] = f.flux.mv, g2[i] = f.flux.mu,
+    g3[i] = f.flux.E;  // rotate back to (x, y)
   }
 }
 
@@ -132,7 +135,8 @@ void residual_rows(const Grid& grid, const Gas& gas, const Field4& W, Field4& R,
       const double* ghi = s.gy[1][std::size_t(k)].data();
       double* r = R[k] + n;
 #pragma omp simd
-      for (int i = 0; i < nx; ++i) r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
+      for (int i = 0; i < nx; ++i)
+        r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
     }
     std::swap(below, here);
     std::swap(s.gy[0], s.gy[1]);
@@ -151,8 +155,7 @@ struct Solver::Impl {
   std::vector<Scratch> scratch;
 };
 
-Solver::Solver(const Grid& grid, const Gas& gas, const Boundaries& bc,
-               const SolverOptions& options)
+Solver::Solver(const Grid& grid, const Gas& gas, const Boundaries& bc, const SolverOptions& options)
     : grid_(grid), gas_(gas), bc_(bc), options_(options), impl_(std::make_unique<Impl>()) {
   if (grid.nx < 1 || grid.ny < 1)
     throw std::invalid_argument("grid: nx and ny must be at least 1 (got " +
@@ -168,14 +171,16 @@ Solver::Solver(const Grid& grid, const Gas& gas, const Boundaries& bc,
   U_ = Field4(e), U0_ = Field4(e), W_ = Field4(e), R_ = Field4(e);
   impl_->threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   impl_->threads = std::max(1, std::min(impl_->threads, grid.ny));
-  for (int t = 0; t < impl_->threads; ++t) impl_->scratch.emplace_back(grid.nx);
+  for (int t = 0; t < impl_->threads; ++t)
+    impl_->scratch.emplace_back(grid.nx);
 }
 
 Solver::~Solver() = default;
 
 void Solver::set_initial(const std::function<Primitive(double, double)>& w0) {
   for (int j = 0; j < grid_.ny; ++j)
-    for (int i = 0; i < grid_.nx; ++i) U_.set_cons(i, j, to_conserved(w0(grid_.xc(i), grid_.yc(j)), gas_));
+    for (int i = 0; i < grid_.nx; ++i)
+      U_.set_cons(i, j, to_conserved(w0(grid_.xc(i), grid_.yc(j)), gas_));
   check_state(U_, 0);
 }
 
@@ -239,7 +244,8 @@ void Solver::update(const Field4& U0, const Field4& R, double c_dt, Field4& U) {
       const double* r = R[k] + n;
       double* u = U[k] + n;
 #pragma omp simd
-      for (int i = 0; i < e.nx; ++i) u[i] = u0[i] + c_dt * r[i];
+      for (int i = 0; i < e.nx; ++i)
+        u[i] = u0[i] + c_dt * r[i];
     }
   }
 }
@@ -262,8 +268,8 @@ void Solver::check_state(const Field4& U, int stage) const {
   if (bad_row == e.ny) return;
   for (int i = 0; i < e.nx; ++i) {
     const Primitive w = to_primitive(U.cons(i, bad_row), gas_);
-    const bool ok = w.rho > 0 && w.p > 0 && std::isfinite(w.p) && std::isfinite(w.u) &&
-                    std::isfinite(w.v);
+    const bool ok =
+        w.rho > 0 && w.p > 0 && std::isfinite(w.p) && std::isfinite(w.u) && std::isfinite(w.v);
     if (ok) continue;
     std::ostringstream msg;
     msg << "non-physical state in cell (" << i << ", " << bad_row << ") at x = " << grid_.xc(i)
@@ -296,7 +302,8 @@ void Solver::step(double dt) {
 Conserved Solver::totals() const {
   Conserved s;
   for (int j = 0; j < grid_.ny; ++j)
-    for (int i = 0; i < grid_.nx; ++i) s += U_.cons(i, j);
+    for (int i = 0; i < grid_.nx; ++i)
+      s += U_.cons(i, j);
   return grid_.cell_volume() * s;
 }
 

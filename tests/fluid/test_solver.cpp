@@ -22,7 +22,9 @@ Primitive lumpy(double x, double y) {
           -0.2 * std::cos(5 * x), 1.0 + (r2 < 0.04 ? 2.0 : 0.0)};
 }
 
-Grid unit_grid(int nx, int ny) { return {nx, ny, 0.0, 0.0, 1.0 / nx, 1.0 / ny}; }
+Grid unit_grid(int nx, int ny) {
+  return {nx, ny, 0.0, 0.0, 1.0 / nx, 1.0 / ny};
+}
 
 class EveryFlux : public ::testing::TestWithParam<FluxKind> {};
 
@@ -30,7 +32,8 @@ TEST_P(EveryFlux, ConservesMassMomentumEnergyToRoundOffWithPeriodicBoundaries) {
   Solver s(unit_grid(40, 32), Gas{}, all(BcKind::kPeriodic), {GetParam(), 0.5});
   s.set_initial(lumpy);
   const Conserved before = s.totals();
-  for (int n = 0; n < 40; ++n) s.step(s.stable_dt());
+  for (int n = 0; n < 40; ++n)
+    s.step(s.stable_dt());
   const Conserved after = s.totals();
   EXPECT_NEAR(after.rho, before.rho, 1e-13 * std::abs(before.rho));
   EXPECT_NEAR(after.mu, before.mu, 1e-13 * (std::abs(before.mu) + before.rho));
@@ -48,11 +51,13 @@ TEST_P(EveryFlux, KeepsMirrorSymmetryExactly) {
       const int m = std::min(i, n - 1 - i);  // distance from the nearer wall, in cells
       const double d = (n / 2 - m - 0.5) / n, y = (j + 0.5) / n;
       const double sign = i < n / 2 ? 1.0 : -1.0;
-      s.state().set_cons(i, j, to_conserved({1.0 + (d < 0.2 ? 1.0 : 0.0) + 0.1 * y, sign * 0.5 * d,
-                                             0.2 * std::sin(3 * y), d < 0.1 && y < 0.5 ? 10.0 : 1.0},
-                                            Gas{}));
+      s.state().set_cons(i, j,
+                         to_conserved({1.0 + (d < 0.2 ? 1.0 : 0.0) + 0.1 * y, sign * 0.5 * d,
+                                       0.2 * std::sin(3 * y), d < 0.1 && y < 0.5 ? 10.0 : 1.0},
+                                      Gas{}));
     }
-  for (int k = 0; k < 30; ++k) s.step(s.stable_dt());
+  for (int k = 0; k < 30; ++k)
+    s.step(s.stable_dt());
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n / 2; ++i) {
       const Primitive a = s.primitive(i, j), b = s.primitive(n - 1 - i, j);
@@ -68,10 +73,12 @@ TEST_P(EveryFlux, GivesBitwiseTheSameAnswerOnOneAndTwoThreads) {
   for (int t = 1; t <= 2; ++t) {
     Solver s(unit_grid(37, 29), Gas{}, all(BcKind::kPeriodic), {GetParam(), 0.5, CflForm::kSum, t});
     s.set_initial(lumpy);
-    for (int k = 0; k < 10; ++k) s.step(s.stable_dt());
+    for (int k = 0; k < 10; ++k)
+      s.step(s.stable_dt());
     results[t - 1] = s.state();
   }
-  for (int k = 0; k < 4; ++k) EXPECT_EQ(results[0].c[std::size_t(k)], results[1].c[std::size_t(k)]);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_EQ(results[0].c[std::size_t(k)], results[1].c[std::size_t(k)]);
 }
 
 TEST_P(EveryFlux, TreatsXAndYAlike) {
@@ -111,7 +118,8 @@ TEST(Solver, UniformFlowStaysUniformWithInflowAndOutflow) {
   bc.left = {BcKind::kInflow, w};
   Solver s(unit_grid(20, 10), Gas{}, bc, {FluxKind::kRoe, 0.8});
   s.set_initial([&](double, double) { return w; });
-  for (int k = 0; k < 20; ++k) s.step(s.stable_dt());
+  for (int k = 0; k < 20; ++k)
+    s.step(s.stable_dt());
   for (int j = 0; j < 10; ++j)
     for (int i = 0; i < 20; ++i) {
       EXPECT_NEAR(s.primitive(i, j).rho, w.rho, 1e-12);
@@ -124,11 +132,10 @@ TEST(Solver, NamesTheCellTimeAndStepOfANonPhysicalState) {
   // Two strong streams colliding at CFL 1 with the max form of the limit blow up; the error says
   // where and when instead of leaving NaNs in the field.
   Solver s(unit_grid(20, 20), Gas{}, all(BcKind::kWall), {FluxKind::kRoe, 1.0, CflForm::kMax});
-  s.set_initial([](double x, double) {
-    return Primitive{1.0, x < 0.5 ? 50.0 : -50.0, 0.0, 1e-3};
-  });
+  s.set_initial([](double x, double) { return Primitive{1.0, x < 0.5 ? 50.0 : -50.0, 0.0, 1e-3}; });
   try {
-    for (int k = 0; k < 200; ++k) s.step(0.05);
+    for (int k = 0; k < 200; ++k)
+      s.step(0.05);
     FAIL() << "expected a NonPhysicalState";
   } catch (const NonPhysicalState& e) {
     EXPECT_NE(std::string(e.what()).find("non-physical state in cell"), std::string::npos);

@@ -29,7 +29,7 @@ class H5Writer {
   void write(const std::string& name, const std::vector<double>& data,
              const std::vector<std::size_t>& dims);
   void write_int(const std::string& name, const std::vector<long long>& data,
-             const std::vector<std::size_t>& dims);
+                 const std::vector<std::size_t>& dims);
   // Attributes on an object ("/" is the file itself; the object must exist).
   void write_attr(const std::string& object, const std::string& name, double value);
   void write_attr(const std::string& object, const std::string& name, const std::string& value);

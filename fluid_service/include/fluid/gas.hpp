@@ -56,7 +56,11 @@ inline Conserved physical_flux(const Primitive& w, const Gas& gas) {
 }
 
 // Swap the roles of the two velocity components: the x-direction code serves y (Clawpack style).
-inline Primitive swap_uv(Primitive w) { return {w.rho, w.v, w.u, w.p}; }
-inline Conserved swap_uv(Conserved q) { return {q.rho, q.mv, q.mu, q.E}; }
+inline Primitive swap_uv(Primitive w) {
+  return {w.rho, w.v, w.u, w.p};
+}
+inline Conserved swap_uv(Conserved q) {
+  return {q.rho, q.mv, q.mu, q.E};
+}
 
 }  // namespace fluid

@@ -44,7 +44,8 @@ struct Field4 {
 
   Field4() = default;
   explicit Field4(Extent e) : ext(e) {
-    for (auto& a : c) a.assign(e.size(), 0.0);
+    for (auto& a : c)
+      a.assign(e.size(), 0.0);
   }
   double* operator[](int k) { return c[std::size_t(k)].data(); }
   const double* operator[](int k) const { return c[std::size_t(k)].data(); }
