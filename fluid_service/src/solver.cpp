@@ -273,10 +273,12 @@ void Solver::check_state(const Field4& U, int stage) const {
     if (ok) continue;
     std::ostringstream msg;
     msg << "non-physical state in cell (" << i << ", " << bad_row << ") at x = " << grid_.xc(i)
-        << ", y = " << grid_.yc(bad_row) << ", time " << t_ << ", step " << steps_
+        << ", y = " << grid_.yc(bad_row) << " in step " << steps_ + (stage == 2 ? 0 : 1)
+        << " (from time " << (stage == 2 ? t_ - last_dt_ : t_) << ")"
         << (stage ? ", RK stage " + std::to_string(stage) : std::string()) << ": rho = " << w.rho
         << ", u = " << w.u << ", v = " << w.v << ", p = " << w.p
-        << ". Lower the CFL number, or check the initial and boundary states.";
+        << ". Lower the CFL number, use a more robust flux (hllc or efm), or check the initial "
+           "and boundary states.";
     throw NonPhysicalState(msg.str(), i, bad_row, t_, steps_);
   }
 }
@@ -295,7 +297,7 @@ void Solver::step(double dt) {
   compute_residual(U_, R_);
   update(U0_, R_, dt, U_);
   if (hook_) hook_->after_update(grid_, U_);
-  t_ += dt, ++steps_;
+  t_ += dt, ++steps_, last_dt_ = dt;
   check_state(U_, 2);
 }
 
@@ -305,6 +307,18 @@ Conserved Solver::totals() const {
     for (int i = 0; i < grid_.nx; ++i)
       s += U_.cons(i, j);
   return grid_.cell_volume() * s;
+}
+
+double Solver::last_relative_change() const {
+  if (steps_ == 0) return 0;
+  double change = 0, total = 0;
+  for (int j = 0; j < grid_.ny; ++j) {
+    const std::size_t n = U_.ext.idx(0, j);
+    const double *a = U_[0] + n, *b = U0_[0] + n;
+    for (int i = 0; i < grid_.nx; ++i)
+      change += std::abs(a[i] - b[i]), total += b[i];
+  }
+  return change / total;
 }
 
 FluxResult Solver::face_flux(const Primitive& left, const Primitive& right) const {

@@ -88,6 +88,9 @@ class Solver {
   const Field4& state() const { return U_; }
   Primitive primitive(int i, int j) const { return to_primitive(U_.cons(i, j), gas_); }
   Conserved totals() const;  // sum over interior cells of U * dx * dy
+  // Relative change of the density over the last step, sum |rho^{n+1} - rho^n| / sum rho^n
+  // (0 before the first step): a cheap measure of how far from steady the flow is.
+  double last_relative_change() const;
 
   // The numerical flux of this solver's kind across an x-normal face, for code that works
   // cell by cell near a boundary (the ghost fluid band). For a y face swap u and v around it.
@@ -108,7 +111,7 @@ class Solver {
   SolverOptions options_;
   Field4 U_, U0_, W_, R_;
   StageHook* hook_ = nullptr;
-  double t_ = 0;
+  double t_ = 0, last_dt_ = 0;
   long steps_ = 0;
   std::unique_ptr<Impl> impl_;
 };
