@@ -1,0 +1,48 @@
+// The coordinator's run: an optional held (fixed-structure) phase to a steady state, then the
+// coupled steps to t_end with outputs at fixed times, a history file and progress lines.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+#include "coordinator/coupled_step.hpp"
+
+namespace thinfsi::coordinator {
+
+struct HoldOptions {
+  bool enabled = false;
+  double max_time = 0.0;       // held phase ends at this fluid time at the latest [s]
+  std::int64_t max_steps = 0;  // ... or after this many steps (0: no limit)
+  double tolerance = 0.0;      // ... or once the fluid's residual < tolerance (0: not used)
+};
+
+struct RunOptions {
+  double t_end = 0.0;            // coupled time to reach [s]
+  double output_interval = 0.0;  // 0: output only at the start and the end
+  std::string output_prefix;     // empty: no output requests; else <prefix>_<index>
+  std::string history_path;      // CSV, one line per step; empty: none
+  std::int64_t max_steps = 0;    // 0: no limit
+  std::int64_t progress_every = 10;
+  HoldOptions hold;
+  const std::atomic<bool>* stop = nullptr;  // checked between steps (Ctrl-C)
+};
+
+struct RunSummary {
+  std::int64_t held_steps = 0;
+  std::int64_t steps = 0;
+  double time = 0.0;
+  double step_seconds = 0.0;       // wall time in steps
+  double messaging_seconds = 0.0;  // of which outside the solvers
+  bool stopped = false;            // by options.stop
+  double messaging_fraction() const {
+    return step_seconds > 0.0 ? messaging_seconds / step_seconds : 0.0;
+  }
+};
+
+// Runs the case on a started CoupledRun (start() already called). Throws CouplingError if a
+// service fails, times out or drops out; the message names it.
+RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& progress);
+
+}  // namespace thinfsi::coordinator

@@ -1,0 +1,184 @@
+// The coupled step (ALGORITHM.md section 0, the paper's Algorithm 1).
+#include "coordinator/coupled_step.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace thinfsi::coordinator {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Sends the structure its load and both services ADVANCE, then waits for all replies: the two
+// advances run at the same time (they are independent once the step's boundary conditions are
+// set). Returns the structure's reply; the fluid's step goes to `fluid_step`.
+cosim::Advanced advance_together(FluidPeer& fluid, StructurePeer& structure,
+                                 const cosim::Pressures& load, double dt, double t, std::int64_t n,
+                                 cosim::StepInfo& fluid_step) {
+  structure.post_set_pressures(load);
+  structure.post_advance(dt, t, n);
+  fluid.post_advance(dt, t, n);
+  const std::array<cosim::Connection*, 2> both{&fluid.connection(), &structure.connection()};
+  try {
+    cosim::await_replies(
+        both, std::max(fluid.options().advance_timeout, structure.options().advance_timeout));
+    structure.finish_set_pressures();
+    fluid_step = fluid.finish_advance();
+    return structure.finish_advance();
+  } catch (...) {
+    fluid.abandon_outstanding();
+    structure.abandon_outstanding();
+    throw;
+  }
+}
+
+}  // namespace
+
+double max_speed(const InterfaceGeometry& rod) {
+  double v2 = 0.0;
+  for (std::size_t i = 0; i + 1 < rod.velocities.size(); i += 2) {
+    v2 = std::max(
+        v2, rod.velocities[i] * rod.velocities[i] + rod.velocities[i + 1] * rod.velocities[i + 1]);
+  }
+  return std::sqrt(v2);
+}
+
+double boundary_dt(const InterfaceGeometry& rod, double dx, double dy) {
+  const double v = max_speed(rod);
+  return v > 0.0 ? std::min(dx, dy) / v : cosim::kInfinity;
+}
+
+cosim::PressureQuery pressure_query(const InterfaceState& rod) {
+  const std::size_t n = rod.quadrature.points.size() / 2;
+  return {rod.quadrature.points, rod.quadrature.normals,
+          std::vector<double>(n, 0.5 * rod.geometry.thickness)};
+}
+
+const char* limiter_name(Limiter limiter) {
+  switch (limiter) {
+    case Limiter::fluid_cfl:
+      return "fluid CFL";
+    case Limiter::boundary:
+      return "dt_b";
+    case Limiter::structure:
+      return "structure";
+    case Limiter::output:
+      return "output time";
+  }
+  return "?";
+}
+
+CoupledRun::CoupledRun(FluidPeer& fluid, StructurePeer& structure)
+    : fluid_(fluid), structure_(structure) {}
+
+void CoupledRun::start() {
+  fluid_.hello();
+  structure_.hello();
+  dx_ = fluid_.grid().dx;
+  dy_ = fluid_.grid().dy;
+  if (!(dx_ > 0.0) || !(dy_ > 0.0)) {
+    throw std::runtime_error(fluid_.name() + " offers a grid with dx = " + std::to_string(dx_) +
+                             ", dy = " + std::to_string(dy_) + "; both must be > 0");
+  }
+  interface_ = structure_.interface();
+}
+
+StepRecord CoupledRun::step(double t_stop) {
+  const auto start = Clock::now();
+  const auto f0 = fluid_.stats(), s0 = structure_.stats();
+  StepRecord r;
+
+  // 1. Boundary conditions from the solution at t_n: the fluid builds its level set and ghost
+  //    band around the rod and samples the pressure on both faces, the structure's load for the
+  //    step. (These requests and the dt_CFL query of step 2 are pipelined: one round trip.)
+  fluid_.post_set_interface(interface_.geometry);
+  fluid_.post_pressures(pressure_query(interface_));
+  fluid_.post_stable_dt();
+  fluid_.finish_set_interface();
+  const cosim::Pressures load = fluid_.finish_pressures();
+
+  // 2. Time step: dt = min(dt_CFL, dt_b = min(dx, dy) / max |v_S|), never past t_stop.
+  r.dt_fluid = fluid_.finish_stable_dt();
+  r.dt_b = boundary_dt(interface_.geometry, dx_, dy_);
+  r.dt_structure = interface_.dt_limit;
+  r.dt = std::min({r.dt_fluid, r.dt_b, r.dt_structure, t_stop - time_});
+  r.limiter = r.dt == r.dt_fluid       ? Limiter::fluid_cfl
+              : r.dt == r.dt_b         ? Limiter::boundary
+              : r.dt == r.dt_structure ? Limiter::structure
+                                       : Limiter::output;
+  if (!(r.dt > 0.0) || !std::isfinite(r.dt)) {
+    throw std::runtime_error("no usable time step at t = " + std::to_string(time_) +
+                             ": dt = " + std::to_string(r.dt) + " (dt_CFL " +
+                             std::to_string(r.dt_fluid) + ", dt_b " + std::to_string(r.dt_b) +
+                             ", t_stop " + std::to_string(t_stop) + ")");
+  }
+
+  // 3. The structure takes its load; fluid and structure advance at the same time; the rod's
+  //    new position is the interface of the next step.
+  cosim::StepInfo fluid_step;
+  cosim::Advanced rod = advance_together(fluid_, structure_, load, r.dt, time_, steps_, fluid_step);
+  interface_ = std::move(*rod.interface);
+  time_ =
+      (t_stop - (time_ + r.dt) <= 1e-12 * std::max(1.0, std::abs(t_stop))) ? t_stop : time_ + r.dt;
+  ++steps_;
+
+  r.step = steps_;
+  r.time = time_;
+  r.max_speed = max_speed(interface_.geometry);
+  r.residual = fluid_step.residual;
+  r.energies = rod.energies.value_or(cosim::Energies{});
+  r.step_seconds = seconds_since(start);
+  const double fluid_advance = fluid_.stats().last_service_seconds;
+  const double rod_advance = structure_.stats().last_service_seconds;
+  const double in_solvers =
+      (fluid_.stats().service_seconds - f0.service_seconds - fluid_advance) +
+      (structure_.stats().service_seconds - s0.service_seconds - rod_advance) +
+      std::max(fluid_advance, rod_advance);
+  r.messaging_seconds = std::max(0.0, r.step_seconds - in_solvers);
+  return r;
+}
+
+void CoupledRun::checkpoint(const std::string& prefix) {
+  fluid_.checkpoint(prefix + ".fluid");
+  structure_.checkpoint(prefix + ".structure");
+}
+
+void CoupledRun::restore(const std::string& prefix) {
+  fluid_.restore(prefix + ".fluid");
+  cosim::Advanced rod = structure_.restore(prefix + ".structure");
+  interface_ = std::move(*rod.interface);
+  time_ = rod.step.time;
+  steps_ = rod.step.step;
+}
+
+StepRecord CoupledRun::held_step(double t_stop, double t_held) {
+  const auto start = Clock::now();
+  const double service0 = fluid_.stats().service_seconds;
+  StepRecord r;
+  InterfaceGeometry held = interface_.geometry;
+  std::fill(held.velocities.begin(), held.velocities.end(), 0.0);  // held: at rest
+  fluid_.set_interface(held);
+  r.dt_fluid = fluid_.stable_dt();
+  r.dt_b = r.dt_structure = cosim::kInfinity;
+  r.dt = std::min(r.dt_fluid, t_stop - t_held);
+  r.limiter = r.dt == r.dt_fluid ? Limiter::fluid_cfl : Limiter::output;
+  if (!(r.dt > 0.0) || !std::isfinite(r.dt)) {
+    throw std::runtime_error("no usable time step in the held phase: dt = " + std::to_string(r.dt));
+  }
+  const cosim::StepInfo s = fluid_.advance(r.dt, t_held, 0);
+  r.step = s.step;
+  r.time = t_held + r.dt;
+  r.residual = s.residual;
+  r.step_seconds = seconds_since(start);
+  r.messaging_seconds = std::max(0.0, r.step_seconds - (fluid_.stats().service_seconds - service0));
+  return r;
+}
+
+}  // namespace thinfsi::coordinator

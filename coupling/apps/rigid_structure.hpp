@@ -1,0 +1,51 @@
+// A prescribed-motion structure: a rigid polyline translating with a constant velocity (zero for
+// a held plate). It serves StructureModel over the real protocol (rigid_structure_service) and
+// shows that the structure solver can be swapped without touching the fluid or the coordinator.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "coupling/models.hpp"
+
+namespace thinfsi::cosim {
+
+struct RigidStructureSpec {
+  std::vector<double> points;        // the polyline x0, y0, x1, y1, ... [m]
+  std::array<double, 2> velocity{};  // constant velocity [m/s]
+  double thickness = 0.0;            // h_s [m]
+  double mass_per_length = 0.0;      // for the kinetic energy [kg/m]
+  std::string name = "rigid-structure";
+  double advance_delay = 0.0;  // seconds of sleep per advance (tests: a slow solver)
+};
+
+// A straight line of `nodes` points from (x0, y0) to (x1, y1).
+std::vector<double> straight_line(double x0, double y0, double x1, double y1, int nodes);
+
+class RigidStructure : public StructureModel {
+ public:
+  explicit RigidStructure(RigidStructureSpec spec);
+
+  SolverInfo info() const override;
+  InterfaceGeometry interface() const override;
+  Quadrature quadrature() const override;  // two Gauss points per segment
+  void set_pressures(const Pressures& pressures) override;
+  StepInfo advance(double dt) override;
+  Energies energies() const override;
+  void output(const Output& request) override;
+  void checkpoint(const std::string& path) override;
+  StepInfo restore(const std::string& path) override;
+
+  // The net pressure force on the polyline, integral of (p_minus - p_plus) n ds [N per span].
+  std::array<double, 2> force() const;
+
+ private:
+  RigidStructureSpec spec_;
+  Pressures pressures_;
+  double time_ = 0.0;
+  long step_ = 0;
+  double external_work_ = 0.0;
+};
+
+}  // namespace thinfsi::cosim

@@ -1,0 +1,96 @@
+// The model interfaces: what a solver implements to take part in a coupled run. They see no
+// socket and no protobuf; serve() (serve.hpp) puts one behind a ServerSocket.
+//
+// A model may throw ModelError(code, message) to refuse a request with a given error code, or any
+// std::exception for a failure (reported as MODEL_FAILURE). Either way the service keeps serving.
+#pragma once
+
+#include <string>
+
+#include "coupling/errors.hpp"
+#include "coupling/messages.hpp"
+
+namespace thinfsi::cosim {
+
+// The fluid (issue 1 + the ghost fluid of issue 4). Calls of one coupled step, in order:
+// set_interface, pressures, stable_dt, advance (docs/protocol.md, "A coupled step").
+class FluidModel {
+ public:
+  virtual ~FluidModel() = default;
+
+  // Name, version, capabilities and the grid (info().fluid must be set: dx, dy, nx, ny, x0, y0).
+  virtual SolverInfo info() const = 0;
+
+  // The rod at t_n: build the level set phi = distance - h_s/2 in the band, extrapolate the
+  // current flow into the ghost cells of both sides and reconstruct the ghost velocities
+  // (ALGORITHM.md section 3). Called before every advance.
+  virtual void set_interface(const InterfaceGeometry& geometry) = 0;
+
+  // The stable step of the current state, dt_CFL [s].
+  virtual double stable_dt() = 0;
+
+  // p_plus at x_q + offset_q n_q and p_minus at x_q - offset_q n_q, each interpolated from the
+  // flow as seen from that side; one value per point.
+  virtual Pressures pressures(const PressureQuery& query) = 0;
+
+  // One step of size dt (RK2 with the ghost values); returns the new time and step number.
+  virtual StepInfo advance(double dt) = 0;
+
+  // Writes the fields; `request.path` is a file name prefix.
+  virtual void output(const Output& request) {
+    (void)request;
+    throw ModelError(ErrorCode::not_supported, "this fluid does not write output");
+  }
+  virtual void checkpoint(const std::string& path) {
+    (void)path;
+    throw ModelError(ErrorCode::not_supported, "this fluid cannot checkpoint");
+  }
+  virtual StepInfo restore(const std::string& path) {
+    (void)path;
+    throw ModelError(ErrorCode::not_supported, "this fluid cannot restore");
+  }
+};
+
+// The structure (the rod of issue 3, a rigid body, ...). Calls of one coupled step, in order:
+// (interface, quadrature), set_pressures, advance.
+class StructureModel {
+ public:
+  virtual ~StructureModel() = default;
+
+  // Name, version, capabilities; info().structure (nodes, thickness) should be set.
+  virtual SolverInfo info() const = 0;
+
+  // The centerline polyline, its node velocities and the thickness h_s, at the current time.
+  virtual InterfaceGeometry interface() const = 0;
+
+  // Where the load is wanted: points on the centerline and unit positive normals (the tangent
+  // from node 0 to node N turned by +90 degrees). Weights are optional.
+  virtual Quadrature quadrature() const = 0;
+
+  // The structure's own largest stable step (explicit solvers); infinity if none.
+  virtual double dt_limit() const { return kInfinity; }
+
+  // The pressure on both faces at each quadrature point, the load for the next step (eq. 21:
+  // F_ext = integral (p_minus - p_plus) n N_a ds).
+  virtual void set_pressures(const Pressures& pressures) = 0;
+
+  // One step of size dt under the last pressures (Newmark for the rod).
+  virtual StepInfo advance(double dt) = 0;
+
+  virtual Energies energies() const { return {}; }
+
+  virtual void output(const Output& request) {
+    (void)request;
+    throw ModelError(ErrorCode::not_supported, "this structure does not write output");
+  }
+  virtual void checkpoint(const std::string& path) {
+    (void)path;
+    throw ModelError(ErrorCode::not_supported, "this structure cannot checkpoint");
+  }
+  virtual StepInfo restore(const std::string& path) {
+    (void)path;
+    throw ModelError(ErrorCode::not_supported, "this structure cannot restore");
+  }
+};
+
+}  // namespace thinfsi::cosim

@@ -1,0 +1,60 @@
+// The service side of the protocol: serve() answers requests for one model until told to stop.
+//
+// serve() never throws for anything a peer sends: malformed bytes, a wrong protocol version, a
+// message of the wrong kind or a failing model each get a structured Error reply, and serving
+// goes on. It returns after answering Shutdown, when *options.stop becomes true (checked every
+// poll_interval; a signal handler sets it), or after idle_timeout without any request.
+#pragma once
+
+#include <atomic>
+
+#include "coupling/models.hpp"
+#include "coupling/transport.hpp"
+
+namespace thinfsi::cosim {
+
+struct ServeOptions {
+  const std::atomic<bool>* stop = nullptr;  // optional external stop flag
+  Duration poll_interval{100};
+  Duration idle_timeout{0};  // 0: wait for requests forever
+};
+
+enum class ServeResult { shutdown, stopped, idle };
+
+ServeResult serve(FluidModel& model, ServerSocket& socket, const ServeOptions& options = {});
+ServeResult serve(StructureModel& model, ServerSocket& socket, const ServeOptions& options = {});
+
+// The request -> reply function behind serve(), for one session; exposed for tests.
+class FluidSession {
+ public:
+  explicit FluidSession(FluidModel& model);
+  Message handle(const Incoming& request);
+  bool finished() const { return finished_; }
+
+ private:
+  Message dispatch(const Message& request);
+  FluidModel& model_;
+  SolverInfo info_;
+  bool greeted_ = false;
+  bool interface_set_ = false;
+  bool finished_ = false;
+};
+
+class StructureSession {
+ public:
+  explicit StructureSession(StructureModel& model);
+  Message handle(const Incoming& request);
+  bool finished() const { return finished_; }
+
+ private:
+  Message dispatch(const Message& request);
+  InterfaceState state() const;
+  StructureModel& model_;
+  SolverInfo info_;
+  bool greeted_ = false;
+  bool pressures_set_ = false;
+  bool finished_ = false;
+  std::size_t quadrature_points_ = 0;
+};
+
+}  // namespace thinfsi::cosim

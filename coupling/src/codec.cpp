@@ -1,0 +1,294 @@
+// Message <-> thinfsi.coupling.Envelope. The only file that includes generated protobuf code.
+#include "coupling/codec.hpp"
+
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "coupling.pb.h"
+#include "coupling/errors.hpp"
+
+namespace thinfsi::cosim {
+namespace {
+
+namespace pb = ::thinfsi::coupling;  // the generated types live in the same namespace
+using PbEnvelope = pb::Envelope;
+
+static_assert(kProtocolVersion == pb::PROTOCOL_VERSION_CURRENT);
+static_assert(static_cast<int>(Kind::advance) == PbEnvelope::kAdvance);
+static_assert(static_cast<int>(Kind::shutdown) == PbEnvelope::kShutdown);
+static_assert(static_cast<int>(ErrorCode::peer_gone) == pb::ERROR_PEER_GONE);
+
+template <class Field>
+void put(Field* field, const std::vector<double>& values) {
+  field->Reserve(static_cast<int>(values.size()));
+  field->Add(values.begin(), values.end());
+}
+
+template <class Field>
+std::vector<double> get(const Field& field) {
+  return {field.begin(), field.end()};
+}
+
+// ---- encoding ----
+
+void to_pb(const InterfaceGeometry& g, pb::InterfaceGeometry* out) {
+  put(out->mutable_points(), g.points);
+  put(out->mutable_velocities(), g.velocities);
+  out->set_thickness(g.thickness);
+}
+
+void to_pb(const InterfaceState& s, pb::InterfaceReply* out) {
+  to_pb(s.geometry, out->mutable_geometry());
+  put(out->mutable_quadrature()->mutable_points(), s.quadrature.points);
+  put(out->mutable_quadrature()->mutable_normals(), s.quadrature.normals);
+  put(out->mutable_quadrature()->mutable_weights(), s.quadrature.weights);
+  out->set_dt_limit(s.dt_limit == kInfinity ? 0.0 : s.dt_limit);  // 0 = no limit on the wire
+}
+
+void to_pb(const SolverInfo& info, pb::HelloReply* out) {
+  out->set_role(static_cast<pb::Role>(info.role));
+  out->set_solver_name(info.name);
+  out->set_solver_version(info.version);
+  for (const auto& c : info.capabilities)
+    out->add_capabilities(c);
+  if (info.fluid) {
+    auto* f = out->mutable_fluid();
+    f->set_dx(info.fluid->dx);
+    f->set_dy(info.fluid->dy);
+    f->set_nx(info.fluid->nx);
+    f->set_ny(info.fluid->ny);
+    f->set_x0(info.fluid->x0);
+    f->set_y0(info.fluid->y0);
+  }
+  if (info.structure) {
+    out->mutable_structure()->set_nodes(info.structure->nodes);
+    out->mutable_structure()->set_thickness(info.structure->thickness);
+  }
+}
+
+void to_pb(const ErrorInfo& e, pb::Error* out) {
+  out->set_code(static_cast<pb::ErrorCode>(e.code));
+  out->set_message(e.message);
+  out->set_origin(e.origin);
+  out->set_expected(static_cast<pb::MessageKind>(e.expected));
+  out->set_received(static_cast<pb::MessageKind>(e.received));
+  out->set_expected_version(e.expected_version);
+  out->set_received_version(e.received_version);
+}
+
+struct Encoder {
+  PbEnvelope& env;
+  void operator()(const Hello& m) {
+    auto* h = env.mutable_hello();
+    h->set_expected_role(static_cast<pb::Role>(m.expected_role));
+    h->set_client_name(m.client_name);
+    h->set_client_version(m.client_version);
+  }
+  void operator()(const HelloReply& m) { to_pb(m.info, env.mutable_hello_reply()); }
+  void operator()(const Ack&) { env.mutable_ack(); }
+  void operator()(const Error& m) { to_pb(m.info, env.mutable_error()); }
+  void operator()(const SetInterface& m) {
+    to_pb(m.geometry, env.mutable_set_interface()->mutable_geometry());
+  }
+  void operator()(const RequestPressure& m) {
+    auto* r = env.mutable_request_pressure();
+    put(r->mutable_points(), m.query.points);
+    put(r->mutable_normals(), m.query.normals);
+    put(r->mutable_offsets(), m.query.offsets);
+  }
+  void operator()(const PressureReply& m) {
+    put(env.mutable_pressure_reply()->mutable_p_plus(), m.pressures.p_plus);
+    put(env.mutable_pressure_reply()->mutable_p_minus(), m.pressures.p_minus);
+  }
+  void operator()(const QueryStableDt&) { env.mutable_query_stable_dt(); }
+  void operator()(const StableDtReply& m) { env.mutable_stable_dt_reply()->set_dt(m.dt); }
+  void operator()(const GetInterface&) { env.mutable_get_interface(); }
+  void operator()(const InterfaceReply& m) { to_pb(m.state, env.mutable_interface_reply()); }
+  void operator()(const SetPressures& m) {
+    put(env.mutable_set_pressures()->mutable_p_plus(), m.pressures.p_plus);
+    put(env.mutable_set_pressures()->mutable_p_minus(), m.pressures.p_minus);
+  }
+  void operator()(const Advance& m) {
+    env.mutable_advance()->set_dt(m.dt);
+    env.mutable_advance()->set_time(m.time);
+    env.mutable_advance()->set_step(m.step);
+  }
+  void operator()(const Advanced& m) {
+    auto* a = env.mutable_advanced();
+    a->set_time(m.step.time);
+    a->set_step(m.step.step);
+    a->set_residual(m.step.residual);
+    if (m.interface) to_pb(*m.interface, a->mutable_interface());
+    if (m.energies) {
+      a->mutable_energies()->set_kinetic(m.energies->kinetic);
+      a->mutable_energies()->set_strain(m.energies->strain);
+      a->mutable_energies()->set_external_work(m.energies->external_work);
+    }
+  }
+  void operator()(const Output& m) {
+    env.mutable_output()->set_path(m.path);
+    env.mutable_output()->set_time(m.time);
+    env.mutable_output()->set_step(m.step);
+  }
+  void operator()(const Checkpoint& m) { env.mutable_checkpoint()->set_path(m.path); }
+  void operator()(const Restore& m) { env.mutable_restore()->set_path(m.path); }
+  void operator()(const Shutdown& m) { env.mutable_shutdown()->set_reason(m.reason); }
+};
+
+// ---- decoding ----
+
+[[noreturn]] void invalid(const std::string& what) {
+  throw CouplingError(ErrorInfo{.code = ErrorCode::invalid_argument, .message = what});
+}
+
+void check_pairs(const std::vector<double>& v, const char* name) {
+  if (v.size() % 2 != 0) {
+    invalid(std::string(name) + " has " + std::to_string(v.size()) +
+            " values; a 2D array needs an even number (x0, y0, x1, y1, ...)");
+  }
+}
+
+void check_same(std::size_t a, std::size_t b, const char* what) {
+  if (a != b) {
+    invalid(std::string(what) + ": " + std::to_string(a) + " vs " + std::to_string(b) +
+            " values; they must match");
+  }
+}
+
+InterfaceGeometry from_pb(const pb::InterfaceGeometry& g) {
+  InterfaceGeometry out{get(g.points()), get(g.velocities()), g.thickness()};
+  check_pairs(out.points, "interface points");
+  check_same(out.points.size(), out.velocities.size(), "interface points and velocities");
+  return out;
+}
+
+InterfaceState from_pb(const pb::InterfaceReply& r) {
+  InterfaceState s;
+  s.geometry = from_pb(r.geometry());
+  s.quadrature = {get(r.quadrature().points()), get(r.quadrature().normals()),
+                  get(r.quadrature().weights())};
+  check_pairs(s.quadrature.points, "quadrature points");
+  check_same(s.quadrature.points.size(), s.quadrature.normals.size(),
+             "quadrature points and normals");
+  s.dt_limit = r.dt_limit() > 0.0 ? r.dt_limit() : kInfinity;
+  return s;
+}
+
+Pressures pressures(const auto& m) {
+  Pressures p{get(m.p_plus()), get(m.p_minus())};
+  check_same(p.p_plus.size(), p.p_minus.size(), "p_plus and p_minus");
+  return p;
+}
+
+SolverInfo from_pb(const pb::HelloReply& r) {
+  SolverInfo info;
+  info.role = static_cast<Role>(r.role());
+  info.name = r.solver_name();
+  info.version = r.solver_version();
+  info.capabilities.assign(r.capabilities().begin(), r.capabilities().end());
+  if (r.has_fluid()) {
+    const auto& f = r.fluid();
+    info.fluid = FluidGridInfo{f.dx(), f.dy(), f.nx(), f.ny(), f.x0(), f.y0()};
+  }
+  if (r.has_structure()) {
+    info.structure = StructureInfo{r.structure().nodes(), r.structure().thickness()};
+  }
+  return info;
+}
+
+Body body_from_pb(const PbEnvelope& env) {
+  switch (env.body_case()) {
+    case PbEnvelope::kHello:
+      return Hello{static_cast<Role>(env.hello().expected_role()), env.hello().client_name(),
+                   env.hello().client_version()};
+    case PbEnvelope::kHelloReply:
+      return HelloReply{from_pb(env.hello_reply())};
+    case PbEnvelope::kAck:
+      return Ack{};
+    case PbEnvelope::kError: {
+      const auto& e = env.error();
+      return Error{ErrorInfo{static_cast<ErrorCode>(e.code()), e.message(), e.origin(),
+                             static_cast<Kind>(e.expected()), static_cast<Kind>(e.received()),
+                             e.expected_version(), e.received_version()}};
+    }
+    case PbEnvelope::kSetInterface:
+      return SetInterface{from_pb(env.set_interface().geometry())};
+    case PbEnvelope::kRequestPressure: {
+      const auto& r = env.request_pressure();
+      PressureQuery q{get(r.points()), get(r.normals()), get(r.offsets())};
+      check_pairs(q.points, "pressure points");
+      check_same(q.points.size(), q.normals.size(), "pressure points and normals");
+      check_same(q.points.size() / 2, q.offsets.size(), "pressure points and offsets");
+      return RequestPressure{std::move(q)};
+    }
+    case PbEnvelope::kPressureReply:
+      return PressureReply{pressures(env.pressure_reply())};
+    case PbEnvelope::kQueryStableDt:
+      return QueryStableDt{};
+    case PbEnvelope::kStableDtReply:
+      return StableDtReply{env.stable_dt_reply().dt()};
+    case PbEnvelope::kGetInterface:
+      return GetInterface{};
+    case PbEnvelope::kInterfaceReply:
+      return InterfaceReply{from_pb(env.interface_reply())};
+    case PbEnvelope::kSetPressures:
+      return SetPressures{pressures(env.set_pressures())};
+    case PbEnvelope::kAdvance:
+      return Advance{env.advance().dt(), env.advance().time(), env.advance().step()};
+    case PbEnvelope::kAdvanced: {
+      const auto& a = env.advanced();
+      Advanced out{StepInfo{a.time(), a.step(), a.residual()}, std::nullopt, std::nullopt};
+      if (a.has_interface()) out.interface = from_pb(a.interface());
+      if (a.has_energies()) {
+        out.energies =
+            Energies{a.energies().kinetic(), a.energies().strain(), a.energies().external_work()};
+      }
+      return out;
+    }
+    case PbEnvelope::kOutput:
+      return Output{env.output().path(), env.output().time(), env.output().step()};
+    case PbEnvelope::kCheckpoint:
+      return Checkpoint{env.checkpoint().path()};
+    case PbEnvelope::kRestore:
+      return Restore{env.restore().path()};
+    case PbEnvelope::kShutdown:
+      return Shutdown{env.shutdown().reason()};
+    case PbEnvelope::BODY_NOT_SET:
+      break;
+  }
+  throw MalformedMessage(ErrorInfo{
+      .code = ErrorCode::malformed,
+      .message = "the envelope carries no message body (or one this version does not know)"});
+}
+
+}  // namespace
+
+std::string encode(const Message& message) {
+  PbEnvelope env;
+  env.set_protocol_version(message.version);
+  env.set_sequence(message.sequence);
+  env.set_service_seconds(message.service_seconds);
+  std::visit(Encoder{env}, message.body);
+  return env.SerializeAsString();
+}
+
+Message decode(std::string_view bytes) {
+  PbEnvelope env;
+  if (bytes.size() > static_cast<std::size_t>(INT32_MAX) ||
+      !env.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    throw MalformedMessage(
+        ErrorInfo{.code = ErrorCode::malformed,
+                  .message = std::to_string(bytes.size()) +
+                             " bytes that do not parse as a thinfsi.coupling.Envelope"});
+  }
+  Message m;
+  m.version = env.protocol_version();
+  m.sequence = env.sequence();
+  m.service_seconds = env.service_seconds();
+  m.body = body_from_pb(env);
+  return m;
+}
+
+}  // namespace thinfsi::cosim

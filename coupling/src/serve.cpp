@@ -1,0 +1,260 @@
+// The service side of the protocol: one state machine per role, and the serving loop.
+//
+// Session states (docs/protocol.md, "State machines"):
+//   fluid:     AWAIT_HELLO -> READY --SET_INTERFACE--> INTERFACE_SET --ADVANCE--> READY
+//   structure: AWAIT_HELLO -> READY --SET_PRESSURES--> LOADED --ADVANCE--> READY
+// Output, checkpoint, restore and queries are accepted in READY and in the middle state.
+#include "coupling/serve.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <string>
+#include <utility>
+
+#include "coupling/codec.hpp"
+
+namespace thinfsi::cosim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string origin_of(const SolverInfo& info) {
+  return std::string(role_name(info.role)) + " '" + info.name + "'";
+}
+
+Message error_reply(const Message* request, const SolverInfo& info, ErrorInfo e) {
+  e.origin = origin_of(info);
+  Message reply{.body = Error{std::move(e)}};
+  if (request) reply.sequence = request->sequence;
+  return reply;
+}
+
+Message violation(const Message& request, const SolverInfo& info, Kind expected,
+                  const std::string& accepted) {
+  return error_reply(
+      &request, info,
+      ErrorInfo{.code = ErrorCode::protocol_violation,
+                .message = origin_of(info) + " cannot take " +
+                           std::string(kind_name(request.kind())) + " now; it accepts " + accepted,
+                .expected = expected,
+                .received = request.kind()});
+}
+
+// The checks every session makes before its role's dispatch: one frame, a valid envelope, the
+// same protocol version, HELLO first and a matching role. Then times the dispatch and turns
+// model exceptions into Error replies.
+template <class Dispatch>
+Message handle_common(const Incoming& in, const SolverInfo& info, bool& greeted,
+                      Dispatch&& dispatch) {
+  if (in.frames != 1) {
+    return error_reply(
+        nullptr, info,
+        {.code = ErrorCode::malformed,
+         .message = "a request must be one frame; this one had " + std::to_string(in.frames)});
+  }
+  Message request;
+  try {
+    request = decode(in.bytes);
+  } catch (const CouplingError& e) {
+    return error_reply(nullptr, info, e.info());
+  }
+  if (request.version != kProtocolVersion) {
+    std::string client = "the coordinator";
+    if (const auto* h = std::get_if<Hello>(&request.body)) client = "'" + h->client_name + "'";
+    return error_reply(
+        &request, info,
+        {.code = ErrorCode::version_mismatch,
+         .message = client + " speaks protocol version " + std::to_string(request.version) +
+                    " but " + origin_of(info) + " speaks version " +
+                    std::to_string(kProtocolVersion) + "; use matching builds",
+         .expected_version = kProtocolVersion,
+         .received_version = request.version});
+  }
+  if (const auto* h = std::get_if<Hello>(&request.body)) {
+    if (h->expected_role != info.role && h->expected_role != Role::unspecified) {
+      return error_reply(
+          &request, info,
+          {.code = ErrorCode::role_mismatch,
+           .message = "'" + h->client_name + "' expects a " +
+                      std::string(role_name(h->expected_role)) + " service but " + origin_of(info) +
+                      " is a " + std::string(role_name(info.role)) + "; check the endpoints"});
+    }
+    greeted = true;
+    return Message{.sequence = request.sequence, .body = HelloReply{info}};
+  }
+  if (!greeted) return violation(request, info, Kind::hello, "HELLO first");
+  const auto start = Clock::now();
+  Message reply;
+  try {
+    reply = dispatch(request);
+  } catch (const CouplingError& e) {
+    return error_reply(&request, info, e.info());
+  } catch (const std::exception& e) {
+    return error_reply(&request, info, {.code = ErrorCode::model_failure, .message = e.what()});
+  }
+  reply.sequence = request.sequence;
+  reply.service_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return reply;
+}
+
+void check_dt(const Advance& a) {
+  if (!(a.dt > 0.0) || !std::isfinite(a.dt)) {
+    throw ModelError(ErrorCode::invalid_argument,
+                     "ADVANCE needs a finite dt > 0; got " + std::to_string(a.dt));
+  }
+}
+
+template <class Session>
+ServeResult serve_loop(Session& session, ServerSocket& socket, const ServeOptions& options) {
+  auto last = Clock::now();
+  for (;;) {
+    if (options.stop && options.stop->load()) return ServeResult::stopped;
+    auto in = socket.receive(options.poll_interval);
+    if (!in) {
+      if (options.idle_timeout.count() > 0 && Clock::now() - last > options.idle_timeout) {
+        return ServeResult::idle;
+      }
+      continue;
+    }
+    socket.send(encode(session.handle(*in)));
+    last = Clock::now();
+    if (session.finished()) return ServeResult::shutdown;
+  }
+}
+
+constexpr const char* kFluidAccepts =
+    "SET_INTERFACE, REQUEST_PRESSURE, QUERY_STABLE_DT, ADVANCE (after SET_INTERFACE), OUTPUT, "
+    "CHECKPOINT, RESTORE, SHUTDOWN";
+constexpr const char* kStructureAccepts =
+    "GET_INTERFACE, SET_PRESSURES, ADVANCE (after SET_PRESSURES), OUTPUT, CHECKPOINT, RESTORE, "
+    "SHUTDOWN";
+
+}  // namespace
+
+// ---- fluid ----
+
+FluidSession::FluidSession(FluidModel& model) : model_(model), info_(model.info()) {
+  info_.role = Role::fluid;
+}
+
+Message FluidSession::handle(const Incoming& request) {
+  return handle_common(request, info_, greeted_, [this](const Message& m) { return dispatch(m); });
+}
+
+Message FluidSession::dispatch(const Message& m) {
+  if (const auto* r = std::get_if<SetInterface>(&m.body)) {
+    if (r->geometry.points.size() < 4) {
+      throw ModelError(ErrorCode::invalid_argument, "the interface needs at least two points");
+    }
+    model_.set_interface(r->geometry);
+    interface_set_ = true;
+    return {.body = Ack{}};
+  }
+  if (const auto* r = std::get_if<RequestPressure>(&m.body)) {
+    if (!interface_set_) return violation(m, info_, Kind::set_interface, "SET_INTERFACE first");
+    return {.body = PressureReply{model_.pressures(r->query)}};
+  }
+  if (std::holds_alternative<QueryStableDt>(m.body)) {
+    return {.body = StableDtReply{model_.stable_dt()}};
+  }
+  if (const auto* r = std::get_if<Advance>(&m.body)) {
+    if (!interface_set_) return violation(m, info_, Kind::set_interface, "SET_INTERFACE first");
+    check_dt(*r);
+    Advanced a{model_.advance(r->dt), std::nullopt, std::nullopt};
+    interface_set_ = false;
+    return {.body = std::move(a)};
+  }
+  if (const auto* r = std::get_if<Output>(&m.body)) {
+    model_.output(*r);
+    return {.body = Ack{}};
+  }
+  if (const auto* r = std::get_if<Checkpoint>(&m.body)) {
+    model_.checkpoint(r->path);
+    return {.body = Ack{}};
+  }
+  if (const auto* r = std::get_if<Restore>(&m.body)) {
+    Advanced a{model_.restore(r->path), std::nullopt, std::nullopt};
+    interface_set_ = false;
+    return {.body = std::move(a)};
+  }
+  if (std::holds_alternative<Shutdown>(m.body)) {
+    finished_ = true;
+    return {.body = Ack{}};
+  }
+  return violation(m, info_, interface_set_ ? Kind::advance : Kind::set_interface, kFluidAccepts);
+}
+
+// ---- structure ----
+
+StructureSession::StructureSession(StructureModel& model) : model_(model), info_(model.info()) {
+  info_.role = Role::structure;
+}
+
+Message StructureSession::handle(const Incoming& request) {
+  return handle_common(request, info_, greeted_, [this](const Message& m) { return dispatch(m); });
+}
+
+InterfaceState StructureSession::state() const {
+  return InterfaceState{model_.interface(), model_.quadrature(), model_.dt_limit()};
+}
+
+Message StructureSession::dispatch(const Message& m) {
+  if (std::holds_alternative<GetInterface>(m.body)) {
+    InterfaceState s = state();
+    quadrature_points_ = s.quadrature.points.size() / 2;
+    return {.body = InterfaceReply{std::move(s)}};
+  }
+  if (const auto* r = std::get_if<SetPressures>(&m.body)) {
+    if (r->pressures.p_plus.size() != quadrature_points_) {
+      throw ModelError(ErrorCode::invalid_argument,
+                       "SET_PRESSURES carries " + std::to_string(r->pressures.p_plus.size()) +
+                           " values per face; the structure has " +
+                           std::to_string(quadrature_points_) +
+                           " quadrature points (send GET_INTERFACE first)");
+    }
+    model_.set_pressures(r->pressures);
+    pressures_set_ = true;
+    return {.body = Ack{}};
+  }
+  if (const auto* r = std::get_if<Advance>(&m.body)) {
+    if (!pressures_set_) return violation(m, info_, Kind::set_pressures, "SET_PRESSURES first");
+    check_dt(*r);
+    Advanced a{model_.advance(r->dt), state(), model_.energies()};
+    quadrature_points_ = a.interface->quadrature.points.size() / 2;
+    pressures_set_ = false;
+    return {.body = std::move(a)};
+  }
+  if (const auto* r = std::get_if<Output>(&m.body)) {
+    model_.output(*r);
+    return {.body = Ack{}};
+  }
+  if (const auto* r = std::get_if<Checkpoint>(&m.body)) {
+    model_.checkpoint(r->path);
+    return {.body = Ack{}};
+  }
+  if (const auto* r = std::get_if<Restore>(&m.body)) {
+    Advanced a{model_.restore(r->path), state(), model_.energies()};
+    quadrature_points_ = a.interface->quadrature.points.size() / 2;
+    pressures_set_ = false;
+    return {.body = std::move(a)};
+  }
+  if (std::holds_alternative<Shutdown>(m.body)) {
+    finished_ = true;
+    return {.body = Ack{}};
+  }
+  return violation(m, info_, pressures_set_ ? Kind::advance : Kind::set_pressures,
+                   kStructureAccepts);
+}
+
+ServeResult serve(FluidModel& model, ServerSocket& socket, const ServeOptions& options) {
+  FluidSession session(model);
+  return serve_loop(session, socket, options);
+}
+
+ServeResult serve(StructureModel& model, ServerSocket& socket, const ServeOptions& options) {
+  StructureSession session(model);
+  return serve_loop(session, socket, options);
+}
+
+}  // namespace thinfsi::cosim

@@ -1,0 +1,23 @@
+# Tests of issue 5 (co-simulation): the codec, the protocol in one process over inproc://, and
+# real service processes over localhost tcp.
+add_executable(cosim_protocol_tests codec_test.cpp protocol_test.cpp)
+target_link_libraries(cosim_protocol_tests PRIVATE thinfsi_coordinator_lib GTest::gtest_main
+                                                   thinfsi_warnings)
+gtest_discover_tests(cosim_protocol_tests PROPERTIES TIMEOUT 30 LABELS cosim)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/process_test.cpp)
+  find_program(THINFSI_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT THINFSI_DEBIAN_PYTHON)
+    find_program(THINFSI_DEBIAN_PYTHON python3)
+  endif()
+  add_executable(cosim_process_tests process_test.cpp)
+  target_link_libraries(cosim_process_tests PRIVATE thinfsi_coordinator_lib GTest::gtest_main
+                                                    thinfsi_warnings)
+  target_compile_definitions(cosim_process_tests PRIVATE
+    THINFSI_RIGID_SERVICE="$<TARGET_FILE:rigid_structure_service>"
+    THINFSI_PYTHON="${THINFSI_DEBIAN_PYTHON}"
+    THINFSI_PYTHON_SOLVER="${CMAKE_CURRENT_SOURCE_DIR}/../../python/structure_solver.py"
+    THINFSI_PYTHON_PROTO_DIR="${THINFSI_PYTHON_PROTO_DIR}")
+  add_dependencies(cosim_process_tests rigid_structure_service thinfsi_coupling_python)
+  gtest_discover_tests(cosim_process_tests PROPERTIES TIMEOUT 60 LABELS cosim)
+endif()

@@ -1,0 +1,158 @@
+// Fake participants for the protocol tests: a fluid with a known pressure field and stable dt,
+// a structure moving with a known velocity, and a rendezvous that proves two advances overlap.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "coupling/models.hpp"
+#include "coupling/serve.hpp"
+
+namespace thinfsi::cosim::testing {
+
+// Two parties meet here; arrive() says whether the other one came within the timeout.
+class Rendezvous {
+ public:
+  bool arrive(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    ++arrived_;
+    cv_.notify_all();
+    return cv_.wait_for(lock, timeout, [&] { return arrived_ >= 2; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  int arrived_ = 0;
+};
+
+// Known fields: p_plus(x, y) = 2 + x at the sample point x_q + offset n, p_minus = 1 + y at
+// x_q - offset n.
+class FakeFluid : public FluidModel {
+ public:
+  double dt_cfl = 0.04;
+  FluidGridInfo grid{0.1, 0.05, 52, 96, 0.0, 0.0};
+  Rendezvous* rendezvous = nullptr;
+  std::atomic<bool> met{false};
+  std::atomic<bool> fail_pressures{false};
+  InterfaceGeometry last_interface;
+  int advances = 0;
+  double time = 0.0;
+
+  SolverInfo info() const override {
+    return {Role::fluid, "fake-fluid", "1.0", {"output"}, grid, std::nullopt};
+  }
+  int resting_interfaces = 0;  // set_interface calls with every velocity zero
+  void set_interface(const InterfaceGeometry& g) override {
+    last_interface = g;
+    bool resting = true;
+    for (double v : g.velocities)
+      resting = resting && v == 0.0;
+    resting_interfaces += resting ? 1 : 0;
+  }
+  double stable_dt() override { return dt_cfl; }
+  Pressures pressures(const PressureQuery& q) override {
+    if (fail_pressures) throw std::runtime_error("interpolation stencil left the grid");
+    Pressures p;
+    for (std::size_t k = 0; k < q.offsets.size(); ++k) {
+      const double x = q.points[2 * k], y = q.points[2 * k + 1];
+      const double nx = q.normals[2 * k], ny = q.normals[2 * k + 1], h = q.offsets[k];
+      p.p_plus.push_back(2.0 + (x + h * nx));
+      p.p_minus.push_back(1.0 + (y - h * ny));
+    }
+    return p;
+  }
+  StepInfo advance(double dt) override {
+    if (rendezvous) met = rendezvous->arrive(std::chrono::milliseconds(2000));
+    time += dt;
+    return {time, ++advances, 1.0 / advances};
+  }
+  void output(const Output&) override {}
+};
+
+// A straight plate from (1, 0) to (1, 1), nodes moving with a constant velocity.
+class FakeStructure : public StructureModel {
+ public:
+  double vx = 0.0, vy = 2.0;
+  std::vector<double> points{1.0, 0.0, 1.0, 0.5, 1.0, 1.0};
+  double thickness = 0.02;
+  Rendezvous* rendezvous = nullptr;
+  std::atomic<bool> met{false};
+  std::atomic<bool> hang{false};  // advance blocks until release is set
+  std::atomic<bool> release{false};
+  Pressures last_pressures;
+  int advances = 0;
+  double time = 0.0;
+
+  SolverInfo info() const override {
+    return {Role::structure, "fake-structure",           "1.0", {},
+            std::nullopt,    StructureInfo{3, thickness}};
+  }
+  InterfaceGeometry interface() const override {
+    InterfaceGeometry g{points, {}, thickness};
+    for (std::size_t i = 0; i < points.size(); i += 2) {
+      g.velocities.push_back(vx);
+      g.velocities.push_back(vy);
+    }
+    return g;
+  }
+  Quadrature quadrature() const override {  // segment midpoints, normal = tangent turned +90
+    Quadrature q;
+    for (std::size_t i = 0; i + 3 < points.size(); i += 2) {
+      q.points.push_back(0.5 * (points[i] + points[i + 2]));
+      q.points.push_back(0.5 * (points[i + 1] + points[i + 3]));
+      q.normals.push_back(-1.0);
+      q.normals.push_back(0.0);
+    }
+    return q;
+  }
+  void set_pressures(const Pressures& p) override { last_pressures = p; }
+  StepInfo advance(double dt) override {
+    if (rendezvous) met = rendezvous->arrive(std::chrono::milliseconds(2000));
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (hang && !release && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    for (std::size_t i = 0; i < points.size(); i += 2) {
+      points[i] += vx * dt;
+      points[i + 1] += vy * dt;
+    }
+    time += dt;
+    return {time, ++advances, 0.0};
+  }
+  Energies energies() const override { return {0.5 * (vx * vx + vy * vy), 0.0, 0.0}; }
+  void output(const Output&) override {}
+};
+
+// Serves a model on a thread until the fixture ends. The socket is bound here, before any
+// client connects.
+class ServedModel {
+ public:
+  template <class Model>
+  ServedModel(zmq::context_t& context, Model& model, const std::string& endpoint)
+      : socket_(context, endpoint), endpoint_(socket_.endpoint()) {
+    thread_ = std::thread([this, &model] {
+      ServeOptions o;
+      o.stop = &stop_;
+      o.poll_interval = std::chrono::milliseconds(10);
+      serve(model, socket_, o);
+    });
+  }
+  ~ServedModel() {
+    stop_ = true;
+    thread_.join();
+  }
+  const std::string& endpoint() const { return endpoint_; }
+
+ private:
+  std::atomic<bool> stop_{false};
+  ServerSocket socket_;
+  std::string endpoint_;
+  std::thread thread_;
+};
+
+}  // namespace thinfsi::cosim::testing

@@ -1,0 +1,280 @@
+// The whole protocol in one process: fake fluid and structure served on threads over inproc://,
+// driven by the real peers and the real coupled step.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "coordinator/coupled_step.hpp"
+#include "coordinator/run.hpp"
+#include "coupling/codec.hpp"
+#include "fakes.hpp"
+
+namespace thinfsi::cosim {
+namespace {
+
+using testing::FakeFluid;
+using testing::FakeStructure;
+using testing::Rendezvous;
+using testing::ServedModel;
+
+// A peer that can send any message, to play a wrong or confused coordinator.
+class RawPeer : public Peer {
+ public:
+  using Peer::call;
+  using Peer::Peer;
+};
+
+PeerOptions quick() {
+  PeerOptions o;
+  o.hello_timeout = o.call_timeout = o.advance_timeout = std::chrono::milliseconds(2000);
+  return o;
+}
+
+class Protocol : public ::testing::Test {
+ protected:
+  zmq::context_t context;
+  FakeFluid fluid_model;
+  FakeStructure structure_model;
+  ServedModel fluid_service{context, fluid_model, "inproc://fluid"};
+  ServedModel structure_service{context, structure_model, "inproc://structure"};
+};
+
+TEST_F(Protocol, HandshakeReportsWhatEachSolverOffers) {
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  StructurePeer structure(context, "inproc://structure", quick());
+  EXPECT_EQ(fluid.hello().name, "fake-fluid");
+  EXPECT_EQ(fluid.grid().dx, 0.1);
+  EXPECT_EQ(fluid.grid().dy, 0.05);
+  EXPECT_EQ(structure.hello().structure->nodes, 3);
+  EXPECT_EQ(structure.name(), "structure service 'fake-structure' at inproc://structure");
+}
+
+TEST_F(Protocol, VersionMismatchIsRefusedNamingBothSides) {
+  PeerOptions o = quick();
+  o.protocol_version = kProtocolVersion + 1;
+  o.client_name = "future-coordinator";
+  FluidPeer fluid(context, "inproc://fluid", o);
+  try {
+    fluid.hello();
+    FAIL() << "a version mismatch must be refused";
+  } catch (const VersionMismatch& e) {
+    EXPECT_EQ(e.code(), ErrorCode::version_mismatch);
+    EXPECT_EQ(e.info().expected_version, kProtocolVersion);
+    EXPECT_EQ(e.info().received_version, kProtocolVersion + 1);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'future-coordinator' speaks protocol version 2"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("fluid 'fake-fluid' speaks version 1"), std::string::npos) << what;
+  }
+}
+
+TEST_F(Protocol, RoleMismatchIsRefused) {
+  FluidPeer wrong(context, "inproc://structure", quick());  // a fluid peer on the structure
+  try {
+    wrong.hello();
+    FAIL();
+  } catch (const VersionMismatch& e) {
+    EXPECT_EQ(e.code(), ErrorCode::role_mismatch);
+    EXPECT_NE(std::string(e.what()).find("expects a fluid service but structure 'fake-structure'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(Protocol, WrongKindIsAProtocolViolationNamingExpectedAndReceived) {
+  RawPeer raw(context, "inproc://fluid", Role::fluid, quick());
+  try {  // before HELLO
+    raw.call(QueryStableDt{}, Kind::stable_dt_reply, std::chrono::milliseconds(1000));
+    FAIL();
+  } catch (const ProtocolViolation& e) {
+    EXPECT_EQ(e.info().expected, Kind::hello);
+    EXPECT_EQ(e.info().received, Kind::query_stable_dt);
+    EXPECT_NE(std::string(e.what()).find("expected HELLO, received QUERY_STABLE_DT"),
+              std::string::npos)
+        << e.what();
+  }
+  raw.hello();
+  try {  // ADVANCE before SET_INTERFACE
+    raw.call(Advance{0.01, 0.0, 0}, Kind::advanced, std::chrono::milliseconds(1000));
+    FAIL();
+  } catch (const ProtocolViolation& e) {
+    EXPECT_EQ(e.info().expected, Kind::set_interface);
+    EXPECT_EQ(e.info().received, Kind::advance);
+    EXPECT_NE(e.info().origin.find("fake-fluid"), std::string::npos);
+  }
+  try {  // a structure's message sent to the fluid
+    raw.call(SetPressures{}, Kind::ack, std::chrono::milliseconds(1000));
+    FAIL();
+  } catch (const ProtocolViolation& e) {
+    EXPECT_EQ(e.info().received, Kind::set_pressures);
+    EXPECT_NE(std::string(e.what()).find("cannot take SET_PRESSURES"), std::string::npos);
+  }
+  // The service is still serving.
+  EXPECT_EQ(
+      raw.call(QueryStableDt{}, Kind::stable_dt_reply, std::chrono::milliseconds(1000)).kind(),
+      Kind::stable_dt_reply);
+}
+
+TEST_F(Protocol, MalformedBytesGetAStructuredErrorAndTheServiceGoesOn) {
+  Connection c(context, "inproc://fluid", "fluid");
+  c.send("\xff\xff\xff garbage");
+  const Message reply = decode(c.receive(std::chrono::milliseconds(1000)));
+  ASSERT_EQ(reply.kind(), Kind::error);
+  EXPECT_EQ(std::get<Error>(reply.body).info.code, ErrorCode::malformed);
+  EXPECT_EQ(std::get<Error>(reply.body).info.origin, "fluid 'fake-fluid'");
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  EXPECT_EQ(fluid.hello().name, "fake-fluid");
+}
+
+TEST_F(Protocol, ModelFailuresAndBadSizesComeBackAsErrors) {
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  StructurePeer structure(context, "inproc://structure", quick());
+  fluid.hello();
+  structure.hello();
+  const InterfaceState rod = structure.interface();
+  fluid.set_interface(rod.geometry);
+  fluid_model.fail_pressures = true;
+  try {
+    fluid.pressures(coordinator::pressure_query(rod));
+    FAIL();
+  } catch (const CouplingError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::model_failure);
+    EXPECT_NE(std::string(e.what()).find("stencil left the grid"), std::string::npos);
+  }
+  try {
+    structure.set_pressures(Pressures{{1.0}, {2.0}});  // 1 value, 2 quadrature points
+    FAIL();
+  } catch (const CouplingError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::invalid_argument);
+  }
+}
+
+TEST_F(Protocol, AFailureInsideAPipelinedStepLeavesThePeersInStep) {
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  StructurePeer structure(context, "inproc://structure", quick());
+  coordinator::CoupledRun coupled(fluid, structure);
+  coupled.start();
+  fluid_model.fail_pressures = true;  // the second of three pipelined requests fails
+  try {
+    coupled.step(1.0);
+    FAIL();
+  } catch (const CouplingError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::model_failure);
+    EXPECT_NE(std::string(e.what()).find("fluid service 'fake-fluid' at inproc://fluid refused "
+                                         "REQUEST_PRESSURE"),
+              std::string::npos)
+        << e.what();
+  }
+  fluid_model.fail_pressures = false;
+  EXPECT_EQ(coupled.step(1.0).step, 1);  // the next step runs normally
+  EXPECT_EQ(structure_model.advances, 1);
+}
+
+TEST_F(Protocol, CoupledStepsFollowAlgorithm1) {
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  StructurePeer structure(context, "inproc://structure", quick());
+  coordinator::CoupledRun run(fluid, structure);
+  run.start();
+  // |v_S| = 2, min(dx, dy) = 0.05: dt_b = 0.025 < dt_CFL = 0.04.
+  const double dt_b = 0.05 / 2.0;
+  for (int n = 1; n <= 3; ++n) {
+    const double y_mid = 0.25 + (n - 1) * dt_b * 2.0;  // first quadrature point at t_n
+    const coordinator::StepRecord r = run.step(1.0);
+    EXPECT_EQ(r.dt_b, dt_b);
+    EXPECT_EQ(r.dt, dt_b);
+    EXPECT_EQ(r.limiter, coordinator::Limiter::boundary);
+    EXPECT_EQ(r.dt_fluid, 0.04);
+    EXPECT_DOUBLE_EQ(r.time, n * dt_b);
+    // The load of the step was sampled at t_n, at x_q -+ (h_s / 2) n with n = (-1, 0).
+    ASSERT_EQ(structure_model.last_pressures.p_plus.size(), 2u);
+    EXPECT_DOUBLE_EQ(structure_model.last_pressures.p_plus[0], 2.0 + (1.0 - 0.01));
+    EXPECT_DOUBLE_EQ(structure_model.last_pressures.p_minus[0], 1.0 + y_mid);
+  }
+  EXPECT_EQ(fluid_model.advances, 3);
+  EXPECT_EQ(structure_model.advances, 3);
+  // The fluid saw the rod where it was at t_n of the last step.
+  EXPECT_DOUBLE_EQ(fluid_model.last_interface.points[1], 2.0 * 2.0 * dt_b);
+  EXPECT_DOUBLE_EQ(run.interface().geometry.points[1], 3.0 * 2.0 * dt_b);
+}
+
+TEST_F(Protocol, TheFluidLimitsDtWhenTheRodIsSlowAndOutputsClipTheStep) {
+  structure_model.vy = 0.1;  // dt_b = 0.5
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  StructurePeer structure(context, "inproc://structure", quick());
+  coordinator::CoupledRun coupled(fluid, structure);
+  coupled.start();
+  coordinator::RunOptions o;
+  o.t_end = 0.1;
+  o.output_interval = 0.03;
+  o.output_prefix = "unused";
+  std::ostringstream progress;
+  const auto s = coordinator::run(coupled, o, progress);
+  EXPECT_EQ(coupled.time(), 0.1);
+  // 0.04 would cross 0.03: steps 0.03 | 0.03 | 0.03 | 0.01 (each output time hit exactly).
+  EXPECT_EQ(s.steps, 4);
+  EXPECT_EQ(fluid_model.advances, 4);
+}
+
+TEST_F(Protocol, HeldPhaseStepsTheFluidOnlyUntilSteady) {
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  StructurePeer structure(context, "inproc://structure", quick());
+  coordinator::CoupledRun coupled(fluid, structure);
+  coupled.start();
+  coordinator::RunOptions o;
+  o.t_end = 0.025;
+  o.hold = {true, 10.0, 100, 0.2};  // the fake's residual is 1/n: steady after 6 steps
+  std::ostringstream progress;
+  const auto s = coordinator::run(coupled, o, progress);
+  EXPECT_EQ(s.held_steps, 6);
+  EXPECT_EQ(s.steps, 1);
+  EXPECT_EQ(structure_model.advances, 1);
+  EXPECT_EQ(fluid_model.advances, 7);
+  EXPECT_EQ(fluid_model.resting_interfaces, 6);  // the held rod is at rest
+}
+
+TEST_F(Protocol, FluidAndStructureAdvanceAtTheSameTime) {
+  Rendezvous meet;
+  fluid_model.rendezvous = &meet;
+  structure_model.rendezvous = &meet;
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  StructurePeer structure(context, "inproc://structure", quick());
+  coordinator::CoupledRun coupled(fluid, structure);
+  coupled.start();
+  coupled.step(1.0);
+  // Each advance waited inside its solver for the other: both requests were out together.
+  EXPECT_TRUE(fluid_model.met);
+  EXPECT_TRUE(structure_model.met);
+}
+
+TEST_F(Protocol, APeerThatStopsAnsweringTimesOutNamingIt) {
+  PeerOptions o = quick();
+  o.advance_timeout = std::chrono::milliseconds(300);
+  FluidPeer fluid(context, "inproc://fluid", o);
+  StructurePeer structure(context, "inproc://structure", o);
+  coordinator::CoupledRun coupled(fluid, structure);
+  coupled.start();
+  structure_model.hang = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    coupled.step(1.0);
+    FAIL() << "the hung structure must time out";
+  } catch (const PeerUnavailable& e) {
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(e.code(), ErrorCode::timeout);
+    EXPECT_GE(waited, 0.3);
+    EXPECT_LT(waited, 1.0);
+    EXPECT_NE(std::string(e.what()).find(
+                  "structure service 'fake-structure' at inproc://structure did not reply "
+                  "within 0.3"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(coupled.step(1.0), PeerUnavailable);  // broken for good, no hang
+  structure_model.release = true;
+}
+
+}  // namespace
+}  // namespace thinfsi::cosim
