@@ -21,8 +21,10 @@ ExactRiemann::ExactRiemann(const Primitive& left, const Primitive& right, const 
     : gas_(gas) {
   const auto physical = [](const Primitive& w) { return w.rho > 0.0 && w.p > 0.0; };
   if (!physical(left) || !physical(right)) {
-    throw std::domain_error("exact Riemann solver: non-physical data (rho and p must be > 0): "
-                            "left " + describe(left) + ", right " + describe(right));
+    throw std::domain_error(
+        "exact Riemann solver: non-physical data (rho and p must be > 0): "
+        "left " +
+        describe(left) + ", right " + describe(right));
   }
   sol_ = solve_riemann(left, right, gas);
   if (sol_.vacuum) {

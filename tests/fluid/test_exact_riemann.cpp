@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -22,16 +23,61 @@ struct ToroTest {
 };
 
 const ToroTest kToro[] = {
-    {"test1", {1.0, 0.0, 0.0, 1.0}, {0.125, 0.0, 0.0, 0.1}, 0.30313, 0.92745, 0.42632, 0.26557,
-     1e-5, 1e-5, 1e-5, 1e-5},
-    {"test2", {1.0, -2.0, 0.0, 0.4}, {1.0, 2.0, 0.0, 0.4}, 0.00189, 0.00000, 0.02185, 0.02185,
-     1e-5, 1e-5, 1e-5, 1e-5},
-    {"test3", {1.0, 0.0, 0.0, 1000.0}, {1.0, 0.0, 0.0, 0.01}, 460.894, 19.5975, 0.57506, 5.99924,
-     1e-3, 1e-4, 1e-5, 1e-5},
-    {"test4", {1.0, 0.0, 0.0, 0.01}, {1.0, 0.0, 0.0, 100.0}, 46.0950, -6.19633, 5.99242, 0.57511,
-     1e-4, 1e-5, 1e-5, 1e-5},
-    {"test5", {5.99924, 19.5975, 0.0, 460.894}, {5.99242, -6.19633, 0.0, 46.0950}, 1691.64,
-     8.68975, 14.2823, 31.0426, 1e-2, 1e-5, 1e-4, 1e-4},
+    {"test1",
+     {1.0, 0.0, 0.0, 1.0},
+     {0.125, 0.0, 0.0, 0.1},
+     0.30313,
+     0.92745,
+     0.42632,
+     0.26557,
+     1e-5,
+     1e-5,
+     1e-5,
+     1e-5},
+    {"test2",
+     {1.0, -2.0, 0.0, 0.4},
+     {1.0, 2.0, 0.0, 0.4},
+     0.00189,
+     0.00000,
+     0.02185,
+     0.02185,
+     1e-5,
+     1e-5,
+     1e-5,
+     1e-5},
+    {"test3",
+     {1.0, 0.0, 0.0, 1000.0},
+     {1.0, 0.0, 0.0, 0.01},
+     460.894,
+     19.5975,
+     0.57506,
+     5.99924,
+     1e-3,
+     1e-4,
+     1e-5,
+     1e-5},
+    {"test4",
+     {1.0, 0.0, 0.0, 0.01},
+     {1.0, 0.0, 0.0, 100.0},
+     46.0950,
+     -6.19633,
+     5.99242,
+     0.57511,
+     1e-4,
+     1e-5,
+     1e-5,
+     1e-5},
+    {"test5",
+     {5.99924, 19.5975, 0.0, 460.894},
+     {5.99242, -6.19633, 0.0, 46.0950},
+     1691.64,
+     8.68975,
+     14.2823,
+     31.0426,
+     1e-2,
+     1e-5,
+     1e-4,
+     1e-4},
 };
 
 TEST(ExactRiemann, ToroStarValuesToTheTabulatedDigits) {
@@ -45,6 +91,8 @@ TEST(ExactRiemann, ToroStarValuesToTheTabulatedDigits) {
     EXPECT_NEAR(rs.rho_star_left(), t.rho_star_left, 0.5 * t.rho_l_unit);
     EXPECT_NEAR(rs.rho_star_right(), t.rho_star_right, 0.5 * t.rho_r_unit);
     EXPECT_LE(rs.iterations(), 8);
+    std::printf("[ toro ] %s: p* = %.6g (table %.6g), u* = %.6g (table %.6g), %d iterations\n",
+                t.name, rs.p_star(), t.p_star, rs.u_star(), t.u_star, rs.iterations());
   }
 }
 
@@ -53,7 +101,8 @@ TEST(ExactRiemann, ToroStarValuesToTheTabulatedDigits) {
 // are reproduced from the unrounded states; from the printed (rounded) data the solution moves by
 // a few parts in a million (p* = 1691.647, u* = 8.689774), more than the printed digits.
 TEST(ExactRiemann, ToroTest5FromTheUnroundedStatesOfTests3And4) {
-  const ExactRiemann t3(kToro[2].left, kToro[2].right, kAir), t4(kToro[3].left, kToro[3].right, kAir);
+  const ExactRiemann t3(kToro[2].left, kToro[2].right, kAir),
+      t4(kToro[3].left, kToro[3].right, kAir);
   const Primitive L{t3.rho_star_right(), t3.u_star(), 0.0, t3.p_star()};
   const Primitive R{t4.rho_star_left(), t4.u_star(), 0.0, t4.p_star()};
   const ExactRiemann rs(L, R, kAir);
@@ -76,7 +125,7 @@ TEST(ExactRiemann, StarStateSolvesThePressureFunction) {
     const auto fL = riemann_detail::pressure_function(s.p_star, t.left, cL, kAir);
     const auto fR = riemann_detail::pressure_function(s.p_star, t.right, cR, kAir);
     const double scale = cL + cR + std::abs(t.right.u - t.left.u);
-    EXPECT_NEAR(fL.f + fR.f + t.right.u - t.left.u, 0.0, 1e-13 * scale);  // eq. 4.5
+    EXPECT_NEAR(fL.f + fR.f + t.right.u - t.left.u, 0.0, 1e-13 * scale);    // eq. 4.5
     EXPECT_NEAR(t.right.u + fR.f - (t.left.u - fL.f), 0.0, 1e-13 * scale);  // both sides agree
   }
 }

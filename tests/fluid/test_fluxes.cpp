@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -48,7 +49,9 @@ Primitive random_state(std::mt19937_64& gen) {
   return {std::pow(10.0, logd(gen)), vel(gen), vel(gen), std::pow(10.0, logd(gen))};
 }
 
-Primitive mirror(Primitive w) { return {w.rho, -w.u, w.v, w.p}; }
+Primitive mirror(Primitive w) {
+  return {w.rho, -w.u, w.v, w.p};
+}
 
 // Size of a flux vector for relative comparisons: rho c, rho c^2, rho c^3 scale the components.
 double flux_scale(const Primitive& w) {
@@ -57,8 +60,8 @@ double flux_scale(const Primitive& w) {
 }
 
 double max_diff(const Conserved& a, const Conserved& b) {
-  return std::max({std::abs(a.rho - b.rho), std::abs(a.mu - b.mu), std::abs(a.mv - b.mv),
-                   std::abs(a.E - b.E)});
+  return std::max(
+      {std::abs(a.rho - b.rho), std::abs(a.mu - b.mu), std::abs(a.mv - b.mv), std::abs(a.E - b.E)});
 }
 
 TYPED_TEST(FluxTest, ConsistentWithThePhysicalFlux) {
@@ -78,20 +81,24 @@ TYPED_TEST(FluxTest, ConsistentWithThePhysicalFlux) {
 }
 
 // x -> -x maps the problem (L, R) to (mirror R, mirror L), u -> -u, and the flux of every
-// component odd in u (mass, tangential momentum, energy) changes sign.
-TYPED_TEST(FluxTest, MirrorSymmetric) {
+// component odd in u (mass, tangential momentum, energy) changes sign. Bit for bit: every flux is
+// written so that its mirror image performs the same operations on swapped operands, which holds
+// as long as the build does not contract a*b + c*d into FMAs (the project builds with
+// -ffp-contract=off; the solver's own mirror-symmetry test relies on this too).
+TYPED_TEST(FluxTest, MirrorSymmetricBitForBit) {
   const TypeParam flux;
   std::mt19937_64 gen(777);
-  for (int k = 0; k < 2000; ++k) {
-    const Primitive L = random_state(gen), R = random_state(gen);
+  for (int k = 0; k < 4000; ++k) {
+    const Primitive L = random_state(gen);
+    Primitive R = random_state(gen);
+    if (k % 2) R = {L.rho * 1.01, L.u + 0.01, L.v, L.p * 0.99};  // weak waves too
     const FluxResult a = flux(L, R, kAir);
     const FluxResult b = flux(mirror(R), mirror(L), kAir);
-    const double tol = 1e-12 * std::max(flux_scale(L), flux_scale(R));
-    EXPECT_NEAR(a.flux.rho, -b.flux.rho, tol);
-    EXPECT_NEAR(a.flux.mu, b.flux.mu, tol);
-    EXPECT_NEAR(a.flux.mv, -b.flux.mv, tol);
-    EXPECT_NEAR(a.flux.E, -b.flux.E, tol);
-    EXPECT_NEAR(a.max_speed, b.max_speed, 1e-12 * a.max_speed);
+    ASSERT_EQ(a.flux.rho, -b.flux.rho) << k;
+    ASSERT_EQ(a.flux.mu, b.flux.mu) << k;
+    ASSERT_EQ(a.flux.mv, -b.flux.mv) << k;
+    ASSERT_EQ(a.flux.E, -b.flux.E) << k;
+    ASSERT_EQ(a.max_speed, b.max_speed) << k;
   }
 }
 
@@ -144,6 +151,26 @@ TYPED_TEST(ContactTest, MovingShearContactIsUpwinded) {
   }
 }
 
+// EFM's own exp and erf (written out so that the row loops vectorise) against the library.
+TEST(EfmFlux, ExpAndErfMatchTheLibrary) {
+  double worst_exp = 0, worst_erf = 0;
+  for (int k = 0; k <= 200000; ++k) {
+    const double x = -745.0 * k / 200000.0, s = -9.0 + 18.0 * k / 200000.0;
+    if (x >= -700.0) {
+      const double e = std::exp(x);
+      worst_exp = std::max(worst_exp, std::abs(efm_detail::exp_nonpositive(x) - e) / e);
+    }
+    const double e = std::exp(-s * s);
+    worst_erf = std::max(worst_erf, std::abs(efm_detail::erf_from(s, e) - std::erf(s)));
+  }
+  EXPECT_LT(worst_exp, 1e-15);
+  EXPECT_LT(worst_erf, 4e-15);
+  EXPECT_GT(efm_detail::exp_nonpositive(-1e6), 0.0);  // clamped, not NaN
+  EXPECT_EQ(efm_detail::erf_from(40.0, efm_detail::exp_nonpositive(-1600.0)), 1.0);
+  std::printf("[ efm math ] max rel error exp %.2e, max abs error erf %.2e\n", worst_exp,
+              worst_erf);
+}
+
 TEST(EfmFlux, LeaksMassThroughAStationaryContact) {
   // EFM is a flux-vector splitting: it keeps a uniform flow, but through a stationary density jump
   // it lets the mass flux sqrt(p / (2 pi)) (sqrt(rho_L) - sqrt(rho_R)) pass. Documented here.
@@ -161,7 +188,7 @@ TYPED_TEST(FluxTest, WeakWavesAgreeWithTheExactGodunovFlux) {
   std::mt19937_64 gen(2024);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const bool second_order = !std::is_same_v<TypeParam, EfmFlux>;
-  double worst_ratio = 1e300;
+  double worst_ratio = 1e300, worst_e1 = 0;
   for (int k = 0; k < 200; ++k) {
     const Primitive q = random_state(gen);
     const double c = kAir.sound_speed(q.rho, q.p);
@@ -172,10 +199,14 @@ TYPED_TEST(FluxTest, WeakWavesAgreeWithTheExactGodunovFlux) {
       return max_diff(flux(L, R, kAir).flux, godunov(L, R, kAir).flux) / flux_scale(q);
     };
     const double e1 = diff(1e-2), e2 = diff(5e-3);
+    worst_e1 = std::max(worst_e1, e1);
     EXPECT_LT(e1, second_order ? 1e-3 : 2e-2);
     // skip pairs where the difference is at round-off (e.g. sonic points where both are exact)
     if (e1 > 1e-12) worst_ratio = std::min(worst_ratio, e1 / e2);
   }
+  std::printf(
+      "[ weak waves ] %s: |F - F_Godunov| / scale <= %.2e at eps = 1e-2, worst ratio %.2f\n",
+      FluxNames::GetName<TypeParam>(0).c_str(), worst_e1, worst_ratio < 1e300 ? worst_ratio : 0.0);
   // halving the jump divides the difference by ~4 (second order) or ~2 (first order)
   if (second_order) {
     EXPECT_GT(worst_ratio, 3.0);
@@ -215,6 +246,7 @@ TEST(GodunovFlux, IsThePhysicalFluxOfTheExactSolutionOnTheFace) {
     const ExactRiemann rs(L, R, kAir);
     EXPECT_LE(max_diff(flux(L, R, kAir).flux, physical_flux(rs.sample(0.0), kAir)),
               1e-14 * std::max(flux_scale(L), flux_scale(R)));
+    EXPECT_NEAR(flux(L, R, kAir).max_speed, s.max_abs_speed(kAir), 1e-14 * s.max_abs_speed(kAir));
     EXPECT_GE(flux(L, R, kAir).max_speed, std::abs(rs.u_star()));
   }
 }

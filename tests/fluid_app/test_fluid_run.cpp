@@ -19,7 +19,12 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const std::string log = (fs::temp_directory_path() / "thinfsi_fluid_run.log").string();
+  // One log per test: CTest runs the tests of this file side by side.
+  const std::string log =
+      (fs::temp_directory_path() /
+       ("thinfsi_fluid_run_" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".log"))
+          .string();
   const int rc = std::system((std::string(FLUID_RUN) + " " + args + " > " + log + " 2>&1").c_str());
   std::ifstream in(log);
   std::stringstream s;

@@ -49,8 +49,8 @@ struct HllcFlux {
     const double s_star = ((r.p - l.p) + (ml * l.u - mr * r.u)) / (ml - mr);
     const Conserved Usl = hllc_detail::star_state(l, Ul.E, SL, s_star);
     const Conserved Usr = hllc_detail::star_state(r, Ur.E, SR, s_star);
-    const Conserved d = (std::abs(SL) * (Usl - Ul) + std::abs(SR) * (Ur - Usr)) +
-                        std::abs(s_star) * (Usr - Usl);
+    const Conserved d =
+        (std::abs(SL) * (Usl - Ul) + std::abs(SR) * (Ur - Usr)) + std::abs(s_star) * (Usr - Usl);
     const Conserved f = 0.5 * ((physical_flux(l, gas) + physical_flux(r, gas)) - d);
     return {f, std::max(std::abs(SL), std::abs(SR))};
   }

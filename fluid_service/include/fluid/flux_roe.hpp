@@ -16,7 +16,8 @@
 // speed lambda^- and a right-going part of speed lambda^+ with beta = (lambda^+ - lambda~) /
 // (lambda^+ - lambda^-) of the strength going left; in the |lambda| form above this reads
 //   |lambda_k| -> lambda~ - 2 beta lambda^-
-//              = (lambda^+ (lambda~ - lambda^-) + lambda^- (lambda~ - lambda^+)) / (lambda^+ - lambda^-),
+//              = (lambda^+ (lambda~ - lambda^-) + lambda^- (lambda~ - lambda^+)) / (lambda^+ -
+//              lambda^-),
 // continuous with |lambda~| at lambda^- = 0 and at lambda^+ = 0.
 // It is selected by a ternary, so the function stays branch-free.
 #pragma once
@@ -73,10 +74,12 @@ struct RoeFlux {
     // Harten-Hyman: speeds on both sides of the acoustic waves, from Roe's intermediate states
     const double r1 = l.rho + a1, m1 = l.rho * l.u + a1 * (u - c), n1 = l.rho * l.v + a1 * v;
     const double E1 = El + a1 * (H - u * c);
-    const double lam1_plus = m1 / std::max(r1, 1e-300) - roe_detail::sound_speed_of(r1, m1, n1, E1, gas);
+    const double lam1_plus =
+        m1 / std::max(r1, 1e-300) - roe_detail::sound_speed_of(r1, m1, n1, E1, gas);
     const double r4 = r.rho - a4, m4 = r.rho * r.u - a4 * (u + c), n4 = r.rho * r.v - a4 * v;
     const double E4 = Er - a4 * (H + u * c);
-    const double lam4_minus = m4 / std::max(r4, 1e-300) + roe_detail::sound_speed_of(r4, m4, n4, E4, gas);
+    const double lam4_minus =
+        m4 / std::max(r4, 1e-300) + roe_detail::sound_speed_of(r4, m4, n4, E4, gas);
     const double l1 = roe_detail::fixed_abs(u - c, l.u - cl, lam1_plus);
     const double l2 = std::abs(u);
     const double l4 = roe_detail::fixed_abs(u + c, lam4_minus, r.u + cr);

@@ -12,6 +12,7 @@
 // Van Leer's harmonic limiter of the backward and forward differences and projected back:
 //   drho = w1 + w2 + w4,  du = c (w4 - w1) / rho,  dv = w3,  dp = c^2 (w1 + w4).
 // Face states: W_{i+1/2}^L = W_i + dW_i / 2,  W_{i+1/2}^R = W_{i+1} - dW_{i+1} / 2.
+// A slope that would make a face density or pressure non-positive is dropped (first order there).
 #pragma once
 
 #include <algorithm>
@@ -44,7 +45,11 @@ inline Primitive limited_slope(const Primitive& m, const Primitive& c, const Pri
   const double w4 = van_leer((bdp + rc * bdu) * inv2a2, (fdp + rc * fdu) * inv2a2);
   // w2 + (w1 + w4), not w1 + w2 + w4: the mirror image swaps w1 and w4, and this order keeps
   // mirrored states bitwise mirrored.
-  return {w2 + (w1 + w4), a * (w4 - w1) / c.rho, w3, a2 * (w1 + w4)};
+  const Primitive d{w2 + (w1 + w4), a * (w4 - w1) / c.rho, w3, a2 * (w1 + w4)};
+  // Positivity: where a face value of rho or p would not be positive (next to a near-vacuum, as
+  // in Toro's test 2), the cell falls back to first order (zero slope). Branch-free.
+  const double keep = (0.5 * std::fabs(d.rho) < c.rho) & (0.5 * std::fabs(d.p) < c.p) ? 1.0 : 0.0;
+  return {keep * d.rho, keep * d.u, keep * d.v, keep * d.p};
 }
 
 struct FaceStates {
