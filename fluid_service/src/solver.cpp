@@ -234,9 +234,11 @@ void Solver::compute_residual(Field4& U, Field4& R) {
   if (hook_) hook_->correct_residual(grid_, W_, R);
 }
 
-void Solver::update(const Field4& U0, const Field4& R, double c_dt, Field4& U) {
+bool Solver::update(const Field4& U0, const Field4& R, double c_dt, Field4& U) {
   const Extent& e = U.ext;
-#pragma omp parallel for num_threads(impl_->threads) schedule(static)
+  const double g1 = gas_.gamma - 1;
+  int bad = 0;
+#pragma omp parallel for num_threads(impl_->threads) schedule(static) reduction(| : bad)
   for (int j = 0; j < e.ny; ++j) {
     const std::size_t n = e.idx(0, j);
     for (int k = 0; k < 4; ++k) {
@@ -247,7 +249,16 @@ void Solver::update(const Field4& U0, const Field4& R, double c_dt, Field4& U) {
       for (int i = 0; i < e.nx; ++i)
         u[i] = u0[i] + c_dt * r[i];
     }
+    // The positivity check rides along while the row is in cache (NaN fails the comparisons).
+    const double *rho = U[0] + n, *mu = U[1] + n, *mv = U[2] + n, *E = U[3] + n;
+    int row_ok = 1;
+    for (int i = 0; i < e.nx; ++i) {
+      const double p = g1 * (E[i] - 0.5 * (mu[i] * mu[i] + mv[i] * mv[i]) / rho[i]);
+      row_ok &= (rho[i] > 0) & (p > 0) & (p < INFINITY);
+    }
+    bad |= !row_ok;
   }
+  return bad == 0;
 }
 
 void Solver::check_state(const Field4& U, int stage) const {
@@ -290,15 +301,15 @@ void Solver::step(double dt) {
   U0_.c = U_.c;
   // U* = U^n + (dt/2) L(U^n)
   compute_residual(U_, R_);
-  update(U0_, R_, 0.5 * dt, U_);
+  bool ok = update(U0_, R_, 0.5 * dt, U_);
   if (hook_) hook_->after_update(grid_, U_);
-  check_state(U_, 1);
+  if (!ok) check_state(U_, 1);  // finds the cell and throws (unless the hook repaired it)
   // U^{n+1} = U^n + dt L(U*)
   compute_residual(U_, R_);
-  update(U0_, R_, dt, U_);
+  ok = update(U0_, R_, dt, U_);
   if (hook_) hook_->after_update(grid_, U_);
   t_ += dt, ++steps_, last_dt_ = dt;
-  check_state(U_, 2);
+  if (!ok) check_state(U_, 2);
 }
 
 Conserved Solver::totals() const {

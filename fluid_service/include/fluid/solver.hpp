@@ -101,7 +101,8 @@ class Solver {
 
  private:
   void compute_residual(Field4& U, Field4& R);  // fills the halo of U first
-  void update(const Field4& U0, const Field4& R, double c_dt, Field4& U);  // U = U0 + c_dt R
+  // U = U0 + c_dt R; false if some cell went non-physical (check_state() then names it).
+  bool update(const Field4& U0, const Field4& R, double c_dt, Field4& U);
   void check_state(const Field4& U, int stage) const;
 
   struct Impl;
