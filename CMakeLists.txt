@@ -56,6 +56,13 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/CMakeLists.txt)
   add_subdirectory(coupling)
 endif()
 add_subdirectory(coordinator)
+# The services: each numerical library behind the coupling protocol.
+if(TARGET thinfsi_coupling AND TARGET thinfsi_ghost)
+  add_subdirectory(fluid_service/service)
+endif()
+if(TARGET thinfsi_coupling AND TARGET thinfsi_rod_app)
+  add_subdirectory(structure_service/service)
+endif()
 
 if(THINFSI_BUILD_TESTS)
   enable_testing()

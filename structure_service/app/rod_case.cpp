@@ -1,0 +1,177 @@
+// Structure case file -> rod::RodParams and the run's settings, with every check (rod_case.hpp).
+#include "rod_case.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "common/case_file.hpp"
+#include "rod_case.pb.h"
+
+namespace rod_app {
+
+namespace {
+
+using common::CaseError;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string pair(double x, double y) {
+  std::ostringstream s;
+  s << '(' << x << ", " << y << ')';
+  return s.str();
+}
+
+class Checker {
+ public:
+  explicit Checker(std::string origin) : origin_(std::move(origin)) {}
+  void require(bool ok, const std::string& key, const std::string& value,
+               const std::string& fix) const {
+    if (!ok) throw CaseError(origin_ + ": " + key + " = " + value + ": " + fix);
+  }
+  void positive(double v, const std::string& key, const std::string& fix) const {
+    require(std::isfinite(v) && v > 0, key, num(v), "must be > 0 (" + fix + ")");
+  }
+
+ private:
+  std::string origin_;
+};
+
+rod::Vec2 point(const thinfsi::RodCase::Point& p) {
+  return {p.x(), p.y()};
+}
+
+RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
+                 const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides)
+    common::apply_override(c, o);
+  const Checker check(origin);
+  RodSetup s;
+  s.name = c.name();
+  s.case_text = common::to_text(c);
+
+  check.positive(c.material().youngs_modulus(), "material.youngs_modulus",
+                 "Young's modulus in Pa, e.g. 6.0e9");
+  check.positive(c.material().density(), "material.density", "density in kg/m^3, e.g. 1000");
+  check.positive(c.section().area(), "section.area", "area per unit span in m^2, e.g. 1.0e-3");
+  check.positive(c.section().inertia(), "section.inertia",
+                 "second moment of area per unit span in m^4, e.g. 2.25e-9");
+  check.require(std::isfinite(c.section().thickness()) && c.section().thickness() >= 0,
+                "section.thickness", num(c.section().thickness()), "must be >= 0 (m)");
+  s.params.material = {c.material().youngs_modulus(), c.material().density()};
+  s.params.section = {c.section().area(), c.section().inertia(), c.section().thickness()};
+
+  const auto& g = c.geometry();
+  if (g.has_straight()) {
+    const auto& st = g.straight();
+    check.require(st.n_elements() >= 1, "geometry.straight.n_elements",
+                  std::to_string(st.n_elements()), "must be >= 1");
+    const rod::Vec2 a = point(st.start()), b = point(st.end());
+    check.require(std::hypot(b.x - a.x, b.y - a.y) > 0, "geometry.straight.end", pair(b.x, b.y),
+                  "must differ from geometry.straight.start");
+    s.params.nodes = rod::straight_nodes(a, b, st.n_elements());
+  } else if (g.has_polyline()) {
+    const auto& pl = g.polyline();
+    check.require(pl.points_size() >= 2, "geometry.polyline.points",
+                  std::to_string(pl.points_size()) + " points", "give at least 2 points");
+    for (int i = 0; i < pl.points_size(); ++i) {
+      const rod::Vec2 p = point(pl.points(i));
+      if (i > 0) {
+        const rod::Vec2 q = s.params.nodes.back();
+        check.require(std::hypot(p.x - q.x, p.y - q.y) > 0,
+                      "geometry.polyline.points[" + std::to_string(i) + "]", pair(p.x, p.y),
+                      "repeats the previous point; remove it");
+      }
+      s.params.nodes.push_back(p);
+    }
+  } else {
+    check.require(false, "geometry", "(unset)",
+                  "give geometry { straight { start {...} end {...} n_elements: N } } or "
+                  "geometry { polyline { points {...} points {...} } }");
+  }
+
+  const int n_nodes = static_cast<int>(s.params.nodes.size());
+  for (int i = 0; i < c.supports_size(); ++i) {
+    const auto& sp = c.supports(i);
+    const std::string key = "supports[" + std::to_string(i) + "].node";
+    const int node = sp.node() < 0 ? n_nodes + sp.node() : sp.node();
+    check.require(node >= 0 && node < n_nodes, key, std::to_string(sp.node()),
+                  "must name a node: 0 .. " + std::to_string(n_nodes - 1) + ", or -1 .. -" +
+                      std::to_string(n_nodes) + " from the end");
+    check.require(sp.x() || sp.y() || sp.theta(), "supports[" + std::to_string(i) + "]",
+                  "(nothing restrained)", "set at least one of x, y, theta to true");
+    s.params.supports.push_back({node, sp.x(), sp.y(), sp.theta()});
+  }
+
+  const auto& nw = c.newmark();
+  check.require(nw.beta() > 0 && nw.beta() <= 0.5, "newmark.beta", num(nw.beta()),
+                "must lie in (0, 0.5]: 0.25 (trapezoidal, conserves energy) or 0.5 (the paper's, "
+                "with gamma = 1, dissipative)");
+  check.require(nw.gamma() >= 0.5 && nw.gamma() <= 1.5, "newmark.gamma", num(nw.gamma()),
+                "must lie in [0.5, 1.5]: 0.5 with beta = 0.25, or 1 with beta = 0.5");
+  check.require(nw.beta() >= nw.gamma() / 2 - 1e-12, "newmark.beta", num(nw.beta()),
+                "must be >= gamma/2 = " + num(nw.gamma() / 2) +
+                    " for unconditional stability; raise beta or lower gamma");
+  check.positive(nw.dt(), "newmark.dt", "time step in s, e.g. 8e-6");
+  check.require(std::isfinite(nw.end_time()) && nw.end_time() >= nw.dt(), "newmark.end_time",
+                num(nw.end_time()), "must be >= newmark.dt = " + num(nw.dt()) + " (s)");
+  check.require(nw.tol() >= 0 && nw.tol() < 1, "newmark.tol", num(nw.tol()),
+                "must lie in [0, 1) (0 means 1e-10)");
+  check.require(nw.max_iter() >= 0 && nw.max_iter() <= 200, "newmark.max_iter",
+                std::to_string(nw.max_iter()), "must lie in [0, 200] (0 means 25)");
+  s.params.newmark = {nw.beta(), nw.gamma(), nw.tol() > 0 ? nw.tol() : 1e-10,
+                      nw.max_iter() > 0 ? nw.max_iter() : 25};
+  s.dt = nw.dt();
+  s.end_time = nw.end_time();
+
+  const int qp = c.quadrature_points_per_element();
+  check.require(qp >= 0 && qp <= 4, "quadrature_points_per_element", std::to_string(qp),
+                "must lie in 1 .. 4 (0 means 2)");
+  s.params.quadrature_points_per_element = qp > 0 ? qp : 2;
+
+  const auto& ld = c.load();
+  check.require(std::isfinite(ld.pressure_difference()), "load.pressure_difference",
+                num(ld.pressure_difference()), "must be finite (Pa)");
+  check.require(std::isfinite(ld.tip_force().x()) && std::isfinite(ld.tip_force().y()),
+                "load.tip_force", pair(ld.tip_force().x(), ld.tip_force().y()),
+                "must be finite (N)");
+  check.require(std::isfinite(ld.tip_moment()), "load.tip_moment", num(ld.tip_moment()),
+                "must be finite (N m)");
+  check.require(std::isfinite(ld.ramp_time()) && ld.ramp_time() >= 0, "load.ramp_time",
+                num(ld.ramp_time()), "must be >= 0 (s; 0 applies the load at once)");
+  s.load = {ld.pressure_difference(), point(ld.tip_force()), ld.tip_moment(), ld.ramp_time()};
+
+  check.require(!c.output().path().empty(), "output.path", "\"\"",
+                "give the HDF5 file to write, e.g. output { path: \"rod.h5\" interval: 10 }");
+  check.require(c.output().interval() >= 1, "output.interval",
+                std::to_string(c.output().interval()), "must be >= 1 (steps between records)");
+  s.output_path = c.output().path();
+  s.output_interval = c.output().interval();
+
+  try {
+    rod::Rod probe(s.params);  // the library's own checks (coincident nodes, ...)
+  } catch (const rod::Error& e) {
+    throw CaseError(origin + ": " + e.what());
+  }
+  return s;
+}
+
+}  // namespace
+
+RodSetup load_rod_case(const std::string& path, const std::vector<std::string>& overrides) {
+  thinfsi::RodCase c;
+  common::load_text_proto(path, c);
+  return convert(c, path, overrides);
+}
+
+RodSetup parse_rod_case(const std::string& text, const std::string& origin,
+                        const std::vector<std::string>& overrides) {
+  thinfsi::RodCase c;
+  common::parse_text_proto(text, origin, c);
+  return convert(c, origin, overrides);
+}
+
+}  // namespace rod_app
