@@ -1,0 +1,70 @@
+// Narrow band around a thin rod: unsigned distance to the centerline, level set
+// phi = distance - h_s / 2, closest point, and the pseudo-sign of eq. (25) (ALGORITHM.md 3).
+//
+// Construction rasterises each segment's thickened neighbourhood column by column (or row by row
+// for steep segments), so the cells visited are O(band cells + segments): never cells x segments.
+// A cell covered by two segments keeps the closer one (the first on a tie).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "fluid/grid.hpp"
+#include "ghost/interface.hpp"
+
+namespace ghost {
+
+struct BandCell {
+  int i = 0, j = 0;
+  double dist = 0;  // distance from the cell centre to the centerline
+  double phi = 0;   // dist - h_s / 2: < 0 inside the rod's thickness ("covered")
+  int sign = 1;     // eq. (25): +1 if d . n >= 0 (d from the closest point to the cell), else -1
+  int seg = 0;      // segment of the closest point
+  double s = 0;     // parameter of the closest point on that segment, in [0, 1]
+  Vec2 cp;          // closest point
+  Vec2 dir;         // unit vector from cp to the cell centre (the level set normal, eq. 24);
+                    // the segment normal when the centre lies on the centerline
+  bool covered() const { return phi < 0; }
+};
+
+class Band {
+ public:
+  // Cells (interior and halo) whose centre lies within h_s / 2 + width_cells * max(dx, dy) of the
+  // centerline. Reuses its storage; resetting costs the previous band's size, not the grid's.
+  void build(const fluid::Grid& grid, const fluid::Extent& ext, const Rod& rod, double width_cells);
+
+  const std::vector<BandCell>& cells() const { return cells_; }
+  std::size_t size() const { return cells_.size(); }
+  int find(int i, int j) const;  // band index of cell (i, j), -1 outside the band
+  const Rod& rod() const { return rod_; }
+  const fluid::Grid& grid() const { return grid_; }
+  const fluid::Extent& extent() const { return ext_; }
+  double radius() const { return radius_; }
+  std::size_t visited() const { return visited_; }  // cells examined by the last build
+
+  // Does the segment a-b meet the thickened rod (distance to some centerline segment <= h_s/2)?
+  // This version tests every segment; crosses_near() tests those near two closest segments.
+  bool crosses(Vec2 a, Vec2 b) const;
+  bool crosses_near(Vec2 a, Vec2 b, int seg_a, int seg_b) const;
+  // Same side (ALGORITHM.md 3): the segment between the two cell centres does not cross the
+  // thickened rod. Cells outside the band are on the same side as every cell within two cells
+  // of them (the band is wider than the stencil). See docs/ghost.md on the sign condition.
+  bool same_side(int i0, int j0, int i1, int j1) const;
+
+ private:
+  void visit(int i, int j, std::size_t seg);
+  fluid::Grid grid_;
+  fluid::Extent ext_;
+  Rod rod_;
+  double radius_ = 0;
+  std::vector<BandCell> cells_;
+  std::vector<int> index_;  // dense map (i, j) -> band index, -1 elsewhere
+  std::size_t visited_ = 0;
+};
+
+// Distance between the segments a0-a1 and b0-b1 (0 when they intersect).
+double segment_distance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1);
+// Closest point parameter s in [0, 1] of p on the segment a-b.
+double closest_parameter(Vec2 p, Vec2 a, Vec2 b);
+
+}  // namespace ghost

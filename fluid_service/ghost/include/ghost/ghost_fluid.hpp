@@ -1,0 +1,124 @@
+// The two-sided ghost fluid method for a thin open rod (ALGORITHM.md 3; the paper's eqs. 22-25)
+// as a fluid::StageHook. Each RK stage:
+//   before_fluxes:    gather the real (rho, u, v, p) of the band cells; extrapolate each side
+//                     across the rod (eq. 22) into a sparse ghost store; reconstruct the ghost
+//                     velocities (eq. 23) with the rod's velocity at the closest point.
+//   correct_residual: recompute the residual of the cells whose stencil (i-2..i+2, j-2..j+2)
+//                     holds a covered cell or a cell across the rod, with that cell's ghost value
+//                     for the own side; the residual of covered cells is zero.
+//   after_update:     covered cells take their own side's ghost state (always physical).
+// Between steps, move_rod() places the rod at its new position and gives the cells it swept
+// over (or uncovered) the previous ghost state of the side they now belong to.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "fluid/solver.hpp"
+#include "ghost/band.hpp"
+#include "ghost/interface.hpp"
+#include "ghost/key_index.hpp"
+
+namespace ghost {
+
+struct GhostOptions {
+  double band_cells = 4.0;  // band half-width beyond h_s / 2, in cells (MUSCL 2 + reach)
+};
+
+struct FacePressures {
+  double p_plus = 0, p_minus = 0;  // on the + face (where n points) and on the - face
+};
+
+// Counters for the cost of the band work (seconds of wall time, accumulated).
+struct GhostTimers {
+  double build = 0, extrapolate = 0, fluxes = 0;
+  long stages = 0;
+};
+
+class GhostFluid final : public fluid::StageHook {
+ public:
+  GhostFluid(const fluid::Solver& solver, const Rod& rod, GhostOptions options = {});
+
+  // New rod position (and velocities) for the next step. `U` is the solver's state at that
+  // moment (solver.state()): cells the rod swept across or uncovered get the ghost state of the
+  // side they are on now, extrapolated from the flow at the old position.
+  void move_rod(const Rod& rod, fluid::Field4& U);
+
+  void before_fluxes(const fluid::Grid& grid, const fluid::Field4& W) override;
+  void correct_residual(const fluid::Grid& grid, const fluid::Field4& W, fluid::Field4& R) override;
+  void after_update(const fluid::Grid& grid, fluid::Field4& U) override;
+
+  // Gather and extrapolate from a conserved state (e.g. solver.state() after a step), so that
+  // face_pressures() sees the current flow.
+  void refresh(const fluid::Field4& U);
+  // p on each face of the rod at the centerline point xq with positive normal n: bilinear at
+  // xq +- (h_s / 2) n from the values as seen from that face's side (real where the cell is on
+  // that side, ghost otherwise).
+  FacePressures face_pressures(Vec2 xq, Vec2 n) const;
+  // Force per unit span on the rod, integral of (p_minus - p_plus) n ds by the midpoint rule with
+  // `per_cell` points per cell length on each segment (call refresh() first).
+  Vec2 force(int per_cell = 2) const;
+  // Primitive state at cell (i, j) as seen from side `side` (+1 or -1).
+  fluid::Primitive side_value(int i, int j, int side) const;
+
+  const Band& band() const { return band_; }
+  const Rod& rod() const { return band_.rod(); }
+  std::size_t corrected_cells() const { return fixes_.size(); }
+  std::size_t ghost_faces() const { return jobs_.size(); }     // face fluxes recomputed per stage
+  std::size_t ghost_slopes() const { return slopes_.size(); }  // MUSCL slopes per stage
+  std::size_t covered_cells() const { return covered_.size(); }
+  std::size_t swept_cells() const { return swept_; }  // repaired by the last move_rod
+  const GhostTimers& timers() const { return timers_; }
+  void reset_timers() { timers_ = {}; }
+  // The ghost value of band cell b for side s (after before_fluxes or refresh).
+  const fluid::Primitive& ghost(std::size_t b, int s) const {
+    return s > 0 ? gplus_[b] : gminus_[b];
+  }
+  // Extrapolate from given real values of the band cells (exposed for the tests).
+  void extrapolate_from(const std::vector<fluid::Primitive>& real);
+
+ private:
+  struct Upwind {                     // one ghost cell of one side's extrapolation, in causal order
+    int self = -1, nx = -1, ny = -1;  // band indices of the cell and its upwind neighbours
+    double wx = 0, wy = 0;            // |N_x| / dx, |N_y| / dy
+  };
+  struct Fix {  // a cell whose stencil needs ghost values
+    int i = 0, j = 0, side = 1;
+    int sub[8];   // band index to take the ghost of, or -1 for the real value: x -2,-1,+1,+2, y ...
+    int face[4];  // jobs of its faces: x - 1/2, x + 1/2, y - 1/2, y + 1/2
+  };
+  struct FaceJob {  // one face flux from a 4-cell stencil, shared by the cells that agree on it
+    int i = 0, j = 0, dir = 0, side = 1;  // first stencil cell (i, j); dir 0: x, 1: y
+    int sub[4];
+    int slope[2];  // slope jobs of stencil cells 1 and 2
+  };
+  struct SlopeJob {  // limited MUSCL slope of cell (i, j) along dir from (m, c, p), one side's view
+    int i = 0, j = 0, dir = 0, side = 1;
+    int sub[3];
+  };
+  void rebuild();
+  void extrapolate_side(int s, std::vector<fluid::Primitive>& g);
+  bool real_on(std::size_t b, int s) const {
+    const BandCell& c = band_.cells()[b];
+    return c.sign == s && !c.covered();
+  }
+
+  const fluid::Solver& solver_;
+  GhostOptions options_;
+  Band band_, old_band_;
+  std::vector<fluid::Primitive> real_, gplus_, gminus_;
+  std::vector<Upwind> order_plus_, order_minus_;
+  std::vector<char> done_;
+  std::vector<Fix> fixes_;
+  std::vector<FaceJob> jobs_;
+  std::vector<fluid::Conserved> job_flux_;
+  std::vector<SlopeJob> slopes_;
+  KeyIndex<8> face_keys_;  // de-duplication of the jobs (storage kept between rebuilds)
+  KeyIndex<7> slope_keys_;
+  std::vector<fluid::Primitive> slope_val_, slope_d_;  // centre value and slope (dir frame)
+  std::vector<int> covered_;                           // band indices of covered interior cells
+  std::size_t swept_ = 0;
+  GhostTimers timers_;
+};
+
+}  // namespace ghost

@@ -1,0 +1,90 @@
+// Drivers that build a fluid::Solver with the ghost fluid hook directly (no case files): the
+// supersonic flat plate of ALGORITHM.md 4.1 and the piston problem. Used by the tests, the
+// benchmark, plate_run and scripts/validate_plate.sh.
+//
+// Units: rho_inf = 1, a_inf = 1, p_inf = 1 / gamma, so pressures scaled by rho a^2 and the
+// nondimensional lift is the force normal to the stream divided by the chord c (= 1 here).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fluid/flux.hpp"
+#include "ghost/exact_plate.hpp"
+#include "ghost/interface.hpp"
+
+namespace ghost {
+
+struct PlateSetup {
+  double alpha_deg = 18;
+  int nx = 85, ny = 50;  // on [0, 1.7] x [0, 1]
+  // Extra rows below y = 0 (the domain becomes [0, 1.7] x [-extra_below / ny, 1]); 0 is the
+  // project's reading of the domain. See docs/validation.md for why it matters at 18 degrees.
+  int extra_below = 0;
+  double shift_y = 0;  // move the plate up by shift_y * h (tests the tip's place in its cell)
+  double mach = 1.8, gamma = 1.4;
+  fluid::FluxKind flux = fluid::FluxKind::kRoe;
+  double cfl = 0.5;
+  double thickness_cells = 0.5;  // h_s = thickness_cells * h
+  double band_cells = 4.0;
+  // Steady criterion: the relative change of the lift per unit flow time over a window T_w,
+  //   |L(t) - L(t - T_w)| / (|L(t)| T_w) < tol,  T_w = window,
+  // checked every check_interval, at `checks` consecutive checks and after t >= min_time; or stop
+  // at max_time. (The window keeps the limiter's 1e-5 flicker of the lift from being read as
+  // unsteadiness.) Time unit: h_ref / a_inf with the chord = 1, so the stream crosses the chord in
+  // 1 / 1.8.
+  double tol = 1e-3, check_interval = 0.05, window = 0.5, min_time = 2.0, max_time = 40.0;
+  int checks = 3;
+  int threads = 0;
+  // Start from the exact leading-edge wave solution instead of the free stream everywhere. An
+  // impulsive start at 18 degrees (M = 1.08 behind the shock) leaves a detached bow shock that
+  // does not wash out; see docs/ghost.md.
+  bool exact_start = true;
+};
+
+struct Profile {
+  std::string name;                   // "center", "above_le", "below_te"
+  double y = 0;                       // the row's cell-centre ordinate
+  std::vector<double> x, p, p_exact;  // p / p_inf at the row's cell centres
+  std::vector<int> covered;           // 1 where the cell lies inside the rod's thickness
+};
+
+struct PlateResult {
+  PlateSetup setup;
+  PlateExact exact;
+  double lift = 0, lift_exact = 0, lift_error_pct = 0;
+  double p_windward = 0, p_leeward = 0;  // p / p_inf, mean over the middle half of the chord
+  long steps = 0;
+  double time = 0;      // flow time reached
+  double rate = 0;      // last relative lift change per unit time
+  bool steady = false;  // stopped by the criterion (false: max_time)
+  double wall_seconds = 0, band_seconds = 0;
+  std::size_t band_size = 0, corrected = 0, covered = 0;
+  std::vector<Profile> profiles;
+  std::vector<double> face_s, face_p_windward, face_p_leeward;  // along the chord, p / p_inf
+  std::vector<double> lift_history_t, lift_history;
+  std::vector<double> field_p, field_mach;  // final p / p_inf and Mach, row-major (j * nx + i)
+};
+
+Rod plate_rod(const PlateSetup& s);
+PlateResult run_plate(const PlateSetup& s);
+
+struct PistonSetup {
+  int nx = 200, ny = 4;  // on [0, 1] x [0, ny / nx]
+  double up = 0.5;       // piston speed (gas at rest: rho = 1, p = 1 / gamma, c = 1)
+  double x_start = 0.2, t_end = 0.3, gamma = 1.4;
+  fluid::FluxKind flux = fluid::FluxKind::kRoe;
+  double cfl = 0.5, thickness_cells = 0.5;
+  int threads = 0;
+};
+
+struct PistonResult {
+  double speed = 0, speed_exact = 0;  // measured between t_end / 2 and t_end
+  double p_shocked = 0, p_shocked_exact = 0;
+  double piston_x = 0;
+  long steps = 0;
+  std::size_t swept = 0;  // cells swept over by the rod, repaired by move_rod
+};
+PistonResult run_piston(const PistonSetup& s);
+
+}  // namespace ghost

@@ -1,0 +1,367 @@
+// The two-sided ghost fluid method (ALGORITHM.md 3). See ghost_fluid.hpp and docs/ghost.md.
+#include "ghost/ghost_fluid.hpp"
+
+#include "fluid/muscl.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+namespace ghost {
+namespace {
+
+using fluid::Primitive;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void axpy(Primitive& acc, double w, const Primitive& q) {
+  acc.rho += w * q.rho, acc.u += w * q.u, acc.v += w * q.v, acc.p += w * q.p;
+}
+
+constexpr int kOffsets[8][2] = {{-2, 0}, {-1, 0}, {1, 0}, {2, 0}, {0, -2}, {0, -1}, {0, 1}, {0, 2}};
+
+}  // namespace
+
+GhostFluid::GhostFluid(const fluid::Solver& solver, const Rod& rod, GhostOptions options)
+    : solver_(solver), options_(options) {
+  if (!(options_.band_cells >= 3.0))
+    throw std::invalid_argument("ghost: band_cells " + std::to_string(options_.band_cells) +
+                                " is too narrow; the MUSCL stencil needs at least 3");
+  const auto t0 = Clock::now();
+  band_.build(solver.grid(), solver.state().ext, rod, options_.band_cells);
+  rebuild();
+  timers_.build += seconds_since(t0);
+}
+
+// Orders each side's ghost cells causally and finds the cells whose stencils need ghosts.
+void GhostFluid::rebuild() {
+  const auto& cells = band_.cells();
+  const std::size_t n = cells.size();
+  real_.assign(n, {}), gplus_.assign(n, {}), gminus_.assign(n, {});
+  const fluid::Grid& g = band_.grid();
+  for (int s : {1, -1}) {
+    std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
+    order.clear();
+    std::vector<std::pair<double, int>> keys;
+    for (std::size_t b = 0; b < n; ++b)
+      if (!real_on(b, s)) {
+        // psi_s: distance measured positive towards side s; information travels down psi_s
+        const double psi = (cells[b].sign == s ? 1.0 : -1.0) * cells[b].dist;
+        keys.emplace_back(-psi, int(b));
+      }
+    std::sort(keys.begin(), keys.end());
+    for (const auto& [key, b] : keys) {
+      const BandCell& c = cells[std::size_t(b)];
+      const double side = c.sign == s ? 1.0 : -1.0;
+      const double gx = side * c.dir.x, gy = side * c.dir.y;  // grad psi_s: towards the source
+      Upwind u;
+      u.self = b;
+      if (gx != 0) u.nx = band_.find(c.i + (gx > 0 ? 1 : -1), c.j), u.wx = std::abs(gx) / g.dx;
+      if (gy != 0) u.ny = band_.find(c.i, c.j + (gy > 0 ? 1 : -1)), u.wy = std::abs(gy) / g.dy;
+      order.push_back(u);
+    }
+  }
+  fixes_.clear(), covered_.clear();
+  for (std::size_t b = 0; b < n; ++b) {
+    const BandCell& c = cells[b];
+    if (c.i < 0 || c.j < 0 || c.i >= g.nx || c.j >= g.ny) continue;
+    if (c.covered()) {
+      covered_.push_back(int(b));
+      continue;
+    }
+    Fix f;
+    f.i = c.i, f.j = c.j, f.side = c.sign;
+    const double hr = 0.5 * band_.rod().thickness;
+    bool any = false;
+    const Vec2 pc{g.xc(c.i), g.yc(c.j)};
+    for (int k = 0; k < 8; ++k) {
+      const int m = band_.find(c.i + kOffsets[k][0], c.j + kOffsets[k][1]);
+      f.sub[k] = -1;
+      if (m < 0) continue;
+      const BandCell& cm = cells[std::size_t(m)];
+      // every point of the segment c-m lies within |c - m| of both ends, so it cannot reach
+      // the thickened rod when either end is farther than h_s / 2 + |c - m| from it
+      const double len = std::abs(kOffsets[k][0]) * g.dx + std::abs(kOffsets[k][1]) * g.dy;
+      const bool near = std::max(c.dist, cm.dist) - len <= hr;
+      if (cm.covered() ||
+          (near && band_.crosses_near(pc, {g.xc(cm.i), g.yc(cm.j)}, c.seg, cm.seg))) {
+        f.sub[k] = m;
+        any = true;
+      }
+    }
+    if (any) fixes_.push_back(f);
+  }
+  // The four faces of each corrected cell as flux jobs. Two cells of one side with no crossing
+  // between them see the same four stencil values at their common face (the stencil is a
+  // straight line), so their face flux is computed once.
+  jobs_.clear(), slopes_.clear();
+  KeyIndex<8>& seen = face_keys_;
+  KeyIndex<7>& seen_slope = slope_keys_;
+  seen.reset(4 * fixes_.size()), seen_slope.reset(4 * fixes_.size());
+  auto slope_of = [&](const FaceJob& job, int q) {  // slope of stencil cell q (1 or 2)
+    SlopeJob sj;
+    sj.dir = job.dir, sj.side = job.side;
+    sj.i = job.i + (job.dir == 0 ? q : 0), sj.j = job.j + (job.dir == 1 ? q : 0);
+    for (int r = 0; r < 3; ++r)
+      sj.sub[r] = job.sub[q - 1 + r];
+    const std::array<int, 7> key{sj.i, sj.j, sj.dir, sj.side, sj.sub[0], sj.sub[1], sj.sub[2]};
+    bool fresh = false;
+    const int at = seen_slope.find_or_insert(key, int(slopes_.size()), fresh);
+    if (fresh) slopes_.push_back(sj);
+    return at;
+  };
+  for (Fix& f : fixes_) {
+    for (int k = 0; k < 4; ++k) {
+      const int dir = k / 2, plus = k % 2;
+      FaceJob job;
+      job.dir = dir, job.side = f.side;
+      // stencil of the face: offsets -2..+1 (face - 1/2) or -1..+2 (face + 1/2) along dir
+      const int first = plus ? -1 : -2;
+      job.i = f.i + (dir == 0 ? first : 0), job.j = f.j + (dir == 1 ? first : 0);
+      for (int q = 0; q < 4; ++q) {
+        const int off = first + q;  // offset of stencil cell q from the cell
+        job.sub[q] = off == 0 ? -1 : f.sub[4 * dir + (off < 0 ? off + 2 : off + 1)];
+      }
+      // key: face position, direction, side and the substitution pattern
+      const std::array<int, 8> key{job.i,      job.j,      dir,        f.side,
+                                   job.sub[0], job.sub[1], job.sub[2], job.sub[3]};
+      bool fresh = false;
+      const int at = seen.find_or_insert(key, int(jobs_.size()), fresh);
+      if (fresh) {
+        job.slope[0] = slope_of(job, 1), job.slope[1] = slope_of(job, 2);
+        jobs_.push_back(job);
+      }
+      f.face[k] = at;
+    }
+  }
+  job_flux_.assign(jobs_.size(), {});
+  slope_val_.assign(slopes_.size(), {}), slope_d_.assign(slopes_.size(), {});
+}
+
+void GhostFluid::extrapolate_side(int s, std::vector<Primitive>& gv) {
+  const auto& cells = band_.cells();
+  const std::size_t n = cells.size();
+  done_.assign(n, 0);
+  for (std::size_t b = 0; b < n; ++b)
+    if (real_on(b, s)) gv[b] = real_[b], done_[b] = 1;
+  // Eq. (22) at steady state, N . grad q = 0, with upwind differences along N:
+  //   |N_x| (q - q_x,up) / dx + |N_y| (q - q_y,up) / dy = 0,
+  // solved cell by cell in order of decreasing psi_s, so each cell's upwind neighbours are
+  // final when it is reached (one ordered sweep is the converged pseudo-time solution).
+  const std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
+  std::vector<int> pending;
+  for (const Upwind& u : order) {
+    Primitive acc{};
+    double w = 0;
+    if (u.nx >= 0 && done_[std::size_t(u.nx)]) axpy(acc, u.wx, gv[std::size_t(u.nx)]), w += u.wx;
+    if (u.ny >= 0 && done_[std::size_t(u.ny)]) axpy(acc, u.wy, gv[std::size_t(u.ny)]), w += u.wy;
+    if (w > 0) {
+      const double iw = 1.0 / w;
+      gv[std::size_t(u.self)] = {acc.rho * iw, acc.u * iw, acc.v * iw, acc.p * iw};
+      done_[std::size_t(u.self)] = 1;
+    } else {
+      pending.push_back(u.self);
+    }
+  }
+  // Rare (corners of the band, a degenerate normal): average the finished 8-neighbours; two
+  // passes, then the mean of the side's real cells.
+  for (int pass = 0; pass < 2 && !pending.empty(); ++pass) {
+    std::vector<int> still;
+    for (int b : pending) {
+      const BandCell& c = cells[std::size_t(b)];
+      Primitive acc{};
+      double w = 0;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int m = band_.find(c.i + di, c.j + dj);
+          if (m >= 0 && m != b && done_[std::size_t(m)]) axpy(acc, 1.0, gv[std::size_t(m)]), w += 1;
+        }
+      if (w > 0) {
+        gv[std::size_t(b)] = {acc.rho / w, acc.u / w, acc.v / w, acc.p / w};
+        done_[std::size_t(b)] = 1;
+      } else {
+        still.push_back(b);
+      }
+    }
+    pending.swap(still);
+  }
+  if (!pending.empty()) {
+    Primitive mean{};
+    double w = 0;
+    for (std::size_t b = 0; b < n; ++b)
+      if (real_on(b, s)) axpy(mean, 1.0, real_[b]), w += 1;
+    for (int b : pending)
+      gv[std::size_t(b)] = w > 0 ? Primitive{mean.rho / w, mean.u / w, mean.v / w, mean.p / w}
+                                 : real_[std::size_t(b)];
+  }
+  // Eq. (23): v_ghost = (2 v_S . n - v_F . n) n + (v_F . t) t = v_F - 2 ((v_F - v_S) . n) n,
+  // with n the level-set normal (eq. 24) and v_S the rod's velocity at the closest point.
+  const Rod& rod = band_.rod();
+  for (const Upwind& u : order) {
+    const BandCell& c = cells[std::size_t(u.self)];
+    Primitive& q = gv[std::size_t(u.self)];
+    const Vec2 vs = rod.velocity_at(std::size_t(c.seg), c.s);
+    const double rel = (q.u - vs.x) * c.dir.x + (q.v - vs.y) * c.dir.y;
+    q.u -= 2.0 * rel * c.dir.x, q.v -= 2.0 * rel * c.dir.y;
+  }
+}
+
+void GhostFluid::extrapolate_from(const std::vector<Primitive>& real) {
+  real_ = real;
+  extrapolate_side(1, gplus_);
+  extrapolate_side(-1, gminus_);
+}
+
+void GhostFluid::before_fluxes(const fluid::Grid& grid, const fluid::Field4& W) {
+  (void)grid;
+  const auto t0 = Clock::now();
+  const auto& cells = band_.cells();
+  for (std::size_t b = 0; b < cells.size(); ++b)
+    real_[b] = W.prim(cells[b].i, cells[b].j);
+  extrapolate_side(1, gplus_);
+  extrapolate_side(-1, gminus_);
+  timers_.extrapolate += seconds_since(t0);
+  ++timers_.stages;
+}
+
+void GhostFluid::refresh(const fluid::Field4& U) {
+  const auto& cells = band_.cells();
+  const fluid::Gas& gas = solver_.gas();
+  for (std::size_t b = 0; b < cells.size(); ++b)
+    real_[b] = fluid::to_primitive(U.cons(cells[b].i, cells[b].j), gas);
+  extrapolate_side(1, gplus_);
+  extrapolate_side(-1, gminus_);
+}
+
+void GhostFluid::correct_residual(const fluid::Grid& grid, const fluid::Field4& W,
+                                  fluid::Field4& R) {
+  const auto t0 = Clock::now();
+  const double idx = 1.0 / grid.dx, idy = 1.0 / grid.dy;
+  // MUSCL as in fluid/muscl.hpp, each distinct (cell, direction, side view) slope once:
+  //   W_L = W_1 + dW_1 / 2,  W_R = W_2 - dW_2 / 2,  flux = face_flux(W_L, W_R).
+  const fluid::Gas& gas = solver_.gas();
+  for (std::size_t n = 0; n < slopes_.size(); ++n) {
+    const SlopeJob& sj = slopes_[n];
+    const std::vector<Primitive>& g = sj.side > 0 ? gplus_ : gminus_;
+    Primitive v[3];
+    for (int r = 0; r < 3; ++r) {
+      const int i = sj.i + (sj.dir == 0 ? r - 1 : 0), j = sj.j + (sj.dir == 1 ? r - 1 : 0);
+      v[r] = sj.sub[r] >= 0 ? g[std::size_t(sj.sub[r])] : W.prim(i, j);
+      if (sj.dir == 1) v[r] = fluid::swap_uv(v[r]);
+    }
+    slope_val_[n] = v[1];
+    slope_d_[n] = fluid::limited_slope(v[0], v[1], v[2], gas);
+  }
+  for (std::size_t n = 0; n < jobs_.size(); ++n) {
+    const FaceJob& job = jobs_[n];
+    const std::size_t a = std::size_t(job.slope[0]), b = std::size_t(job.slope[1]);
+    const Primitive &wa = slope_val_[a], &da = slope_d_[a], &wb = slope_val_[b], &db = slope_d_[b];
+    const Primitive left{wa.rho + 0.5 * da.rho, wa.u + 0.5 * da.u, wa.v + 0.5 * da.v,
+                         wa.p + 0.5 * da.p};
+    const Primitive right{wb.rho - 0.5 * db.rho, wb.u - 0.5 * db.u, wb.v - 0.5 * db.v,
+                          wb.p - 0.5 * db.p};
+    const fluid::Conserved f = solver_.face_flux(left, right).flux;
+    job_flux_[n] = job.dir == 1 ? fluid::swap_uv(f) : f;
+  }
+  for (const Fix& f : fixes_) {
+    const auto& F = job_flux_;
+    R.set_cons(f.i, f.j,
+               idx * (F[std::size_t(f.face[0])] - F[std::size_t(f.face[1])]) +
+                   idy * (F[std::size_t(f.face[2])] - F[std::size_t(f.face[3])]));
+  }
+  for (int b : covered_) {
+    const BandCell& c = band_.cells()[std::size_t(b)];
+    R.set_cons(c.i, c.j, {});
+  }
+  timers_.fluxes += seconds_since(t0);
+}
+
+void GhostFluid::after_update(const fluid::Grid& grid, fluid::Field4& U) {
+  (void)grid;
+  const fluid::Gas& gas = solver_.gas();
+  for (int b : covered_) {
+    const BandCell& c = band_.cells()[std::size_t(b)];
+    U.set_cons(c.i, c.j, fluid::to_conserved(ghost(std::size_t(b), c.sign), gas));
+  }
+}
+
+void GhostFluid::move_rod(const Rod& rod, fluid::Field4& U) {
+  const auto t0 = Clock::now();
+  refresh(U);  // ghosts of the final state at the old position
+  std::swap(band_, old_band_);
+  std::vector<Primitive> old_plus, old_minus;
+  old_plus.swap(gplus_), old_minus.swap(gminus_);
+  band_.build(solver_.grid(), U.ext, rod, options_.band_cells);
+  rebuild();
+  // Cells the rod swept over (their side changed where the closest point is inside the rod, not
+  // at a tip) or that it uncovered take the old ghost state of the side they are on now; covered
+  // cells take their own side's ghost so that they stay physical.
+  const fluid::Grid& g = band_.grid();
+  const fluid::Gas& gas = solver_.gas();
+  const int last = int(rod.segments()) - 1;
+  auto at_tip = [last](const BandCell& c) {
+    return (c.seg == 0 && c.s <= 0.0) || (c.seg == last && c.s >= 1.0);
+  };
+  swept_ = 0;
+  for (const BandCell& c : band_.cells()) {
+    if (c.i < 0 || c.j < 0 || c.i >= g.nx || c.j >= g.ny) continue;
+    const int ob = old_band_.find(c.i, c.j);
+    if (ob < 0) continue;
+    const BandCell& o = old_band_.cells()[std::size_t(ob)];
+    const bool was_hidden = o.covered() || (o.sign != c.sign && !at_tip(o) && !at_tip(c));
+    if (c.covered() || was_hidden) {
+      const Primitive& q = c.sign > 0 ? old_plus[std::size_t(ob)] : old_minus[std::size_t(ob)];
+      U.set_cons(c.i, c.j, fluid::to_conserved(q, gas));
+      if (!c.covered()) ++swept_;
+    }
+  }
+  timers_.build += seconds_since(t0);
+}
+
+fluid::Primitive GhostFluid::side_value(int i, int j, int side) const {
+  const int b = band_.find(i, j);
+  if (b < 0) return solver_.primitive(i, j);
+  return real_on(std::size_t(b), side) ? real_[std::size_t(b)] : ghost(std::size_t(b), side);
+}
+
+FacePressures GhostFluid::face_pressures(Vec2 xq, Vec2 n) const {
+  const fluid::Grid& g = band_.grid();
+  const double hr = 0.5 * band_.rod().thickness;
+  auto sample = [&](Vec2 x, int side) {
+    const double fx = (x.x - g.x0) / g.dx - 0.5, fy = (x.y - g.y0) / g.dy - 0.5;
+    // clamped to the block with its halo (a rod may leave the domain)
+    const int ng = band_.extent().ng;
+    const int i0 = std::clamp(int(std::floor(fx)), -ng, g.nx + ng - 2);
+    const int j0 = std::clamp(int(std::floor(fy)), -ng, g.ny + ng - 2);
+    const double ax = std::clamp(fx - i0, 0.0, 1.0), ay = std::clamp(fy - j0, 0.0, 1.0);
+    return (1 - ax) * (1 - ay) * side_value(i0, j0, side).p +
+           ax * (1 - ay) * side_value(i0 + 1, j0, side).p +
+           (1 - ax) * ay * side_value(i0, j0 + 1, side).p +
+           ax * ay * side_value(i0 + 1, j0 + 1, side).p;
+  };
+  return {sample(xq + hr * n, 1), sample(xq - hr * n, -1)};
+}
+
+Vec2 GhostFluid::force(int per_cell) const {
+  const Rod& rod = band_.rod();
+  const double h = std::max(band_.grid().dx, band_.grid().dy);
+  Vec2 f;
+  for (std::size_t k = 0; k < rod.segments(); ++k) {
+    const double len = norm(rod.points[k + 1] - rod.points[k]);
+    const int m = std::max(2, int(std::ceil(per_cell * len / h)));
+    const Vec2 n = rod.normal(k);
+    for (int q = 0; q < m; ++q) {
+      const FacePressures fp = face_pressures(rod.point_at(k, (q + 0.5) / m), n);
+      f = f + ((fp.p_minus - fp.p_plus) * len / m) * n;
+    }
+  }
+  return f;
+}
+
+}  // namespace ghost

@@ -1,0 +1,229 @@
+// Flat-plate and piston drivers (see plate.hpp).
+#include "ghost/plate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "fluid/solver.hpp"
+#include "ghost/ghost_fluid.hpp"
+
+namespace ghost {
+namespace {
+
+double deg(double a) {
+  return a * std::numbers::pi / 180.0;
+}
+
+struct Loads {
+  double lift = 0, p_windward = 0, p_leeward = 0;
+  std::vector<double> s, pw, pl;
+};
+
+// Lift = integral over the rod of (p_minus - p_plus) n_y ds, midpoint rule with two points per
+// cell along each segment; plateaus: mean p over the middle half of the chord.
+Loads plate_loads(const GhostFluid& gf, double h, double p_inf) {
+  const Rod& rod = gf.rod();
+  Loads L;
+  double sum_w = 0, sum_l = 0;
+  int count = 0;
+  for (std::size_t k = 0; k < rod.segments(); ++k) {
+    const double len = norm(rod.points[k + 1] - rod.points[k]);
+    const int m = std::max(4, 2 * int(std::ceil(len / h)));
+    const Vec2 n = rod.normal(k);
+    for (int q = 0; q < m; ++q) {
+      const double s = (q + 0.5) / m;
+      const FacePressures fp = gf.face_pressures(rod.point_at(k, s), n);
+      L.lift += (fp.p_minus - fp.p_plus) * n.y * len / m;
+      L.s.push_back(s), L.pw.push_back(fp.p_minus / p_inf), L.pl.push_back(fp.p_plus / p_inf);
+      if (s > 0.25 && s < 0.75) sum_w += fp.p_minus, sum_l += fp.p_plus, ++count;
+    }
+  }
+  L.p_windward = sum_w / count / p_inf, L.p_leeward = sum_l / count / p_inf;
+  return L;
+}
+
+Profile row_profile(const fluid::Solver& solver, const GhostFluid& gf, const PlateExact& ex,
+                    const std::string& name, double y, double p_inf) {
+  const fluid::Grid& g = solver.grid();
+  Profile pr;
+  pr.name = name;
+  const int j = std::clamp(int(std::floor((y - g.y0) / g.dy)), 0, g.ny - 1);
+  pr.y = g.yc(j);
+  for (int i = 0; i < g.nx; ++i) {
+    const int b = gf.band().find(i, j);
+    const bool cov = b >= 0 && gf.band().cells()[std::size_t(b)].covered();
+    pr.x.push_back(g.xc(i));
+    pr.p.push_back(solver.primitive(i, j).p / p_inf);
+    pr.p_exact.push_back(ex.pressure(g.xc(i), pr.y));
+    pr.covered.push_back(cov ? 1 : 0);
+  }
+  return pr;
+}
+
+}  // namespace
+
+Rod plate_rod(const PlateSetup& s) {
+  const double t = std::tan(deg(s.alpha_deg));
+  const double h = std::max(1.7 / s.nx, 1.0 / s.ny);
+  Rod rod;
+  const double dy = s.shift_y * h;
+  rod.points = {{0.35, 0.5 + 0.5 * t + dy}, {1.35, 0.5 - 0.5 * t + dy}};
+  rod.velocity = {{0, 0}, {0, 0}};
+  rod.thickness = s.thickness_cells * h;
+  return rod;
+}
+
+PlateResult run_plate(const PlateSetup& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlateResult r;
+  r.setup = s;
+  fluid::Grid grid;
+  grid.nx = s.nx, grid.ny = s.ny + s.extra_below, grid.dx = 1.7 / s.nx, grid.dy = 1.0 / s.ny;
+  grid.y0 = -s.extra_below * grid.dy;
+  fluid::Gas gas;
+  gas.gamma = s.gamma;
+  const double p_inf = 1.0 / s.gamma;
+  const fluid::Primitive inflow{1.0, s.mach, 0.0, p_inf};
+  fluid::Boundaries bc;
+  bc.left.kind = fluid::BcKind::kInflow, bc.left.inflow = inflow;
+  bc.right.kind = bc.bottom.kind = bc.top.kind = fluid::BcKind::kOutflow;
+  fluid::SolverOptions opt;
+  opt.flux = s.flux, opt.cfl = s.cfl, opt.threads = s.threads;
+  fluid::Solver solver(grid, gas, bc, opt);
+  const Rod rod = plate_rod(s);
+  r.exact = plate_exact(s.mach, deg(s.alpha_deg), s.gamma, rod.points[0].x, rod.points[0].y,
+                        rod.points[1].x, rod.points[1].y);
+  if (s.exact_start) {
+    solver.set_initial([&](double x, double y) {
+      const PlateExact::State q = r.exact.state(x, y);
+      return fluid::Primitive{q.rho, q.u, q.v, q.p};
+    });
+  } else {
+    solver.set_initial([&](double, double) { return inflow; });
+  }
+  GhostOptions gopt;
+  gopt.band_cells = s.band_cells;
+  GhostFluid gf(solver, rod, gopt);
+  solver.set_stage_hook(&gf);
+  const double h = std::max(grid.dx, grid.dy);
+  r.lift_exact = r.exact.lift();
+
+  double t_check = s.check_interval;
+  const std::size_t lag = std::size_t(std::max(1.0, std::round(s.window / s.check_interval)));
+  int quiet = 0;
+  Loads loads;
+  while (solver.time() < s.max_time) {
+    const double dt = std::min(solver.stable_dt(), t_check - solver.time() + 1e-14);
+    solver.step(dt);
+    if (solver.time() + 1e-12 >= t_check) {
+      gf.refresh(solver.state());
+      loads = plate_loads(gf, h, p_inf);
+      const double t = solver.time();
+      r.lift_history_t.push_back(t), r.lift_history.push_back(loads.lift);
+      const std::size_t n = r.lift_history.size();
+      if (n > lag) {
+        const double dl = loads.lift - r.lift_history[n - 1 - lag];
+        const double dtw = t - r.lift_history_t[n - 1 - lag];
+        r.rate = std::abs(dl) / (std::abs(loads.lift) * dtw);
+        quiet = r.rate < s.tol ? quiet + 1 : 0;
+      }
+      t_check += s.check_interval;
+      if (t >= s.min_time && quiet >= s.checks) {
+        r.steady = true;
+        break;
+      }
+    }
+  }
+  gf.refresh(solver.state());
+  loads = plate_loads(gf, h, p_inf);
+  r.lift = loads.lift;
+  r.lift_error_pct = 100.0 * std::abs(r.lift - r.lift_exact) / r.lift_exact;
+  r.p_windward = loads.p_windward, r.p_leeward = loads.p_leeward;
+  r.face_s = loads.s, r.face_p_windward = loads.pw, r.face_p_leeward = loads.pl;
+  r.steps = solver.steps(), r.time = solver.time();
+  r.band_size = gf.band().size(), r.corrected = gf.corrected_cells(),
+  r.covered = gf.covered_cells();
+  r.band_seconds = gf.timers().extrapolate + gf.timers().fluxes + gf.timers().build;
+  r.profiles.push_back(row_profile(solver, gf, r.exact, "center", 0.5, p_inf));
+  r.profiles.push_back(row_profile(solver, gf, r.exact, "above_le", rod.points[0].y + h, p_inf));
+  r.profiles.push_back(row_profile(solver, gf, r.exact, "below_te", rod.points[1].y - h, p_inf));
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < s.nx; ++i) {
+      const fluid::Primitive w = solver.primitive(i, j);
+      r.field_p.push_back(w.p / p_inf);
+      r.field_mach.push_back(std::hypot(w.u, w.v) / gas.sound_speed(w.rho, w.p));
+    }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+// x where p falls through p_mid, scanning the row leftwards from the right boundary.
+double shock_position(const fluid::Solver& solver, int j, double p_mid) {
+  const fluid::Grid& g = solver.grid();
+  for (int i = g.nx - 2; i >= 0; --i) {
+    const double pa = solver.primitive(i, j).p, pb = solver.primitive(i + 1, j).p;
+    if (pa >= p_mid && pb < p_mid) return g.xc(i) + g.dx * (pa - p_mid) / (pa - pb);
+  }
+  return g.x0;
+}
+}  // namespace
+
+PistonResult run_piston(const PistonSetup& s) {
+  PistonResult r;
+  fluid::Grid grid;
+  grid.nx = s.nx, grid.ny = s.ny, grid.dx = 1.0 / s.nx, grid.dy = grid.dx;
+  fluid::Gas gas;
+  gas.gamma = s.gamma;
+  const double p0 = 1.0 / s.gamma;
+  const fluid::Primitive rest{1.0, 0.0, 0.0, p0};
+  fluid::Boundaries bc;
+  bc.left.kind = bc.right.kind = fluid::BcKind::kOutflow;
+  bc.bottom.kind = bc.top.kind = fluid::BcKind::kPeriodic;
+  fluid::SolverOptions opt;
+  opt.flux = s.flux, opt.cfl = s.cfl, opt.threads = s.threads;
+  fluid::Solver solver(grid, gas, bc, opt);
+  solver.set_initial([&](double, double) { return rest; });
+  const double ly = s.ny * grid.dy, h = grid.dx;
+  // node 0 on top, node 1 below: tangent -y, positive normal +x (the shocked side is +)
+  Rod rod;
+  rod.points = {{s.x_start, ly + 0.5}, {s.x_start, -0.5}};
+  rod.velocity = {{s.up, 0}, {s.up, 0}};
+  rod.thickness = s.thickness_cells * h;
+  GhostFluid gf(solver, rod, {});
+  solver.set_stage_hook(&gf);
+  r.speed_exact = piston_shock_speed(s.up, 1.0, s.gamma);
+  r.p_shocked_exact = p0 + 1.0 * r.speed_exact * s.up;
+  const double p_mid = 0.5 * (p0 + r.p_shocked_exact);
+  double x_half = 0, t_half = 0;
+  bool have_half = false;
+  double xp = s.x_start;
+  while (solver.time() < s.t_end - 1e-14) {
+    const double target = have_half ? s.t_end : 0.5 * s.t_end;
+    const double dt_b = h / s.up;  // eq. (27): the rod crosses at most one cell per step
+    const double dt = std::min({solver.stable_dt(), dt_b, target - solver.time()});
+    solver.step(dt);
+    xp += s.up * dt;
+    rod.points[0].x = rod.points[1].x = xp;
+    gf.move_rod(rod, solver.state());
+    r.swept += gf.swept_cells();
+    if (!have_half && solver.time() >= 0.5 * s.t_end - 1e-14) {
+      x_half = shock_position(solver, s.ny / 2, p_mid), t_half = solver.time(), have_half = true;
+    }
+  }
+  const double x_end = shock_position(solver, s.ny / 2, p_mid);
+  r.speed = (x_end - x_half) / (solver.time() - t_half);
+  // shocked pressure: mean between the piston and the shock, away from both
+  const double xa = xp + 0.25 * (x_end - xp), xb = xp + 0.75 * (x_end - xp);
+  double sum = 0;
+  int n = 0;
+  for (int i = 0; i < grid.nx; ++i)
+    if (grid.xc(i) > xa && grid.xc(i) < xb) sum += solver.primitive(i, s.ny / 2).p, ++n;
+  r.p_shocked = n > 0 ? sum / n : 0;
+  r.piston_x = xp, r.steps = solver.steps();
+  return r;
+}
+
+}  // namespace ghost

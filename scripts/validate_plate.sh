@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Validation of the ghost fluid method on the supersonic flat plate (ALGORITHM.md 4.1):
+#   1. Mach 1.8 at 5, 10, 15, 18 degrees: plateau pressures on 85x50, 170x100 and 340x200 cells
+#      per unit, profiles and fields on 170 x 100 (h = 0.01);
+#   2. the lift convergence study at 18 degrees on 85x50, 170x100, 340x200, 680x400 cells per
+#      unit (h = 0.02 ... 0.0025), beside the paper's Table I, with the observed rate.
+# Each run stops when the relative change of the lift per unit flow time stays below TOL
+# (default 2e-4) for 3 checks 0.05 apart, after t >= 2 (a_inf = 1 units).
+#
+# Usage: scripts/validate_plate.sh [BUILD_DIR] [OUT_DIR]
+#   env: TOL (2e-4), FLUX (roe), THREADS (0: all), FINE (1: include 680x400; 0 to skip),
+#        ANGLE_GRID (170: the profiles), ANGLE_GRIDS ("85 170 340": the plateaus), REUSE (1: keep
+#        runs already in OUT_DIR), EXTRA (1: the domain reaches y = -1 below the plate, see
+#        docs/validation.md; 0: the project's [0, 1.7] x [0, 1])
+# Writes runs into OUT_DIR (default BUILD_DIR/plate_runs), PNGs into docs/img/, prints tables.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build}
+out=${2:-$build/plate_runs}
+tol=${TOL:-2e-4}
+flux=${FLUX:-roe}
+threads=${THREADS:-0}
+fine=${FINE:-1}
+agrid=${ANGLE_GRID:-170}
+extra=${EXTRA:-1}
+exe=$build/bin/plate_run
+[[ -x $exe ]] || { echo "no $exe: build the plate_run target first (cmake --build $build --target plate_run)"; exit 1; }
+mkdir -p "$out"
+
+run() {  # alpha nx tag
+  local ny=$(( $2 * 50 / 85 ))
+  local below=0
+  [[ $extra == 1 ]] && below=$ny
+  if [[ -f $out/$3/summary.csv && ${REUSE:-0} == 1 ]]; then
+    echo "reusing $out/$3"
+  else
+    "$exe" --alpha "$1" --nx "$2" --ny "$ny" --extra-below "$below" --flux "$flux" --tol "$tol" \
+      --threads "$threads" --out "$out/$3"
+  fi
+}
+
+for g in ${ANGLE_GRIDS:-85 170 340}; do
+  for a in 5 10 15 18; do
+    [[ $a == 18 && $g != "$agrid" ]] && continue  # 18 degrees: the convergence runs
+    run "$a" "$g" "angle_${a}_${g}"
+  done
+done
+grids="85 170 340"
+[[ $fine == 1 ]] && grids="$grids 680"
+for n in $grids; do run 18 "$n" "conv_$n"; done
+
+py=${PYTHON:-/usr/bin/python3}
+[[ -x $py ]] || py=python3
+"$py" "$root/scripts/plot_plate.py" "$out" "$root/docs/img" "$agrid"
