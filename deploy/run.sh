@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and run the built-in default case (or the case given).
-#   deploy/run.sh [CASE.textproto] [fluid_run options...]
+# The main job: set up, build, and run the built-in default case through the services: the rigid
+# plate at 18 degrees in a Mach 1.8 stream (cases/plate_18.textproto), printing its lift and
+# plateau pressures against the exact values. Any coupled case and launcher option can be given:
+#   deploy/run.sh [CASE.textproto] [deploy/launch.sh options...]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$root/deploy/build.sh"
-build=${THINFSI_BUILD_DIR:-$root/build}
-case_file=${1:-$root/cases/sod_x.textproto}
+case_file=${1:-$root/cases/plate_18.textproto}
 shift || true
 cd "$root"
-"$build/bin/fluid_run" "$case_file" "$@"
+exec bash "$root/deploy/launch.sh" "$case_file" "$@"

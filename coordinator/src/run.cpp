@@ -1,6 +1,8 @@
 // The run loop around the coupled step: held phase, outputs, history, progress.
 #include "coordinator/run.hpp"
 
+#include "coordinator/checkpoints.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,16 +22,34 @@ std::string output_name(const std::string& prefix, int index) {
 
 class History {
  public:
-  explicit History(const std::string& path) {
+  // A new history, or (keep_lines > 0) the first keep_lines lines of the existing one continued.
+  History(const std::string& path, std::int64_t keep_lines) {
     if (path.empty()) return;
-    out_.open(path);
+    if (keep_lines > 0) {
+      std::ifstream in(path);
+      std::string line, kept;
+      for (std::int64_t n = 0; n < keep_lines && std::getline(in, line); ++n)
+        kept += line + '\n';
+      in.close();
+      out_.open(path, std::ios::trunc);
+      out_ << kept;
+      lines_ = keep_lines;
+    } else {
+      out_.open(path);
+      out_ << "phase,step,time,dt,dt_fluid,dt_b,dt_structure,limiter,max_speed,residual,"
+              "kinetic,strain,external_work,step_seconds,messaging_seconds\n";
+      lines_ = 1;
+    }
     if (!out_) throw std::runtime_error("cannot write the history file " + path);
-    out_ << "phase,step,time,dt,dt_fluid,dt_b,dt_structure,limiter,max_speed,residual,"
-            "kinetic,strain,external_work,step_seconds,messaging_seconds\n"
-         << std::setprecision(10);
+    out_ << std::setprecision(10);
+  }
+  std::int64_t lines() const { return lines_; }
+  void flush() {
+    if (out_.is_open()) out_.flush();
   }
   void add(const char* phase, const StepRecord& r) {
     if (!out_.is_open()) return;
+    ++lines_;
     out_ << phase << ',' << r.step << ',' << r.time << ',' << r.dt << ',' << r.dt_fluid << ','
          << r.dt_b << ',' << r.dt_structure << ',' << limiter_name(r.limiter) << ',' << r.max_speed
          << ',' << r.residual << ',' << r.energies.kinetic << ',' << r.energies.strain << ','
@@ -38,6 +58,7 @@ class History {
 
  private:
   std::ofstream out_;
+  std::int64_t lines_ = 0;
 };
 
 void report(std::ostream& progress, const char* phase, const StepRecord& r, const RunSummary& s) {
@@ -55,25 +76,59 @@ bool stop_requested(const RunOptions& o) {
 
 RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& progress) {
   RunSummary summary;
-  History history(options.history_path);
   const auto every = std::max<std::int64_t>(1, options.progress_every);
+  const bool checkpoints = !options.checkpoint_dir.empty();
+
+  // Where the run starts: from scratch, or from the last checkpoint record.
+  CheckpointRecord state;
+  state.phase = options.hold.enabled ? "held" : "coupled";
+  if (options.resume) {
+    const std::optional<CheckpointRecord> record = read_record(options.checkpoint_dir);
+    if (!record)
+      throw std::invalid_argument("--resume: no checkpoint record in " + options.checkpoint_dir +
+                                  " (a run writes one at its checkpoints and when it stops)");
+    state = *record;
+    coupled.restore(options.checkpoint_dir + "/" + state.prefix);
+    progress << "resumed from " << state.prefix << " (" << state.phase << " phase, "
+             << state.held_steps << " held + " << state.steps << " coupled steps)" << std::endl;
+  }
+  History history(options.history_path, options.resume ? state.history_lines : 0);
+  summary.held_steps = state.held_steps;
+  summary.steps = state.steps;
+  summary.time = coupled.time();
+
+  std::string previous_checkpoint = options.resume ? state.prefix : "";
+  auto checkpoint = [&] {
+    if (!checkpoints) return;
+    char name[32];
+    std::snprintf(name, sizeof name, "checkpoint_%08lld",
+                  static_cast<long long>(summary.held_steps + summary.steps));
+    if (name == previous_checkpoint) return;  // nothing happened since the last one
+    coupled.checkpoint(options.checkpoint_dir + "/" + name);
+    history.flush();
+    state.prefix = name, state.held_steps = summary.held_steps, state.steps = summary.steps;
+    state.time = coupled.time(), state.history_lines = history.lines();
+    write_record(options.checkpoint_dir, state);
+    prune_checkpoints(options.checkpoint_dir, name, previous_checkpoint);
+    previous_checkpoint = name;
+    progress << "checkpoint " << name << " at t = " << coupled.time() << std::endl;
+  };
 
   // The held phase: the structure fixed and at rest, the fluid stepped towards a steady state.
-  if (options.hold.enabled) {
+  if (options.hold.enabled && state.phase == "held") {
     if (options.hold.max_time <= 0.0 && options.hold.max_steps <= 0 &&
         options.hold.tolerance <= 0.0) {
       throw std::invalid_argument(
           "the held phase has no end: give it a maximum time, a maximum number of steps or a "
           "residual tolerance (HoldOptions max_time, max_steps, tolerance)");
     }
-    double t_held = 0.0;
     for (;;) {
-      if (stop_requested(options)) return summary.stopped = true, summary;
-      if (options.hold.max_time > 0.0 && t_held >= options.hold.max_time) break;
+      if (stop_requested(options)) return checkpoint(), summary.stopped = true, summary;
+      if (options.hold.max_time > 0.0 && state.held_time >= options.hold.max_time) break;
       if (options.hold.max_steps > 0 && summary.held_steps >= options.hold.max_steps) break;
       const double t_stop = options.hold.max_time > 0.0 ? options.hold.max_time : cosim::kInfinity;
-      StepRecord r = coupled.held_step(t_stop, t_held);
-      t_held = r.time;
+      StepRecord r = coupled.held_step(t_stop, state.held_time);
+      state.held_time = r.time;
       ++summary.held_steps;
       summary.step_seconds += r.step_seconds;
       summary.messaging_seconds += r.messaging_seconds;
@@ -85,27 +140,31 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
         break;
       }
     }
+    state.phase = "coupled";
   }
 
   // The coupled phase (Algorithm 1), with outputs at t = k * output_interval.
-  int output_index = 0;
   auto write_output = [&] {
     if (options.output_prefix.empty()) return;
-    const cosim::Output o{output_name(options.output_prefix, output_index++), coupled.time(),
+    const cosim::Output o{output_name(options.output_prefix, state.output_index++), coupled.time(),
                           coupled.steps()};
     coupled.fluid().output(o);
     coupled.structure().output(o);
   };
-  write_output();
+  if (!options.resume || state.output_index == 0) write_output();
   const double eps = 1e-12 * std::max(1.0, std::abs(options.t_end));
+  auto next_multiple = [&](double interval) {
+    return (std::floor((coupled.time() + eps) / interval) + 1.0) * interval;
+  };
+  double next_checkpoint = options.checkpoint_interval > 0.0
+                               ? next_multiple(options.checkpoint_interval)
+                               : cosim::kInfinity;
   while (coupled.time() < options.t_end - eps) {
-    if (stop_requested(options)) return summary.stopped = true, summary;
+    if (stop_requested(options)) return checkpoint(), summary.stopped = true, summary;
     if (options.max_steps > 0 && summary.steps >= options.max_steps) break;
     double t_stop = options.t_end;
-    if (options.output_interval > 0.0) {
-      const double k = std::floor((coupled.time() + eps) / options.output_interval) + 1.0;
-      t_stop = std::min(t_stop, k * options.output_interval);
-    }
+    if (options.output_interval > 0.0)
+      t_stop = std::min(t_stop, next_multiple(options.output_interval));
     StepRecord r = coupled.step(t_stop);
     ++summary.steps;
     summary.time = r.time;
@@ -116,8 +175,13 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     if (r.time == t_stop && options.output_interval > 0.0 && r.time < options.t_end - eps) {
       write_output();
     }
+    if (r.time >= next_checkpoint - eps && r.time < options.t_end - eps) {
+      checkpoint();
+      next_checkpoint = next_multiple(options.checkpoint_interval);
+    }
   }
   write_output();
+  checkpoint();
   summary.time = coupled.time();
   return summary;
 }

@@ -2,7 +2,7 @@
 # that touches generated protobuf code.
 add_library(thinfsi_fluid_app STATIC case_setup.cpp checkpoint.cpp snapshot.cpp)
 target_include_directories(thinfsi_fluid_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(thinfsi_fluid_app PUBLIC thinfsi_fluid thinfsi_common thinfsi_proto
+target_link_libraries(thinfsi_fluid_app PUBLIC thinfsi_fluid thinfsi_ghost thinfsi_common thinfsi_proto
                                         PRIVATE thinfsi_warnings)
 
 add_executable(fluid_run fluid_run.cpp)

@@ -4,7 +4,9 @@
 #include <sstream>
 
 #include "common/case_file.hpp"
+#include "coupled_case.pb.h"
 #include "fluid_case.pb.h"
+#include "ghost/exact_plate.hpp"
 
 namespace fluid_app {
 namespace {
@@ -79,20 +81,14 @@ std::function<fluid::Primitive(double, double)> vortex(const thinfsi::InitialSpe
   };
 }
 
-}  // namespace
-
-FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& origin) {
-  Checker ck(origin);
-  FluidSetup s;
-  s.name = c.name().empty() ? "fluid" : c.name();
-  for (char ch : s.name)
-    ck.require(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.',
-               "name", "use letters, digits, '_', '-', '.' only (it names the output folder)");
-
-  s.gas.gamma = c.gas().gamma() == 0 ? 1.4 : c.gas().gamma();
+// The flow part shared by standalone and coupled cases: gas, grid, boundaries, numerics, initial.
+void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec& grid_spec,
+               const thinfsi::BoundariesSpec& bounds, const thinfsi::InitialSpec& initial,
+               const thinfsi::NumericsSpec& numerics, FluidSetup& s) {
+  s.gas.gamma = gas.gamma() == 0 ? 1.4 : gas.gamma();
   ck.require(s.gas.gamma > 1, "gas.gamma", "must be greater than 1 (got " + num(s.gas.gamma) + ")");
 
-  const auto& g = c.grid();
+  const auto& g = grid_spec;
   ck.require(g.nx() >= 1, "grid.nx", "must be at least 1 (got " + std::to_string(g.nx()) + ")");
   ck.require(g.ny() >= 1, "grid.ny", "must be at least 1 (got " + std::to_string(g.ny()) + ")");
   ck.require(g.lx() > 0, "grid.lx", "the domain length must be positive (got " + num(g.lx()) + ")");
@@ -104,7 +100,7 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
             g.nx() > 0 ? g.lx() / g.nx() : 0,
             g.ny() > 0 ? g.ly() / g.ny() : 0};
 
-  const auto& b = c.boundaries();
+  const auto& b = bounds;
   s.boundaries = {side(ck, b.left(), "boundaries.left"), side(ck, b.right(), "boundaries.right"),
                   side(ck, b.bottom(), "boundaries.bottom"), side(ck, b.top(), "boundaries.top")};
   for (auto [lo, hi, name] : {std::tuple{&s.boundaries.left, &s.boundaries.right, "left/right"},
@@ -113,7 +109,7 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
                std::string("boundaries.") + name,
                "periodic sides come in pairs: make both PERIODIC or neither");
 
-  const auto& n = c.numerics();
+  const auto& n = numerics;
   try {
     s.options.flux = fluid::parse_flux_kind(n.flux().empty() ? "roe" : n.flux());
   } catch (const std::invalid_argument& e) {
@@ -131,7 +127,7 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
   ck.require(n.threads() >= 0, "numerics.threads", "must be >= 0 (0: all cores)");
   s.options.threads = n.threads();
 
-  const auto& ic = c.initial();
+  const auto& ic = initial;
   switch (ic.kind_case()) {
     case thinfsi::InitialSpec::kUniform: {
       check_state(ck, ic.uniform(), "initial.uniform");
@@ -157,10 +153,48 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
       check_state(ck, ic.vortex().background(), "initial.vortex.background");
       s.initial = vortex(ic.vortex(), s.gas.gamma);
       break;
+    case thinfsi::InitialSpec::kPlateWaves: {
+      const auto& pw = initial.plate_waves();
+      check_state(ck, pw.free_stream(), "initial.plate_waves.free_stream");
+      ck.require(pw.free_stream().v() == 0 && pw.free_stream().u() > 0,
+                 "initial.plate_waves.free_stream", "the stream must flow along +x (u > 0, v = 0)");
+      const double rho = pw.free_stream().rho(), p = pw.free_stream().p();
+      const double a = std::sqrt(s.gas.gamma * p / rho), mach = pw.free_stream().u() / a;
+      ck.require(mach > 1, "initial.plate_waves.free_stream", "the stream must be supersonic");
+      const double le_x = pw.leading_edge().x(), le_y = pw.leading_edge().y();
+      const double te_x = pw.trailing_edge().x(), te_y = pw.trailing_edge().y();
+      const double alpha = std::atan2(le_y - te_y, te_x - le_x);
+      if (mach > 1 && alpha > 0 && alpha < ghost::max_deflection(mach, s.gas.gamma)) {
+        const ghost::PlateExact exact =
+            ghost::plate_exact(mach, alpha, s.gas.gamma, le_x, le_y, te_x, te_y);
+        // The exact solution is in units of rho_inf and a_inf.
+        s.initial = [=](double x, double y) {
+          const ghost::PlateExact::State q = exact.state(x, y);
+          return fluid::Primitive{rho * q.rho, a * q.u, a * q.v, rho * a * a * q.p};
+        };
+      } else {
+        ck.require(false, "initial.plate_waves",
+                   "the plate must be nose-up (leading edge above the trailing edge) with an "
+                   "attached shock (angle below the detachment angle)");
+      }
+      break;
+    }
     default:
-      ck.require(false, "initial", "missing; give one of uniform, riemann, vortex");
+      ck.require(false, "initial", "missing; give one of uniform, riemann, vortex, plate_waves");
   }
+}
 
+}  // namespace
+
+FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& origin) {
+  Checker ck(origin);
+  FluidSetup s;
+  s.name = c.name().empty() ? "fluid" : c.name();
+  for (char ch : s.name)
+    ck.require(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.',
+               "name", "use letters, digits, '_', '-', '.' only (it names the output folder)");
+
+  fill_flow(ck, c.gas(), c.grid(), c.boundaries(), c.initial(), c.numerics(), s);
   if (c.has_body()) {
     const auto& bs = c.body();
     Body body;
@@ -199,6 +233,17 @@ FluidSetup load_fluid_case(const std::string& path, const std::vector<std::strin
   for (const auto& o : overrides)
     common::apply_override(c, o);
   return fluid_setup_from(c, path);
+}
+
+FluidSetup fluid_setup_from(const thinfsi::CoupledCase& c, const std::string& origin) {
+  Checker ck(origin);
+  FluidSetup s;
+  s.name = c.name().empty() ? "coupled" : c.name();
+  fill_flow(ck, c.gas(), c.grid(), c.boundaries(), c.initial(), c.numerics(), s);
+  s.output_directory = c.output().directory().empty() ? "runs/" + s.name : c.output().directory();
+  s.output_interval = c.output().interval();
+  ck.finish();
+  return s;
 }
 
 std::string fluid_case_text(const std::string& path, const std::vector<std::string>& overrides) {

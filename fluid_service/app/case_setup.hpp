@@ -13,7 +13,8 @@
 
 namespace thinfsi {
 class FluidCase;
-}
+class CoupledCase;
+}  // namespace thinfsi
 
 namespace fluid_app {
 
@@ -55,6 +56,9 @@ FluidSetup load_fluid_case(const std::string& path, const std::vector<std::strin
 
 // The same from an already parsed message; `origin` names it in errors.
 FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& origin);
+
+// The fluid part of a coupled case (no body, no stop rule: the coordinator owns those).
+FluidSetup fluid_setup_from(const thinfsi::CoupledCase& c, const std::string& origin);
 
 // The case a run used, in text format, for the run's folder.
 std::string fluid_case_text(const std::string& path, const std::vector<std::string>& overrides);

@@ -9,7 +9,8 @@ namespace {
 const char* kNames[4] = {"state/rho", "state/rho_u", "state/rho_v", "state/rho_E"};
 }
 
-void write_checkpoint(const fluid::Solver& solver, const std::string& path) {
+void write_checkpoint(const fluid::Solver& solver, const std::string& path,
+                      const std::vector<std::pair<std::string, std::vector<double>>>& extra) {
   const fluid::Grid& g = solver.grid();
   const fluid::Field4& U = solver.state();
   common::H5Writer h5(path);
@@ -26,10 +27,13 @@ void write_checkpoint(const fluid::Solver& solver, const std::string& path) {
   h5.write_attr("/", "dx", g.dx);
   h5.write_attr("/", "dy", g.dy);
   h5.write_attr("/", "kind", std::string("thinfsi fluid checkpoint"));
+  for (const auto& [name, values] : extra)
+    h5.write("extra/" + name, values, {values.size()});
   h5.commit();
 }
 
-void read_checkpoint(fluid::Solver& solver, const std::string& path) {
+std::vector<std::vector<double>> read_checkpoint(fluid::Solver& solver, const std::string& path,
+                                                 const std::vector<std::string>& extra) {
   const common::H5Reader h5(path);
   const fluid::Grid& g = solver.grid();
   auto mismatch = [&](const std::string& what) {
@@ -50,6 +54,10 @@ void read_checkpoint(fluid::Solver& solver, const std::string& path) {
         U[k][U.ext.idx(i, j)] = a[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)];
   }
   solver.set_time(h5.read_attr("/", "time"), long(h5.read_int("state/step").at(0)));
+  std::vector<std::vector<double>> out;
+  for (const std::string& name : extra)
+    out.push_back(h5.read("extra/" + name));
+  return out;
 }
 
 }  // namespace fluid_app

@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     fluid_app::write_file_atomic(setup.output_directory + "/case.textproto",
                                  fluid_app::fluid_case_text(args.case_path, args.overrides));
     fluid_app::SnapshotSeries snapshots(setup.output_directory);
-    snapshots.write(solver);
+    snapshots.write(solver, {}, 0);  // a new series, whatever the folder held
     const fluid::Conserved total0 = solver.totals();
 
     const double t_end = setup.stop.end_time > 0 ? setup.stop.end_time : INFINITY;

@@ -27,9 +27,23 @@ void write_file_atomic(const std::string& path, const std::string& text) {
 
 SnapshotSeries::SnapshotSeries(std::string directory) : directory_(std::move(directory)) {
   std::filesystem::create_directories(directory_);
+  std::ifstream in(directory_ + "/fields.series");  // "file time field field ..." per line
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    Entry e;
+    std::string time;
+    if (!(words >> e.file >> time)) continue;
+    e.time = std::stod(time);
+    for (std::string f; words >> f;)
+      e.fields.push_back(f);
+    entries_.push_back(e);
+  }
 }
 
-std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector<Extra>& extra) {
+std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector<Extra>& extra,
+                                  int index) {
+  if (index >= 0 && std::size_t(index) < entries_.size()) entries_.resize(std::size_t(index));
   const fluid::Grid& g = solver.grid();
   const std::size_t n = std::size_t(g.nx) * std::size_t(g.ny);
   std::vector<double> rho(n), u(n), v(n), p(n), mach(n);
@@ -67,11 +81,20 @@ std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector
   h5.write_attr("/", "gamma", solver.gas().gamma);
   h5.commit();
   entries_.push_back(e);
-  write_xdmf(g);
+  write_index(g);
   return path;
 }
 
-void SnapshotSeries::write_xdmf(const fluid::Grid& g) const {
+void SnapshotSeries::write_index(const fluid::Grid& g) const {
+  std::ostringstream list;
+  list << std::setprecision(17);
+  for (const Entry& e : entries_) {
+    list << e.file << ' ' << e.time;
+    for (const std::string& f : e.fields)
+      list << ' ' << f;
+    list << '\n';
+  }
+  write_file_atomic(directory_ + "/fields.series", list.str());
   std::ostringstream x;
   x << std::setprecision(17);
   x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"

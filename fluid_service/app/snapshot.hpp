@@ -11,7 +11,8 @@ namespace fluid_app {
 
 class SnapshotSeries {
  public:
-  // Writes into `directory` (created if missing): fields_NNNNNN.h5 and fields.xmf.
+  // Writes into `directory` (created if missing): fields_NNNNNN.h5 and fields.xmf. The list of
+  // snapshots is kept in fields.series beside them, so a resumed run continues the series.
   explicit SnapshotSeries(std::string directory);
 
   // Writes the current state of `solver` as the next snapshot and rewrites fields.xmf.
@@ -21,7 +22,10 @@ class SnapshotSeries {
     std::string name;
     std::vector<double> values;
   };
-  std::string write(const fluid::Solver& solver, const std::vector<Extra>& extra = {});
+  // `index` < 0: the next one. A given index replaces that snapshot and drops any later ones
+  // (after a restart they belong to the abandoned part of the run).
+  std::string write(const fluid::Solver& solver, const std::vector<Extra>& extra = {},
+                    int index = -1);
 
   int count() const { return int(entries_.size()); }
 
@@ -31,7 +35,7 @@ class SnapshotSeries {
     double time;
     std::vector<std::string> fields;
   };
-  void write_xdmf(const fluid::Grid& grid) const;
+  void write_index(const fluid::Grid& grid) const;
   std::string directory_;
   std::vector<Entry> entries_;
 };

@@ -25,8 +25,10 @@ cosim::SolverInfo CoupledRod::info() const {
 cosim::InterfaceGeometry CoupledRod::interface() const {
   const rod::InterfaceGeometry g = rod_.interface();
   cosim::InterfaceGeometry out;
-  for (const rod::Vec2& p : g.points) out.points.push_back(p.x), out.points.push_back(p.y);
-  for (const rod::Vec2& v : g.velocities) out.velocities.push_back(v.x), out.velocities.push_back(v.y);
+  for (const rod::Vec2& p : g.points)
+    out.points.push_back(p.x), out.points.push_back(p.y);
+  for (const rod::Vec2& v : g.velocities)
+    out.velocities.push_back(v.x), out.velocities.push_back(v.y);
   out.thickness = g.thickness;
   return out;
 }
@@ -45,7 +47,8 @@ void CoupledRod::set_pressures(const cosim::Pressures& p) {
   if (p.p_plus.size() != std::size_t(rod_.num_quadrature_points()) ||
       p.p_minus.size() != p.p_plus.size())
     throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
-                            "pressures: the rod has " + std::to_string(rod_.num_quadrature_points()) +
+                            "pressures: the rod has " +
+                                std::to_string(rod_.num_quadrature_points()) +
                                 " quadrature points, got " + std::to_string(p.p_plus.size()) +
                                 " p_plus and " + std::to_string(p.p_minus.size()) + " p_minus");
   rod_.set_face_pressures(p.p_plus, p.p_minus);
@@ -61,7 +64,8 @@ cosim::StepInfo CoupledRod::advance(double dt) {
     throw cosim::ModelError(cosim::ErrorCode::model_failure, e.what());
   }
   const auto x1 = rod_.positions();
-  for (std::size_t k = 0; k < x0.size(); ++k) external_work_ += f[Eigen::Index(k)] * (x1[k] - x0[k]);
+  for (std::size_t k = 0; k < x0.size(); ++k)
+    external_work_ += f[Eigen::Index(k)] * (x1[k] - x0[k]);
   ++steps_;
   return {rod_.time(), steps_, double(rod_.last_report().iterations)};
 }
@@ -74,7 +78,8 @@ void CoupledRod::output(const cosim::Output& request) {
   // One CSV row per node: x, y, theta, vx, vy, omega (docs/output.md).
   const std::string path = request.path + ".structure.csv";
   std::ofstream out(path + ".partial");
-  out << std::setprecision(17) << "# t = " << request.time << ", step " << request.step << "\nx,y,theta,vx,vy,omega\n";
+  out << std::setprecision(17) << "# t = " << request.time << ", step " << request.step
+      << "\nx,y,theta,vx,vy,omega\n";
   const auto x = rod_.positions(), v = rod_.velocities();
   for (int a = 0; a < rod_.num_nodes(); ++a) {
     const std::size_t k = 3 * std::size_t(a);

@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
   try {
     thinfsi::CoupledCase c;
     common::load_text_proto(case_path, c);
-    for (const auto& o : overrides) common::apply_override(c, o);
+    for (const auto& o : overrides)
+      common::apply_override(c, o);
     const rod_app::RodSetup setup =
         rod_app::parse_rod_case(common::to_text(rod_case_of(c)), case_path + " (structure)");
     model = std::make_unique<structure_service::CoupledRod>(setup.params);

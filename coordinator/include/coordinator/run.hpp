@@ -27,6 +27,11 @@ struct RunOptions {
   std::int64_t progress_every = 10;
   HoldOptions hold;
   const std::atomic<bool>* stop = nullptr;  // checked between steps (Ctrl-C)
+  // Checkpoints (checkpoints.hpp) into checkpoint_dir every checkpoint_interval of coupled time
+  // (0: none on the way) and at every clean stop (the end, max_steps, Ctrl-C). Empty dir: none.
+  std::string checkpoint_dir;
+  double checkpoint_interval = 0.0;
+  bool resume = false;  // continue from the record in checkpoint_dir
 };
 
 struct RunSummary {

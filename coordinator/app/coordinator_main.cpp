@@ -1,0 +1,245 @@
+// coordinator: drives a coupled case over the protocol (ALGORITHM.md section 0).
+//
+//   coordinator --case CASE.textproto --fluid ENDPOINT --structure ENDPOINT
+//               [--set key=value]... [--out DIR] [--max-steps N] [--resume] [--quiet]
+//
+// The services must already be serving their endpoints (deploy/launch.sh starts everything).
+// Writes DIR/history.csv, DIR/summary.json, asks the services for their outputs and for
+// checkpoints (every output.checkpoint_interval and at every clean stop; --resume continues from
+// the last one). Exit
+// status: 0 done, 2 bad input, 3 a service failed or went away, 130 interrupted.
+#include <zmq.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "common/case_file.hpp"
+#include "coordinator/run.hpp"
+#include "coupled_case.pb.h"
+#include "figures.hpp"
+
+namespace {
+
+namespace cosim = thinfsi::cosim;
+namespace coord = thinfsi::coordinator;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop = true;
+}
+
+struct Args {
+  std::string case_path, fluid, structure, out;
+  std::vector<std::string> overrides;
+  long max_steps = -1;
+  bool quiet = false;
+  bool describe = false;
+  bool resume = false;
+};
+
+[[noreturn]] void usage(const std::string& problem) {
+  std::cerr << "coordinator: " << problem << "\n"
+            << "usage: coordinator --case CASE.textproto --fluid ENDPOINT --structure ENDPOINT "
+               "[--set key=value]... [--out DIR] [--max-steps N] [--resume] [--quiet]\n";
+  std::exit(2);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int k = 1; k < argc; ++k) {
+    const std::string s = argv[k];
+    auto value = [&]() -> std::string {
+      if (k + 1 >= argc) usage(s + " needs a value");
+      return argv[++k];
+    };
+    if (s == "--case")
+      a.case_path = value();
+    else if (s == "--fluid")
+      a.fluid = value();
+    else if (s == "--structure")
+      a.structure = value();
+    else if (s == "--set")
+      a.overrides.push_back(value());
+    else if (s == "--out")
+      a.out = value();
+    else if (s == "--max-steps")
+      a.max_steps = std::stol(value());
+    else if (s == "--quiet")
+      a.quiet = true;
+    else if (s == "--describe")
+      a.describe = true;
+    else if (s == "--resume")
+      a.resume = true;
+    else
+      usage("unknown option '" + s + "'");
+  }
+  if (a.case_path.empty()) usage("--case is required");
+  if (a.describe) return a;
+  if (a.fluid.empty() || a.structure.empty())
+    usage("--fluid and --structure endpoints are required");
+  return a;
+}
+
+// For the launcher: which structure service the case names, its command-line options for the
+// structure's geometry, and the output folder, as key=value lines.
+int describe(const thinfsi::CoupledCase& c, const std::string& out) {
+  const auto& st = c.structure();
+  std::cout << "solver=" << (st.solver().empty() ? "rod" : st.solver()) << "\n";
+  std::ostringstream g;
+  g.precision(17);
+  const auto& geo = st.geometry();
+  if (geo.has_straight()) {
+    const auto& s = geo.straight();
+    g << "--line " << s.start().x() << "," << s.start().y() << "," << s.end().x() << ","
+      << s.end().y() << " --nodes " << std::max(1, s.n_elements()) + 1;
+  } else {
+    g << "--points ";
+    for (int k = 0; k < geo.polyline().points_size(); ++k)
+      g << (k ? "," : "") << geo.polyline().points(k).x() << "," << geo.polyline().points(k).y();
+  }
+  g << " --thickness " << st.section().thickness();
+  std::cout << "structure_args=" << g.str() << "\n"
+            << "mass_per_length=" << st.material().density() * st.section().area() << "\n"
+            << "out=" << out << "\n";
+  return 0;
+}
+
+std::string check_case(const thinfsi::CoupledCase& c) {
+  std::string problems;
+  auto require = [&](bool ok, const std::string& key, const std::string& what) {
+    if (!ok) problems += "\n  " + key + ": " + what;
+  };
+  require(c.end_time() > 0 || c.max_steps() > 0, "end_time",
+          "the coupled phase needs an end: set end_time (or max_steps)");
+  require(c.end_time() >= 0, "end_time", "must be >= 0");
+  require(c.output().interval() >= 0, "output.interval", "must be >= 0");
+  require(c.crossing_fraction() >= 0 && c.crossing_fraction() <= 1, "crossing_fraction",
+          "must be in (0, 1] (0 means 1)");
+  if (c.hold().enabled())
+    require(c.hold().max_time() > 0 || c.hold().max_steps() > 0 || c.hold().tolerance() > 0, "hold",
+            "the held phase needs an end: max_time, max_steps or tolerance");
+  return problems;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  thinfsi::CoupledCase c;
+  try {
+    common::load_text_proto(args.case_path, c);
+    for (const auto& o : args.overrides)
+      common::apply_override(c, o);
+  } catch (const std::exception& e) {
+    std::cerr << "coordinator: " << e.what() << "\n";
+    return 2;
+  }
+  if (const std::string p = check_case(c); !p.empty()) {
+    std::cerr << "coordinator: " << args.case_path << ": invalid case:" << p << "\n";
+    return 2;
+  }
+  const std::string name = c.name().empty() ? "coupled" : c.name();
+  const std::string out =
+      !args.out.empty()
+          ? args.out
+          : (c.output().directory().empty() ? "runs/" + name : c.output().directory());
+  if (args.describe) return describe(c, out);
+  std::filesystem::create_directories(out);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  zmq::context_t context;
+  cosim::FluidPeer fluid(context, args.fluid);
+  cosim::StructurePeer structure(context, args.structure);
+  try {
+    coord::CoupledRun coupled(fluid, structure);
+    coupled.start();
+    if (!args.quiet)
+      std::cout << "coordinator: " << fluid.name() << " and " << structure.name() << " ready"
+                << std::endl;
+    coord::RunOptions o;
+    o.t_end = c.end_time();
+    o.max_steps = args.max_steps >= 0 ? args.max_steps : c.max_steps();
+    o.output_interval = c.output().interval();
+    o.output_prefix = out + "/out";
+    o.history_path = out + "/history.csv";
+    o.progress_every = args.quiet ? std::numeric_limits<std::int64_t>::max() : 250;
+    o.hold = {c.hold().enabled(), c.hold().max_time(), c.hold().max_steps(), c.hold().tolerance()};
+    o.stop = &g_stop;
+    o.checkpoint_dir = out;
+    o.checkpoint_interval = c.output().checkpoint_interval();
+    o.resume = args.resume;
+    std::ostringstream silent;
+    const coord::RunSummary s = coord::run(coupled, o, args.quiet ? silent : std::cout);
+
+    // The case's own figures: the load on the structure from the flow at the end.
+    const cosim::InterfaceState& rod = coupled.interface();
+    fluid.set_interface(rod.geometry);  // the protocol's order: the interface, then pressures
+    const cosim::Pressures p = fluid.pressures(coord::pressure_query(rod));
+    const coord::Load load = coord::integrate_load(rod.quadrature, p);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    std::ostringstream js;
+    js.precision(17);  // every bit of each double
+    js << "{\n  \"case\": \"" << name << "\",\n  \"case_file\": \"" << args.case_path
+       << "\",\n  \"fluid\": \"" << fluid.info().name << "\",\n  \"structure\": \""
+       << structure.info().name << "\",\n  \"ended_by\": \""
+       << (s.stopped ? "interrupted"
+                     : (o.max_steps > 0 && s.steps >= o.max_steps ? "max_steps" : "end_time"))
+       << "\",\n  \"held_steps\": " << s.held_steps << ",\n  \"steps\": " << s.steps
+       << ",\n  \"time\": " << s.time << ",\n  \"wall_seconds\": " << wall
+       << ",\n  \"messaging_fraction\": " << s.messaging_fraction()
+       << ",\n  \"force\": {\"fx\": " << load.fx << ", \"fy\": " << load.fy << "}";
+    if (c.boundaries().left().kind() == thinfsi::BoundarySpec::INFLOW &&
+        c.structure().solver() == "rigid") {
+      const auto& inf = c.boundaries().left().state();
+      const double gamma = c.gas().gamma() == 0 ? 1.4 : c.gas().gamma();
+      const coord::PlateFigures f =
+          coord::plate_figures(rod, p, inf.rho(), inf.u(), inf.p(), gamma);
+      js << ",\n  \"plate\": " << coord::plate_figures_json(f, "  ");
+      if (!args.quiet)
+        std::printf(
+            "plate at %.2f deg, Mach %.3g: lift %.5f (exact %.5f, error %+.2f %%); "
+            "windward p/p_inf %.4f (exact %.4f); leeward %.4f (exact %.4f)\n",
+            f.alpha_deg, f.mach, f.lift, f.lift_exact, f.lift_error_percent, f.p_windward,
+            f.p_windward_exact, f.p_leeward, f.p_leeward_exact);
+    }
+    js << "\n}\n";
+    {
+      const std::string tmp = out + "/summary.json.partial";
+      std::ofstream(tmp) << js.str();
+      std::filesystem::rename(tmp, out + "/summary.json");
+    }
+    fluid.shutdown("run complete");
+    structure.shutdown("run complete");
+    if (!args.quiet)
+      std::cout << "coordinator: " << s.held_steps << " held + " << s.steps
+                << " coupled steps to t = " << s.time << " in " << wall << " s (messaging "
+                << 100 * s.messaging_fraction() << " % of the step time); results in " << out
+                << std::endl;
+    return s.stopped ? 130 : 0;
+  } catch (const cosim::CouplingError& e) {
+    std::cerr << "coordinator: " << e.what() << "\n";
+    for (cosim::Peer* peer :
+         {static_cast<cosim::Peer*>(&fluid), static_cast<cosim::Peer*>(&structure)}) {
+      try {
+        peer->abandon_outstanding();
+        peer->shutdown("the coordinator stops: " + std::string(e.what()));
+      } catch (...) {
+      }
+    }
+    return 3;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "coordinator: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "coordinator: " << e.what() << "\n";
+    return 3;
+  }
+}

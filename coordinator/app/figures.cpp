@@ -1,0 +1,81 @@
+#include "figures.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "ghost/exact_plate.hpp"
+
+namespace thinfsi::coordinator {
+
+Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p) {
+  const std::size_t n = q.points.size() / 2;
+  Load load;
+  for (std::size_t k = 0; k < n; ++k) {
+    double ds = 0;
+    if (q.weights.size() == n) {
+      ds = q.weights[k];
+    } else {  // half the distance to each neighbour
+      auto dist = [&](std::size_t a, std::size_t b) {
+        return std::hypot(q.points[2 * a] - q.points[2 * b],
+                          q.points[2 * a + 1] - q.points[2 * b + 1]);
+      };
+      if (k > 0) ds += 0.5 * dist(k, k - 1);
+      if (k + 1 < n) ds += 0.5 * dist(k, k + 1);
+    }
+    const double dp = p.p_minus[k] - p.p_plus[k];
+    load.fx += dp * q.normals[2 * k] * ds;
+    load.fy += dp * q.normals[2 * k + 1] * ds;
+  }
+  return load;
+}
+
+PlateFigures plate_figures(const cosim::InterfaceState& plate, const cosim::Pressures& p,
+                           double rho_inf, double u_inf, double p_inf, double gamma) {
+  PlateFigures f;
+  const cosim::Quadrature& q = plate.quadrature;
+  const std::vector<double>& nodes = plate.geometry.points;
+  const std::size_t n = q.points.size() / 2, m = nodes.size() / 2;
+  if (n < 1 || m < 2) return f;
+  // The chord from the first node (leading edge) to the last (trailing edge).
+  const double x0 = nodes[0], y0 = nodes[1];
+  const double x1 = nodes[2 * m - 2], y1 = nodes[2 * m - 1];
+  const double chord_x = std::abs(x1 - x0);  // c: projection on the flow direction
+  f.alpha_deg = std::atan2(y0 - y1, x1 - x0) * 180.0 / M_PI;
+  f.mach = u_inf / std::sqrt(gamma * p_inf / rho_inf);
+  const Load load = integrate_load(q, p);
+  f.lift = load.fy / (gamma * p_inf * chord_x);
+  double sw = 0, sl = 0;
+  int count = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = (q.points[2 * k] - std::min(x0, x1)) / chord_x;
+    if (s < 0.25 || s > 0.75) continue;
+    sw += p.p_minus[k], sl += p.p_plus[k], ++count;
+  }
+  f.p_windward = count ? sw / count / p_inf : NAN;
+  f.p_leeward = count ? sl / count / p_inf : NAN;
+  const ghost::PlateExact exact =
+      ghost::plate_exact(f.mach, f.alpha_deg * M_PI / 180.0, gamma, x0, y0, x1, y1);
+  f.p_windward_exact = exact.p_windward, f.p_leeward_exact = exact.p_leeward;
+  f.lift_exact = exact.lift();
+  f.lift_error_percent = 100.0 * (f.lift - f.lift_exact) / f.lift_exact;
+  return f;
+}
+
+std::string plate_figures_json(const PlateFigures& f, const std::string& in) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "{\n"
+    << in << "  \"alpha_deg\": " << f.alpha_deg << ",\n"
+    << in << "  \"mach\": " << f.mach << ",\n"
+    << in << "  \"lift\": " << f.lift << ",\n"
+    << in << "  \"lift_exact\": " << f.lift_exact << ",\n"
+    << in << "  \"lift_error_percent\": " << f.lift_error_percent << ",\n"
+    << in << "  \"p_windward_over_p_inf\": " << f.p_windward << ",\n"
+    << in << "  \"p_windward_exact\": " << f.p_windward_exact << ",\n"
+    << in << "  \"p_leeward_over_p_inf\": " << f.p_leeward << ",\n"
+    << in << "  \"p_leeward_exact\": " << f.p_leeward_exact << "\n"
+    << in << "}";
+  return s.str();
+}
+
+}  // namespace thinfsi::coordinator

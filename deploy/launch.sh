@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# Runs a coupled case: starts the fluid and structure services on free loopback ports, runs the
+# coordinator against them, stops everything on exit or Ctrl-C, returns the coordinator's status.
+#
+#   deploy/launch.sh CASE.textproto [options]
+#     --structure rod|rigid|python   which structure service (default: the case's structure.solver)
+#     --out DIR                      output folder (default: the case's, or runs/<name>)
+#     --set key=value                override a case key (repeatable; passed to every process)
+#     --fluid-endpoint E             use a fluid service already serving E instead of starting one
+#     --structure-endpoint E         the same for the structure
+#     --threads N                    fluid threads (default: all cores)
+#     --max-steps N                  stop the coupled phase after N steps
+#     --resume                       continue from the last checkpoint in the output folder
+#     --quiet                        no progress lines
+#   Environment: THINFSI_BUILD_DIR (default build/), THINFSI_PYTHON (default /usr/bin/python3).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bin=${THINFSI_BUILD_DIR:-$root/build}/bin
+python=${THINFSI_PYTHON:-/usr/bin/python3}
+
+die() { echo "launch: $*" >&2; exit 2; }
+[[ $# -ge 1 ]] || die "usage: deploy/launch.sh CASE.textproto [--structure rod|rigid|python] [--out DIR] [--set key=value]..."
+case_file=$1; shift
+[[ -r $case_file ]] || die "cannot read the case file '$case_file'"
+structure="" out="" fluid_ep="" structure_ep="" threads="" max_steps="" quiet="" resume=""
+sets=()
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --structure) structure=${2:?--structure needs a value}; shift 2 ;;
+    --out) out=${2:?--out needs a value}; shift 2 ;;
+    --set) sets+=(--set "${2:?--set needs key=value}"); shift 2 ;;
+    --fluid-endpoint) fluid_ep=${2:?}; shift 2 ;;
+    --structure-endpoint) structure_ep=${2:?}; shift 2 ;;
+    --threads) threads=${2:?}; shift 2 ;;
+    --max-steps) max_steps=${2:?}; shift 2 ;;
+    --quiet) quiet=--quiet; shift ;;
+    --resume) resume=--resume; shift ;;
+    *) die "unknown option '$1'" ;;
+  esac
+done
+for exe in coordinator fluid_service; do
+  [[ -x $bin/$exe ]] || die "$bin/$exe is missing: build first (bash deploy/build.sh)"
+done
+
+# What the case says about its structure (one parser for the case: the coordinator's).
+declare -A info
+description=$("$bin/coordinator" --case "$case_file" "${sets[@]}" ${out:+--out "$out"} --describe) \
+  || exit $?
+while IFS='=' read -r key value; do info[$key]=$value; done <<<"$description"
+structure=${structure:-${info[solver]}}
+out=${info[out]}
+mkdir -p "$out"
+run_dir=$(mktemp -d "${TMPDIR:-/tmp}/thinfsi-launch.XXXXXX")
+
+pids=()
+cleanup() {
+  local status=$?
+  trap - EXIT INT TERM
+  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  for _ in $(seq 30); do
+    local alive=0
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [[ $alive -eq 0 ]] && break
+    sleep 0.1
+  done
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; done
+  rm -rf "$run_dir"
+  exit "$status"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+start() {  # start NAME COMMAND... : runs it in the background with its log in the output folder
+  local name=$1; shift
+  "$@" --endpoint-file "$run_dir/$name.endpoint" >"$out/$name.log" 2>&1 &
+  pids+=($!)
+}
+wait_endpoint() {  # wait_endpoint NAME PID
+  local name=$1 pid=$2
+  for _ in $(seq 300); do
+    [[ -s $run_dir/$name.endpoint ]] && { cat "$run_dir/$name.endpoint"; return 0; }
+    kill -0 "$pid" 2>/dev/null || { echo "launch: the $name service exited at start:" >&2; sed 's/^/  /' "$out/$name.log" >&2; exit 3; }
+    sleep 0.1
+  done
+  echo "launch: the $name service did not start listening within 30 s (log: $out/$name.log)" >&2
+  exit 3
+}
+
+if [[ -z $fluid_ep ]]; then
+  start fluid "$bin/fluid_service" --case "$case_file" "${sets[@]}" ${threads:+--threads "$threads"}
+  fluid_ep=$(wait_endpoint fluid "${pids[-1]}")
+fi
+if [[ -z $structure_ep ]]; then
+  read -r -a geometry <<<"${info[structure_args]}"
+  case $structure in
+    rod) [[ -x $bin/structure_service ]] || die "$bin/structure_service is missing"
+         start structure "$bin/structure_service" --case "$case_file" "${sets[@]}" ;;
+    rigid) start structure "$bin/rigid_structure_service" "${geometry[@]}" --name rigid-plate ;;
+    python) mass=()
+            [[ ${info[mass_per_length]} != 0 ]] && mass=(--mass-per-length "${info[mass_per_length]}")
+            start structure "$python" "$root/python/structure_solver.py" "${geometry[@]}" \
+              "${mass[@]}" --proto-dir "${bin%/bin}/python" ;;
+    *) die "unknown structure solver '$structure' (rod, rigid or python)" ;;
+  esac
+  structure_ep=$(wait_endpoint structure "${pids[-1]}")
+fi
+
+set +e
+"$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --fluid "$fluid_ep" \
+  --structure "$structure_ep" ${max_steps:+--max-steps "$max_steps"} $quiet $resume &
+coordinator=$!
+pids+=("$coordinator")
+wait "$coordinator"
+status=$?
+set -e
+exit "$status"

@@ -1,0 +1,160 @@
+#include "fluid_model.hpp"
+
+#include <filesystem>
+
+#include "checkpoint.hpp"
+
+namespace fluid_service {
+namespace cosim = thinfsi::cosim;
+
+namespace {
+
+ghost::Rod to_rod(const cosim::InterfaceGeometry& g) {
+  if (g.points.size() % 2 != 0 || g.points.size() < 4)
+    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
+                            "interface: points must hold x, y pairs of at least two points (got " +
+                                std::to_string(g.points.size()) + " numbers)");
+  if (!g.velocities.empty() && g.velocities.size() != g.points.size())
+    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
+                            "interface: velocities must be empty or one (vx, vy) per point");
+  ghost::Rod rod;
+  for (std::size_t k = 0; k + 1 < g.points.size(); k += 2)
+    rod.points.push_back({g.points[k], g.points[k + 1]});
+  for (std::size_t k = 0; k + 1 < g.velocities.size(); k += 2)
+    rod.velocity.push_back({g.velocities[k], g.velocities[k + 1]});
+  rod.thickness = g.thickness;
+  try {
+    rod.check();
+  } catch (const std::invalid_argument& e) {
+    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
+                            std::string("interface: ") + e.what());
+  }
+  return rod;
+}
+
+}  // namespace
+
+CoupledFluid::CoupledFluid(const fluid_app::FluidSetup& setup)
+    : setup_(setup), solver_(setup.grid, setup.gas, setup.boundaries, setup.options) {
+  solver_.set_initial(setup.initial);
+}
+
+cosim::SolverInfo CoupledFluid::info() const {
+  cosim::SolverInfo i;
+  i.role = cosim::Role::fluid;
+  i.name = "thinfsi-fluid";
+  i.version = "0.1.0";
+  i.capabilities = {"ghost_fluid", "output", "checkpoint",
+                    std::string("flux:") + std::string(fluid::flux_name(setup_.options.flux))};
+  const fluid::Grid& g = solver_.grid();
+  i.fluid = cosim::FluidGridInfo{g.dx, g.dy, g.nx, g.ny, g.x0, g.y0};
+  return i;
+}
+
+void CoupledFluid::set_interface(const cosim::InterfaceGeometry& geometry) {
+  const ghost::Rod rod = to_rod(geometry);
+  if (!ghost_) {
+    ghost_ = std::make_unique<ghost::GhostFluid>(solver_, rod);
+    solver_.set_stage_hook(ghost_.get());
+  } else {
+    ghost_->move_rod(rod, solver_.state());
+  }
+  ghost_->refresh(solver_.state());  // pressures() sees the flow at t_n
+}
+
+double CoupledFluid::stable_dt() {
+  return solver_.stable_dt();
+}
+
+cosim::Pressures CoupledFluid::pressures(const cosim::PressureQuery& q) {
+  if (!ghost_)
+    throw cosim::ModelError(cosim::ErrorCode::protocol_violation,
+                            "pressure requested before any SET_INTERFACE: the fluid has no rod");
+  if (q.points.size() != q.normals.size() || q.points.size() % 2 != 0)
+    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
+                            "pressure request: points and normals must be (x, y) pairs of equal "
+                            "count");
+  cosim::Pressures p;
+  const std::size_t n = q.points.size() / 2;
+  p.p_plus.resize(n), p.p_minus.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const ghost::FacePressures f = ghost_->face_pressures({q.points[2 * k], q.points[2 * k + 1]},
+                                                          {q.normals[2 * k], q.normals[2 * k + 1]});
+    p.p_plus[k] = f.p_plus, p.p_minus[k] = f.p_minus;
+  }
+  return p;
+}
+
+cosim::StepInfo CoupledFluid::advance(double dt) {
+  try {
+    solver_.step(dt);
+  } catch (const fluid::NonPhysicalState& e) {
+    throw cosim::ModelError(cosim::ErrorCode::model_failure, e.what());
+  }
+  return {solver_.time(), solver_.steps(), solver_.last_relative_change()};
+}
+
+std::vector<double> level_set_field(const fluid::Grid& grid, const ghost::GhostFluid* ghost) {
+  std::vector<double> phi(std::size_t(grid.nx) * std::size_t(grid.ny),
+                          ghost ? ghost->band().radius() : 1.0);
+  if (!ghost) return phi;
+  for (const ghost::BandCell& c : ghost->band().cells())
+    if (c.i >= 0 && c.i < grid.nx && c.j >= 0 && c.j < grid.ny)
+      phi[std::size_t(c.j) * std::size_t(grid.nx) + std::size_t(c.i)] = c.sign * c.phi;
+  return phi;
+}
+
+void CoupledFluid::output(const cosim::Output& request) {
+  // request.path is a prefix "<dir>/<name>_<index>": the snapshots go into <dir>, numbered.
+  if (!snapshots_) {
+    const std::filesystem::path prefix(request.path);
+    snapshots_.emplace(request.path.empty() || !prefix.has_parent_path()
+                           ? setup_.output_directory
+                           : prefix.parent_path().string());
+  }
+  // The index is the prefix's numeric suffix (the coordinator's output count), so a resumed run
+  // continues the series where the checkpoint left it.
+  int index = -1;
+  if (const auto us = request.path.rfind('_'); us != std::string::npos) {
+    try {
+      index = std::stoi(request.path.substr(us + 1));
+    } catch (const std::exception&) {
+      index = -1;
+    }
+  }
+  snapshots_->write(solver_, {{"phi", level_set_field(solver_.grid(), ghost_.get())}}, index);
+}
+
+// The checkpoint holds the flow and the rod the ghost fluid method last saw: the next
+// set_interface() then moves the rod from there exactly as in a run that never stopped.
+void CoupledFluid::checkpoint(const std::string& path) {
+  std::vector<double> points, velocities;
+  double thickness = 0;
+  if (ghost_) {
+    for (const ghost::Vec2& p : ghost_->rod().points)
+      points.push_back(p.x), points.push_back(p.y);
+    for (const ghost::Vec2& v : ghost_->rod().velocity)
+      velocities.push_back(v.x), velocities.push_back(v.y);
+    thickness = ghost_->rod().thickness;
+  }
+  fluid_app::write_checkpoint(
+      solver_, path,
+      {{"rod/points", points}, {"rod/velocities", velocities}, {"rod/thickness", {thickness}}});
+}
+
+cosim::StepInfo CoupledFluid::restore(const std::string& path) {
+  try {
+    const std::vector<std::vector<double>> rod = fluid_app::read_checkpoint(
+        solver_, path, {"rod/points", "rod/velocities", "rod/thickness"});
+    if (!rod[0].empty()) {
+      const ghost::Rod r = to_rod({rod[0], rod[1], rod[2].at(0)});
+      ghost_ = std::make_unique<ghost::GhostFluid>(solver_, r);
+      solver_.set_stage_hook(ghost_.get());
+    }
+  } catch (const std::exception& e) {
+    throw cosim::ModelError(cosim::ErrorCode::invalid_argument, e.what());
+  }
+  return {solver_.time(), solver_.steps(), 0.0};
+}
+
+}  // namespace fluid_service

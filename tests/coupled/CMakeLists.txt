@@ -1,0 +1,16 @@
+# Coupled runs through the real executables over localhost sockets (deploy/launch.sh), and the
+# same algorithm in one process for the bitwise comparison.
+if(TARGET fluid_service AND TARGET structure_service AND TARGET coordinator)
+  add_executable(coupled_tests test_coupled.cpp)
+  target_link_libraries(coupled_tests PRIVATE thinfsi_fluid_model thinfsi_rigid_structure
+                                              thinfsi_coordinator_lib thinfsi_common thinfsi_proto
+                                              GTest::gtest_main thinfsi_warnings)
+  target_include_directories(coupled_tests PRIVATE ${PROJECT_SOURCE_DIR}/coordinator/app)
+  target_sources(coupled_tests PRIVATE ${PROJECT_SOURCE_DIR}/coordinator/app/figures.cpp)
+  target_compile_definitions(coupled_tests PRIVATE
+    THINFSI_ROOT="${PROJECT_SOURCE_DIR}" THINFSI_BUILD="${PROJECT_BINARY_DIR}")
+  add_dependencies(coupled_tests fluid_service structure_service coordinator
+                   rigid_structure_service thinfsi_coupling_python)
+  gtest_discover_tests(coupled_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS coupled TIMEOUT 300)
+endif()

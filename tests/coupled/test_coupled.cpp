@@ -1,0 +1,165 @@
+// Coupled runs through the launcher: real processes over loopback TCP.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "case_setup.hpp"
+#include "common/case_file.hpp"
+#include "coordinator/coupled_step.hpp"
+#include "coupled_case.pb.h"
+#include "figures.hpp"
+#include "fluid_model.hpp"
+#include "rigid_structure.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace cosim = thinfsi::cosim;
+
+const std::string kRoot = THINFSI_ROOT;
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("thinfsi_coupled_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Result launch(const std::string& args, const fs::path& dir) {
+  const std::string log = (dir / "launch.log").string();
+  const std::string cmd = "THINFSI_BUILD_DIR=" + std::string(THINFSI_BUILD) + " bash " + kRoot +
+                          "/deploy/launch.sh " + args + " > " + log + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(log)};
+}
+
+// A number from summary.json, as printed (17 significant digits: the bits of the double).
+std::string json_value(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": ([^,}\\n]+)");
+  std::smatch m;
+  return std::regex_search(json, m, re) ? m[1].str() : "";
+}
+
+TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOneProcess) {
+  const int steps = 40;
+  const fs::path dir = scratch("plate");
+  const Result r = launch(kRoot + "/cases/plate_18.textproto --quiet --max-steps " +
+                              std::to_string(steps) + " --threads 1 --out " + dir.string(),
+                          dir);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = slurp(dir / "summary.json");
+  ASSERT_EQ(json_value(summary, "steps"), std::to_string(steps)) << summary;
+
+  // The same algorithm in one process: the fluid model and the rigid plate called directly.
+  thinfsi::CoupledCase c;
+  common::load_text_proto(kRoot + "/cases/plate_18.textproto", c);
+  fluid_app::FluidSetup setup = fluid_app::fluid_setup_from(c, "plate_18");
+  setup.options.threads = 1;
+  fluid_service::CoupledFluid fluid(setup);
+  const auto& s = c.structure().geometry().straight();
+  cosim::RigidStructureSpec spec;
+  spec.points = cosim::straight_line(s.start().x(), s.start().y(), s.end().x(), s.end().y(),
+                                     s.n_elements() + 1);
+  spec.thickness = c.structure().section().thickness();
+  cosim::RigidStructure plate(spec);
+  cosim::InterfaceState rod{plate.interface(), plate.quadrature(), cosim::kInfinity};
+  for (int n = 0; n < steps; ++n) {
+    fluid.set_interface(rod.geometry);
+    plate.set_pressures(fluid.pressures(thinfsi::coordinator::pressure_query(rod)));
+    const double dt = std::min(fluid.stable_dt(), c.end_time() - fluid.solver().time());
+    fluid.advance(dt);
+    plate.advance(dt);
+  }
+  fluid.set_interface(rod.geometry);
+  const cosim::Pressures p = fluid.pressures(thinfsi::coordinator::pressure_query(rod));
+  const thinfsi::coordinator::Load load = thinfsi::coordinator::integrate_load(rod.quadrature, p);
+  std::ostringstream fy;
+  fy.precision(17);
+  fy << load.fy;
+  const std::regex force("\"fy\": ([^}\\s]+)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(summary, m, force)) << summary;
+  EXPECT_EQ(m[1].str(), fy.str()) << "service run and in-process run differ";
+}
+
+TEST(Coupled, ThePythonStructureSolverRunsACaseEndToEnd) {
+  const fs::path dir = scratch("python");
+  const Result r = launch(kRoot +
+                              "/cases/plate_18.textproto --structure python --quiet "
+                              "--max-steps 20 --threads 1 --out " +
+                              dir.string(),
+                          dir);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = slurp(dir / "summary.json");
+  EXPECT_EQ(json_value(summary, "steps"), "20") << summary;
+  EXPECT_NE(summary.find("\"structure\": \"python"), std::string::npos) << summary;
+}
+
+TEST(Coupled, TheRodServiceRunsTheFlexibleCase) {
+  const fs::path dir = scratch("rod");
+  const Result r = launch(kRoot +
+                              "/cases/flexible_short.textproto --quiet --max-steps 10 "
+                              "--out " +
+                              dir.string(),
+                          dir);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string summary = slurp(dir / "summary.json");
+  EXPECT_NE(summary.find("\"structure\": \"thinfsi-rod\""), std::string::npos) << summary;
+}
+
+TEST(Coupled, AKilledServiceStopsTheRunWithinSecondsNamingIt) {
+  const fs::path dir = scratch("kill");
+  // Run the launcher in the background; kill the fluid service once the run is under way.
+  const std::string cmd =
+      "THINFSI_BUILD_DIR=" + std::string(THINFSI_BUILD) + " bash " + kRoot + "/deploy/launch.sh " +
+      kRoot + "/cases/plate_18.textproto --set name=killtest --threads 1 --out " + dir.string() +
+      " > " + (dir / "launch.log").string() + " 2>&1; echo $? > " + (dir / "status").string();
+  std::thread runner([&] { (void)std::system(cmd.c_str()); });
+  bool killed = false;
+  auto t_kill = std::chrono::steady_clock::now();
+  for (int k = 0; k < 300 && !killed; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (slurp(dir / "launch.log").find("coupled step") == std::string::npos) continue;
+    killed = std::system("pkill -KILL -f '[f]luid_service --case .*name=killtest'") == 0;
+    t_kill = std::chrono::steady_clock::now();
+  }
+  runner.join();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_kill).count();
+  ASSERT_TRUE(killed) << slurp(dir / "launch.log");
+  EXPECT_EQ(slurp(dir / "status"), "3\n") << slurp(dir / "launch.log");
+  const std::string log = slurp(dir / "launch.log");
+  EXPECT_NE(log.find("fluid service"), std::string::npos) << log;
+  EXPECT_LT(seconds, 5.0) << "from the kill to the launcher's exit";
+}
+
+TEST(Coupled, ABadCaseIsRefusedBeforeAnythingStarts) {
+  const fs::path dir = scratch("bad");
+  const Result r =
+      launch(kRoot + "/cases/plate_18.textproto --set end_time=-1 --out " + dir.string(), dir);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("end_time"), std::string::npos) << r.output;
+}
+
+}  // namespace
