@@ -1,5 +1,6 @@
 #include "fluid_model.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "checkpoint.hpp"
@@ -8,6 +9,16 @@ namespace fluid_service {
 namespace cosim = thinfsi::cosim;
 
 namespace {
+
+bool same_points(const std::vector<ghost::Vec2>& a, const std::vector<ghost::Vec2>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](ghost::Vec2 p, ghost::Vec2 q) { return p.x == q.x && p.y == q.y; });
+}
+
+bool same_rod(const ghost::Rod& a, const ghost::Rod& b) {
+  return same_points(a.points, b.points) && same_points(a.velocity, b.velocity) &&
+         a.thickness == b.thickness;
+}
 
 ghost::Rod to_rod(const cosim::InterfaceGeometry& g) {
   if (g.points.size() % 2 != 0 || g.points.size() < 4)
@@ -56,8 +67,8 @@ void CoupledFluid::set_interface(const cosim::InterfaceGeometry& geometry) {
   if (!ghost_) {
     ghost_ = std::make_unique<ghost::GhostFluid>(solver_, rod);
     solver_.set_stage_hook(ghost_.get());
-  } else {
-    ghost_->move_rod(rod, solver_.state());
+  } else if (!same_rod(rod, ghost_->rod())) {
+    ghost_->move_rod(rod, solver_.state());  // a rod at rest where it was keeps its band
   }
   ghost_->refresh(solver_.state());  // pressures() sees the flow at t_n
 }
