@@ -180,8 +180,10 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
       next_checkpoint = next_multiple(options.checkpoint_interval);
     }
   }
-  write_output();
+  // The checkpoint first: it records the output count before this last output, so a resumed
+  // run overwrites a stop's output with the one the straight run writes at that index.
   checkpoint();
+  write_output();
   summary.time = coupled.time();
   return summary;
 }

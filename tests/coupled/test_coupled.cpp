@@ -14,6 +14,7 @@
 
 #include "case_setup.hpp"
 #include "common/case_file.hpp"
+#include "common/h5.hpp"
 #include "coordinator/coupled_step.hpp"
 #include "coupled_case.pb.h"
 #include "figures.hpp"
@@ -160,6 +161,44 @@ TEST(Coupled, ABadCaseIsRefusedBeforeAnythingStarts) {
       launch(kRoot + "/cases/plate_18.textproto --set end_time=-1 --out " + dir.string(), dir);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("end_time"), std::string::npos) << r.output;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Coupled, ARunStoppedAtACheckpointAndResumedEndsBitwiseIdenticalToAStraightRun) {
+  const std::string common = kRoot +
+                             "/cases/flexible_short.textproto --quiet --threads 1 "
+                             "--set hold.max_steps=10 --set hold.max_time=0 --out ";
+  const fs::path straight = scratch("straight"), resumed = scratch("resumed");
+  ASSERT_EQ(launch(common + straight.string(), straight).status, 0);
+  ASSERT_EQ(launch(common + resumed.string() + " --max-steps 4", resumed).status, 0);
+  ASSERT_TRUE(fs::exists(resumed / "checkpoint.json"));
+  const Result r = launch(common + resumed.string() + " --resume", resumed);
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (int k = 0; k < 3; ++k) {
+    const std::string name = "fields_00000" + std::to_string(k) + ".h5";
+    const common::H5Reader a((straight / name).string()), b((resumed / name).string());
+    EXPECT_EQ(a.read_attr("/", "time"), b.read_attr("/", "time")) << name;
+    for (const char* f : {"fields/rho", "fields/u", "fields/v", "fields/p", "fields/phi"})
+      EXPECT_EQ(a.read(f), b.read(f)) << name << " " << f;
+  }
+  EXPECT_EQ(slurp(straight / "out_00002.structure.csv"),
+            slurp(resumed / "out_00002.structure.csv"));
+  const std::regex force("\"force\": \\{[^}]*\\}");
+  std::smatch fa, fb;
+  const std::string sa = slurp(straight / "summary.json"), sb = slurp(resumed / "summary.json");
+  ASSERT_TRUE(std::regex_search(sa, fa, force) && std::regex_search(sb, fb, force));
+  EXPECT_EQ(fa.str(), fb.str());
+}
+
+TEST(Coupled, ResumingWithoutACheckpointIsABadInputError) {
+  const fs::path dir = scratch("noresume");
+  const Result r =
+      launch(kRoot + "/cases/plate_18.textproto --quiet --resume --out " + dir.string(), dir);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no checkpoint record"), std::string::npos) << r.output;
 }
 
 }  // namespace
