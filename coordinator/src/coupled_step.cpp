@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -16,17 +17,21 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Sends the structure its load and both services ADVANCE, then waits for all replies: the two
-// advances run at the same time (they are independent once the step's boundary conditions are
-// set). Returns the structure's reply; the fluid's step goes to `fluid_step`.
+// Step 3 of Algorithm 1 once the fluid's ADVANCE is on its way (behind its SET_INTERFACE and
+// REQUEST_PRESSURE): takes the load, sends the structure its load and ADVANCE, and waits for both
+// advances, which run at the same time. Returns the structure's reply; the fluid's goes to
+// `fluid_step`.
 cosim::Advanced advance_together(FluidPeer& fluid, StructurePeer& structure,
-                                 const cosim::Pressures& load, double dt, double t, std::int64_t n,
-                                 cosim::StepInfo& fluid_step) {
-  structure.post_set_pressures(load);
-  structure.post_advance(dt, t, n);
-  fluid.post_advance(dt, t, n);
-  const std::array<cosim::Connection*, 2> both{&fluid.connection(), &structure.connection()};
+                                 std::optional<cosim::Pressures> load, double dt, double t,
+                                 std::int64_t n, cosim::StepInfo& fluid_step) {
   try {
+    if (!load) {
+      fluid.finish_set_interface();
+      load = fluid.finish_pressures();
+    }
+    structure.post_set_pressures(*load);
+    structure.post_advance(dt, t, n);
+    const std::array<cosim::Connection*, 2> both{&fluid.connection(), &structure.connection()};
     cosim::await_replies(
         both, std::max(fluid.options().advance_timeout, structure.options().advance_timeout));
     structure.finish_set_pressures();
@@ -97,15 +102,24 @@ StepRecord CoupledRun::step(double t_stop) {
 
   // 1. Boundary conditions from the solution at t_n: the fluid builds its level set and ghost
   //    band around the rod and samples the pressure on both faces, the structure's load for the
-  //    step. (These requests and the dt_CFL query of step 2 are pipelined: one round trip.)
+  //    step.
   fluid_.post_set_interface(interface_.geometry);
   fluid_.post_pressures(pressure_query(interface_));
-  fluid_.post_stable_dt();
-  fluid_.finish_set_interface();
-  const cosim::Pressures load = fluid_.finish_pressures();
+  std::optional<cosim::Pressures> load;
+  if (!(dt_fluid_ > 0.0)) {   // dt_CFL of U^n unknown (first step, restart, or a fluid that does
+    fluid_.post_stable_dt();  // not report it with ADVANCE): ask, in the same round trip
+    try {
+      fluid_.finish_set_interface();
+      load = fluid_.finish_pressures();
+      dt_fluid_ = fluid_.finish_stable_dt();
+    } catch (...) {
+      fluid_.abandon_outstanding();
+      throw;
+    }
+  }
 
   // 2. Time step: dt = min(dt_CFL, dt_b = min(dx, dy) / max |v_S|), never past t_stop.
-  r.dt_fluid = fluid_.finish_stable_dt();
+  r.dt_fluid = dt_fluid_;
   r.dt_b = boundary_dt(interface_.geometry, dx_, dy_);
   r.dt_structure = interface_.dt_limit;
   r.dt = std::min({r.dt_fluid, r.dt_b, r.dt_structure, t_stop - time_});
@@ -114,16 +128,21 @@ StepRecord CoupledRun::step(double t_stop) {
               : r.dt == r.dt_structure ? Limiter::structure
                                        : Limiter::output;
   if (!(r.dt > 0.0) || !std::isfinite(r.dt)) {
+    fluid_.abandon_outstanding();
     throw std::runtime_error("no usable time step at t = " + std::to_string(time_) +
                              ": dt = " + std::to_string(r.dt) + " (dt_CFL " +
                              std::to_string(r.dt_fluid) + ", dt_b " + std::to_string(r.dt_b) +
                              ", t_stop " + std::to_string(t_stop) + ")");
   }
 
-  // 3. The structure takes its load; fluid and structure advance at the same time; the rod's
-  //    new position is the interface of the next step.
+  // 3. Advance: the fluid's ADVANCE goes at once (it queues behind the pressure request, so the
+  //    fluid never waits for the coordinator), the structure's as soon as its load is back; the
+  //    two run at the same time. The rod's new position is the interface of the next step.
+  fluid_.post_advance(r.dt, time_, steps_);
   cosim::StepInfo fluid_step;
-  cosim::Advanced rod = advance_together(fluid_, structure_, load, r.dt, time_, steps_, fluid_step);
+  cosim::Advanced rod =
+      advance_together(fluid_, structure_, std::move(load), r.dt, time_, steps_, fluid_step);
+  dt_fluid_ = fluid_step.stable_dt;  // dt_CFL of U^{n+1}, or 0: ask next time
   interface_ = std::move(*rod.interface);
   time_ =
       (t_stop - (time_ + r.dt) <= 1e-12 * std::max(1.0, std::abs(t_stop))) ? t_stop : time_ + r.dt;
@@ -151,7 +170,7 @@ void CoupledRun::checkpoint(const std::string& prefix) {
 }
 
 void CoupledRun::restore(const std::string& prefix) {
-  fluid_.restore(prefix + ".fluid");
+  dt_fluid_ = fluid_.restore(prefix + ".fluid").stable_dt;
   cosim::Advanced rod = structure_.restore(prefix + ".structure");
   interface_ = std::move(*rod.interface);
   time_ = rod.step.time;
@@ -164,15 +183,32 @@ StepRecord CoupledRun::held_step(double t_stop, double t_held) {
   StepRecord r;
   InterfaceGeometry held = interface_.geometry;
   std::fill(held.velocities.begin(), held.velocities.end(), 0.0);  // held: at rest
-  fluid_.set_interface(held);
-  r.dt_fluid = fluid_.stable_dt();
-  r.dt_b = r.dt_structure = cosim::kInfinity;
-  r.dt = std::min(r.dt_fluid, t_stop - t_held);
-  r.limiter = r.dt == r.dt_fluid ? Limiter::fluid_cfl : Limiter::output;
-  if (!(r.dt > 0.0) || !std::isfinite(r.dt)) {
-    throw std::runtime_error("no usable time step in the held phase: dt = " + std::to_string(r.dt));
+  cosim::StepInfo s;
+  try {
+    // One round trip: SET_INTERFACE and ADVANCE together (dt_CFL came with the last reply).
+    fluid_.post_set_interface(held);
+    const bool ask = !(dt_fluid_ > 0.0);
+    if (ask) {
+      fluid_.post_stable_dt();
+      fluid_.finish_set_interface();
+      dt_fluid_ = fluid_.finish_stable_dt();
+    }
+    r.dt_fluid = dt_fluid_;
+    r.dt_b = r.dt_structure = cosim::kInfinity;
+    r.dt = std::min(r.dt_fluid, t_stop - t_held);
+    r.limiter = r.dt == r.dt_fluid ? Limiter::fluid_cfl : Limiter::output;
+    if (!(r.dt > 0.0) || !std::isfinite(r.dt)) {
+      throw std::runtime_error("no usable time step in the held phase: dt = " +
+                               std::to_string(r.dt));
+    }
+    fluid_.post_advance(r.dt, t_held, 0);
+    if (!ask) fluid_.finish_set_interface();
+    s = fluid_.finish_advance();
+  } catch (...) {
+    fluid_.abandon_outstanding();
+    throw;
   }
-  const cosim::StepInfo s = fluid_.advance(r.dt, t_held, 0);
+  dt_fluid_ = s.stable_dt;
   r.step = s.step;
   r.time = t_held + r.dt;
   r.residual = s.residual;

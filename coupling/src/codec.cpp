@@ -120,6 +120,7 @@ struct Encoder {
     a->set_time(m.step.time);
     a->set_step(m.step.step);
     a->set_residual(m.step.residual);
+    a->set_stable_dt(m.step.stable_dt);
     if (m.interface) to_pb(*m.interface, a->mutable_interface());
     if (m.energies) {
       a->mutable_energies()->set_kinetic(m.energies->kinetic);
@@ -239,7 +240,8 @@ Body body_from_pb(const PbEnvelope& env) {
       return Advance{env.advance().dt(), env.advance().time(), env.advance().step()};
     case PbEnvelope::kAdvanced: {
       const auto& a = env.advanced();
-      Advanced out{StepInfo{a.time(), a.step(), a.residual()}, std::nullopt, std::nullopt};
+      Advanced out{StepInfo{a.time(), a.step(), a.residual(), a.stable_dt()}, std::nullopt,
+                   std::nullopt};
       if (a.has_interface()) out.interface = from_pb(a.interface());
       if (a.has_energies()) {
         out.energies =

@@ -102,7 +102,8 @@ cosim::StepInfo CoupledFluid::advance(double dt) {
   } catch (const fluid::NonPhysicalState& e) {
     throw cosim::ModelError(cosim::ErrorCode::model_failure, e.what());
   }
-  return {solver_.time(), solver_.steps(), solver_.last_relative_change()};
+  // dt_CFL of the new state rides along: the coordinator then needs no separate query.
+  return {solver_.time(), solver_.steps(), solver_.last_relative_change(), solver_.stable_dt()};
 }
 
 std::vector<double> level_set_field(const fluid::Grid& grid, const ghost::GhostFluid* ghost) {
@@ -165,7 +166,7 @@ cosim::StepInfo CoupledFluid::restore(const std::string& path) {
   } catch (const std::exception& e) {
     throw cosim::ModelError(cosim::ErrorCode::invalid_argument, e.what());
   }
-  return {solver_.time(), solver_.steps(), 0.0};
+  return {solver_.time(), solver_.steps(), 0.0, solver_.stable_dt()};
 }
 
 }  // namespace fluid_service

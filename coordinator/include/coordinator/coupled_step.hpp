@@ -74,6 +74,7 @@ class CoupledRun {
   StructurePeer& structure_;
   InterfaceState interface_;  // the rod at t_n
   double dx_ = 0.0, dy_ = 0.0;
+  double dt_fluid_ = 0.0;  // dt_CFL of the fluid's current state from its last reply (0: ask)
   double time_ = 0.0;
   std::int64_t steps_ = 0;
 };

@@ -128,6 +128,7 @@ struct StepInfo {
   double time = 0.0;
   std::int64_t step = 0;
   double residual = 0.0;  // fluid: relative change over the step; 0 if not computed
+  double stable_dt = 0.0;  // fluid: dt_CFL of the state after the step; 0 if not reported
 };
 
 struct ErrorInfo {
