@@ -10,6 +10,7 @@
 #include <cmath>
 #include <exception>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "coupling/codec.hpp"
@@ -118,6 +119,9 @@ ServeResult serve_loop(Session& session, ServerSocket& socket, const ServeOption
       continue;
     }
     socket.send(encode(session.handle(*in)));
+    // Give ZeroMQ's I/O thread the core now to put the reply on the wire: the next request may
+    // be a pipelined ADVANCE that keeps every core busy for milliseconds.
+    std::this_thread::yield();
     last = Clock::now();
     if (session.finished()) return ServeResult::shutdown;
   }

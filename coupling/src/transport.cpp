@@ -63,7 +63,7 @@ std::string Connection::receive(Duration timeout) {
   if (replies_.empty()) {
     if (outstanding_ == 0) throw std::logic_error("Connection::receive: nothing was sent");
     Connection* self = this;
-    await_replies(std::span<Connection* const>(&self, 1), timeout);
+    await_replies(std::span<Connection* const>(&self, 1), timeout, /*first_only=*/true);
   }
   std::string out = std::move(replies_.front());
   replies_.pop_front();
@@ -105,7 +105,7 @@ void Connection::fail_again() const {
   throw PeerUnavailable(std::move(again));
 }
 
-void await_replies(std::span<Connection* const> connections, Duration timeout) {
+void await_replies(std::span<Connection* const> connections, Duration timeout, bool first_only) {
   const auto deadline = Clock::now() + timeout;
   for (Connection* c : connections) {
     if (c->failure_) c->fail_again();
@@ -114,7 +114,7 @@ void await_replies(std::span<Connection* const> connections, Duration timeout) {
     std::vector<zmq::pollitem_t> items;
     std::vector<Connection*> waiting;
     for (Connection* c : connections) {
-      if (c->outstanding_ == 0) continue;
+      if (c->outstanding_ == 0 || (first_only && !c->replies_.empty())) continue;
       waiting.push_back(c);
       items.push_back({c->socket_.handle(), 0, ZMQ_POLLIN, 0});
       items.push_back({c->monitor_.handle(), 0, ZMQ_POLLIN, 0});
@@ -133,7 +133,7 @@ void await_replies(std::span<Connection* const> connections, Duration timeout) {
           c->replies_.push_back(frame.to_string());
           --c->outstanding_;
         }
-        if (c->outstanding_ == 0) continue;
+        if (c->outstanding_ == 0 || (first_only && !c->replies_.empty())) continue;
       }
       if (items[2 * i + 1].revents & ZMQ_POLLIN) {
         c->drain_monitor();
@@ -142,7 +142,7 @@ void await_replies(std::span<Connection* const> connections, Duration timeout) {
     }
     if (Clock::now() >= deadline) {
       for (Connection* c : waiting) {
-        if (c->outstanding_ > 0) c->fail_timeout(timeout);
+        if (c->outstanding_ > 0 && !(first_only && !c->replies_.empty())) c->fail_timeout(timeout);
       }
     }
   }

@@ -55,7 +55,7 @@ class Connection {
   bool broken() const { return failure_.has_value(); }
 
  private:
-  friend void await_replies(std::span<Connection* const>, Duration);
+  friend void await_replies(std::span<Connection* const>, Duration, bool);
   void drain_monitor();                  // reads pending monitor events
   [[noreturn]] void fail_gone();         // marks broken, throws PEER_GONE
   [[noreturn]] void fail_again() const;  // throws the first failure again
@@ -73,8 +73,10 @@ class Connection {
 
 // Waits until every outstanding reply of every connection has arrived (receive() then returns
 // at once), polling them all together; throws PeerUnavailable naming the first one that drops or
-// is late.
-void await_replies(std::span<Connection* const> connections, Duration timeout);
+// is late. With `first_only`, until each connection has at least its next reply (a pipelined
+// request's reply is then taken while later requests are still being served).
+void await_replies(std::span<Connection* const> connections, Duration timeout,
+                   bool first_only = false);
 
 // A received request: its first frame and how many frames it had (a protocol message has one).
 struct Incoming {
