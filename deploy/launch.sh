@@ -11,6 +11,7 @@
 #     --threads N                    fluid threads (default: all cores)
 #     --max-steps N                  stop the coupled phase after N steps
 #     --resume                       continue from the last checkpoint in the output folder
+#     --no-plots                     do not draw the pictures at the end (scripts/plot_run.py)
 #     --quiet                        no progress lines
 #   Environment: THINFSI_BUILD_DIR (default build/), THINFSI_PYTHON (default /usr/bin/python3).
 set -euo pipefail
@@ -23,6 +24,7 @@ die() { echo "launch: $*" >&2; exit 2; }
 case_file=$1; shift
 [[ -r $case_file ]] || die "cannot read the case file '$case_file'"
 structure="" out="" fluid_ep="" structure_ep="" threads="" max_steps="" quiet="" resume=""
+no_plots=""
 sets=()
 while [[ $# -gt 0 ]]; do
   case $1 in
@@ -35,6 +37,7 @@ while [[ $# -gt 0 ]]; do
     --max-steps) max_steps=${2:?}; shift 2 ;;
     --quiet) quiet=--quiet; shift ;;
     --resume) resume=--resume; shift ;;
+    --no-plots) no_plots=1; shift ;;
     *) die "unknown option '$1'" ;;
   esac
 done
@@ -105,12 +108,42 @@ if [[ -z $structure_ep ]]; then
   structure_ep=$(wait_endpoint structure "${pids[-1]}")
 fi
 
+# Progress: every coordinator line goes to coordinator.log; in a terminal the step lines share one
+# updating line, elsewhere (CI, a pipe) they are printed as they come.
+show_progress() {
+  local line tty=0 pending=0
+  [[ -t 1 ]] && tty=1
+  while IFS= read -r line; do
+    printf '%s\n' "$line" >>"$out/coordinator.log"
+    if [[ $tty -eq 1 && $line == *" step "*"steps/s"* ]]; then
+      printf '\r%s\033[K' "$line"; pending=1
+    else
+      [[ $pending -eq 1 ]] && printf '\n'; pending=0
+      printf '%s\n' "$line"
+    fi
+  done
+  [[ $pending -eq 1 ]] && printf '\n'
+  return 0
+}
+: >"$out/coordinator.log"
+
 set +e
 "$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --fluid "$fluid_ep" \
-  --structure "$structure_ep" ${max_steps:+--max-steps "$max_steps"} $quiet $resume &
+  --structure "$structure_ep" ${max_steps:+--max-steps "$max_steps"} $quiet $resume \
+  > >(show_progress) 2>&1 &
 coordinator=$!
 pids+=("$coordinator")
 wait "$coordinator"
 status=$?
 set -e
+sleep 0.1  # let the progress filter print the last lines
+
+# Pictures of the run (docs/plots.md), unless asked not to or the run failed.
+if [[ $status -eq 0 && -z $no_plots ]]; then
+  if /usr/bin/python3 -c 'import h5py, matplotlib' 2>/dev/null; then
+    /usr/bin/python3 "$root/scripts/plot_run.py" "$out" >"$out/plots.log" 2>&1 \
+      && echo "launch: pictures in $out/plots" \
+      || echo "launch: the plots failed (see $out/plots.log); the results are complete" >&2
+  fi
+fi
 exit "$status"

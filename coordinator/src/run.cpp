@@ -4,6 +4,7 @@
 #include "coordinator/checkpoints.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -61,12 +62,38 @@ class History {
   std::int64_t lines_ = 0;
 };
 
-void report(std::ostream& progress, const char* phase, const StepRecord& r, const RunSummary& s) {
-  progress << phase << " step " << r.step << "  t = " << std::setprecision(6) << r.time
-           << "  dt = " << r.dt << " (" << limiter_name(r.limiter)
-           << ")  max|v_S| = " << r.max_speed << "  messaging " << std::setprecision(3)
-           << 100.0 * s.messaging_fraction() << " %" << std::endl;
-}
+// Progress lines: simulated time, steps, steps per second and the estimated wall time left.
+class Progress {
+ public:
+  Progress(std::ostream& out, const char* phase, double t0, double t_end, std::int64_t step0)
+      : out_(out),
+        phase_(phase),
+        t0_(t0),
+        t_end_(t_end),
+        step0_(step0),
+        start_(std::chrono::steady_clock::now()) {}
+  // `steps`: the phase's step count so far (from the start of the run).
+  void report(const StepRecord& r, std::int64_t steps, const RunSummary& s) {
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    out_ << phase_ << " step " << r.step << "  t = " << std::setprecision(6) << r.time
+         << "  dt = " << r.dt << " (" << limiter_name(r.limiter) << ")  max|v_S| = " << r.max_speed
+         << std::setprecision(3) << "  " << double(steps - step0_) / std::max(wall, 1e-9)
+         << " steps/s";
+    if (std::isfinite(t_end_) && t_end_ > 0 && r.time > t0_) {
+      const double left = wall * (t_end_ - r.time) / (r.time - t0_);
+      out_ << "  ETA " << std::setprecision(3) << left << " s";
+    }
+    out_ << "  messaging " << 100.0 * s.messaging_fraction() << " %" << std::endl;
+  }
+
+ private:
+  std::ostream& out_;
+  const char* phase_;
+  double t0_, t_end_;
+  std::int64_t step0_;
+  std::chrono::steady_clock::time_point start_;
+};
 
 bool stop_requested(const RunOptions& o) {
   return o.stop && o.stop->load();
@@ -122,6 +149,9 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
           "the held phase has no end: give it a maximum time, a maximum number of steps or a "
           "residual tolerance (HoldOptions max_time, max_steps, tolerance)");
     }
+    Progress held_progress(progress, "held", state.held_time,
+                           options.hold.max_time > 0.0 ? options.hold.max_time : cosim::kInfinity,
+                           summary.held_steps);
     for (;;) {
       if (stop_requested(options)) return checkpoint(), summary.stopped = true, summary;
       if (options.hold.max_time > 0.0 && state.held_time >= options.hold.max_time) break;
@@ -133,7 +163,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
       summary.step_seconds += r.step_seconds;
       summary.messaging_seconds += r.messaging_seconds;
       history.add("held", r);
-      if (summary.held_steps % every == 0) report(progress, "held", r, summary);
+      if (summary.held_steps % every == 0) held_progress.report(r, summary.held_steps, summary);
       if (options.hold.tolerance > 0.0 && r.residual < options.hold.tolerance) {
         progress << "held phase steady after " << summary.held_steps << " steps (residual "
                  << r.residual << " < " << options.hold.tolerance << ")" << std::endl;
@@ -151,7 +181,12 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     coupled.fluid().output(o);
     coupled.structure().output(o);
   };
-  if (!options.resume || state.output_index == 0) write_output();
+  if (!options.resume || state.output_index == 0) {
+    // The fluid meets the rod before the first output, so that the output shows it.
+    if (summary.held_steps == 0 && summary.steps == 0)
+      coupled.fluid().set_interface(coupled.interface().geometry);
+    write_output();
+  }
   const double eps = 1e-12 * std::max(1.0, std::abs(options.t_end));
   auto next_multiple = [&](double interval) {
     return (std::floor((coupled.time() + eps) / interval) + 1.0) * interval;
@@ -159,6 +194,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
   double next_checkpoint = options.checkpoint_interval > 0.0
                                ? next_multiple(options.checkpoint_interval)
                                : cosim::kInfinity;
+  Progress coupled_progress(progress, "coupled", coupled.time(), options.t_end, summary.steps);
   while (coupled.time() < options.t_end - eps) {
     if (stop_requested(options)) return checkpoint(), summary.stopped = true, summary;
     if (options.max_steps > 0 && summary.steps >= options.max_steps) break;
@@ -171,7 +207,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     summary.step_seconds += r.step_seconds;
     summary.messaging_seconds += r.messaging_seconds;
     history.add("coupled", r);
-    if (summary.steps % every == 0) report(progress, "coupled", r, summary);
+    if (summary.steps % every == 0) coupled_progress.report(r, summary.steps, summary);
     if (r.time == t_stop && options.output_interval > 0.0 && r.time < options.t_end - eps) {
       write_output();
     }

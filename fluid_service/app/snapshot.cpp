@@ -42,7 +42,7 @@ SnapshotSeries::SnapshotSeries(std::string directory) : directory_(std::move(dir
 }
 
 std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector<Extra>& extra,
-                                  int index) {
+                                  int index, const std::vector<double>& rod) {
   if (index >= 0 && std::size_t(index) < entries_.size()) entries_.resize(std::size_t(index));
   const fluid::Grid& g = solver.grid();
   const std::size_t n = std::size_t(g.nx) * std::size_t(g.ny);
@@ -76,6 +76,14 @@ std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector
     h5.write("fields/" + x.name, x.values, dims);
     e.fields.push_back(x.name);
   }
+  if (rod.size() >= 4) {
+    e.rod_points = rod.size() / 2;
+    h5.write("rod/points", rod, {e.rod_points, 2});
+    std::vector<long long> line(e.rod_points);
+    for (std::size_t k = 0; k < line.size(); ++k)
+      line[k] = static_cast<long long>(k);
+    h5.write_int("rod/connectivity", line, {1, e.rod_points});
+  }
   h5.write_attr("/", "time", solver.time());
   h5.write_attr("/", "step", double(solver.steps()));
   h5.write_attr("/", "gamma", solver.gas().gamma);
@@ -100,6 +108,9 @@ void SnapshotSeries::write_index(const fluid::Grid& g) const {
   x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
     << "  <Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const Entry& e : entries_) {
+    if (e.rod_points)
+      x << "   <Grid Name=\"step\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+        << "    <Time Value=\"" << e.time << "\"/>\n";
     x << "   <Grid Name=\"fluid\" GridType=\"Uniform\">\n"
       << "    <Time Value=\"" << e.time << "\"/>\n"
       << "    <Topology TopologyType=\"2DRectMesh\" Dimensions=\"" << g.ny + 1 << " " << g.nx + 1
@@ -116,6 +127,16 @@ void SnapshotSeries::write_index(const fluid::Grid& g) const {
         << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << e.file << ":/fields/" << f
         << "</DataItem>\n    </Attribute>\n";
     x << "   </Grid>\n";
+    if (e.rod_points) {
+      x << "   <Grid Name=\"rod\" GridType=\"Uniform\">\n"
+        << "    <Topology TopologyType=\"Polyline\" NumberOfElements=\"1\" NodesPerElement=\""
+        << e.rod_points << "\">\n     <DataItem Dimensions=\"1 " << e.rod_points
+        << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << e.file
+        << ":/rod/connectivity</DataItem>\n    </Topology>\n"
+        << "    <Geometry GeometryType=\"XY\">\n     <DataItem Dimensions=\"" << e.rod_points
+        << " 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << e.file
+        << ":/rod/points</DataItem>\n    </Geometry>\n   </Grid>\n   </Grid>\n";
+    }
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";
   write_file_atomic(directory_ + "/fields.xmf", x.str());

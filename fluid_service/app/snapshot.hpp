@@ -24,8 +24,10 @@ class SnapshotSeries {
   };
   // `index` < 0: the next one. A given index replaces that snapshot and drops any later ones
   // (after a restart they belong to the abandoned part of the run).
+  // `rod`: a polyline (x0, y0, x1, y1, ...) drawn with the fluid in the XDMF (the structure as
+  // the fluid sees it); empty: none.
   std::string write(const fluid::Solver& solver, const std::vector<Extra>& extra = {},
-                    int index = -1);
+                    int index = -1, const std::vector<double>& rod = {});
 
   int count() const { return int(entries_.size()); }
 
@@ -34,6 +36,7 @@ class SnapshotSeries {
     std::string file;
     double time;
     std::vector<std::string> fields;
+    std::size_t rod_points = 0;
   };
   void write_index(const fluid::Grid& grid) const;
   std::string directory_;

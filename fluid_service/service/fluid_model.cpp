@@ -134,7 +134,11 @@ void CoupledFluid::output(const cosim::Output& request) {
       index = -1;
     }
   }
-  snapshots_->write(solver_, {{"phi", level_set_field(solver_.grid(), ghost_.get())}}, index);
+  std::vector<double> rod;
+  if (ghost_)
+    for (const ghost::Vec2& p : ghost_->rod().points)
+      rod.push_back(p.x), rod.push_back(p.y);
+  snapshots_->write(solver_, {{"phi", level_set_field(solver_.grid(), ghost_.get())}}, index, rod);
 }
 
 // The checkpoint holds the flow and the rod the ghost fluid method last saw: the next

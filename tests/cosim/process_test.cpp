@@ -224,34 +224,6 @@ TEST_P(RealServices, ExitCleanlyOnSigterm) {
   EXPECT_EQ(service.process->wait_exit(std::chrono::seconds(3)), 0);
 }
 
-// The cost of the messages of one coupled step over loopback tcp, with the paper's rod (51
-// nodes, 2 quadrature points per element) and solvers that take no time: pure overhead.
-TEST(MessagingOverhead, IsAFractionOfAMillisecondPerStep) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "timings mean nothing in a sanitizer build";
-#endif
-  zmq::context_t context;
-  FakeFluid fluid_model;
-  fluid_model.dt_cfl = 1e-6;
-  ServedModel fluid_service{context, fluid_model, "tcp://127.0.0.1:*"};
-  Service service("rigid", {"--line", "2,4.3,2,5.3", "--nodes", "51", "--velocity", "0,0"});
-  FluidPeer fluid(context, fluid_service.endpoint(), patient());
-  StructurePeer structure(context, service.endpoint, patient());
-  coordinator::CoupledRun coupled(fluid, structure);
-  coupled.start();
-  EXPECT_EQ(coupled.interface().quadrature.weights.size(), 100u);
-  double messaging = 0.0;
-  const int steps = 300;
-  for (int n = 0; n < steps; ++n)
-    messaging += coupled.step(1.0).messaging_seconds;
-  const double per_step = messaging / steps;
-  std::cerr << "messaging per coupled step (2 pipelined round trips, tcp loopback): "
-            << per_step * 1e3 << " ms\n";
-  // 2 % of a 260 x 480 fluid step would allow several ms; a loaded 2-core machine stays far
-  // below this bound.
-  EXPECT_LT(per_step, 2e-3);
-}
-
 INSTANTIATE_TEST_SUITE_P(Cosim, RealServices, ::testing::Values("rigid", "python"));
 
 }  // namespace

@@ -102,6 +102,19 @@ TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOnePr
   std::smatch m;
   ASSERT_TRUE(std::regex_search(summary, m, force)) << summary;
   EXPECT_EQ(m[1].str(), fy.str()) << "service run and in-process run differ";
+
+  // What the run leaves for ParaView: snapshots with the level set and the rod as the fluid saw
+  // it, one XDMF time series holding both.
+  const common::H5Reader first((dir / "fields_000000.h5").string());
+  std::vector<std::size_t> dims;
+  first.read("rod/points", &dims);
+  EXPECT_EQ(dims, (std::vector<std::size_t>{51, 2}));
+  first.read("fields/phi", &dims);
+  EXPECT_EQ(dims, (std::vector<std::size_t>{100, 85}));
+  const std::string xmf = slurp(dir / "fields.xmf");
+  EXPECT_NE(xmf.find("TopologyType=\"Polyline\""), std::string::npos);
+  EXPECT_NE(xmf.find("fields_000001.h5:/rod/points"), std::string::npos) << xmf;
+  EXPECT_NE(xmf.find("fields_000001.h5:/fields/phi"), std::string::npos);
 }
 
 TEST(Coupled, ThePythonStructureSolverRunsACaseEndToEnd) {
