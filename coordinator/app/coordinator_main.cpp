@@ -195,6 +195,9 @@ int main(int argc, char** argv) {
        << "\",\n  \"held_steps\": " << s.held_steps << ",\n  \"steps\": " << s.steps
        << ",\n  \"time\": " << s.time << ",\n  \"wall_seconds\": " << wall
        << ",\n  \"messaging_fraction\": " << s.messaging_fraction()
+       << ",\n  \"step_seconds\": " << s.step_seconds << ",\n  \"outputs\": " << s.outputs
+       << ",\n  \"output_seconds\": " << s.output_seconds
+       << ",\n  \"history_seconds\": " << s.history_seconds
        << ",\n  \"force\": {\"fx\": " << load.fx << ", \"fy\": " << load.fy << "}";
     if (c.boundaries().left().kind() == thinfsi::BoundarySpec::INFLOW &&
         c.structure().solver() == "rigid") {

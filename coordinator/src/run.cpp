@@ -95,6 +95,13 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
+template <class F>
+void timed(double& seconds, F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  f();
+  seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 bool stop_requested(const RunOptions& o) {
   return o.stop && o.stop->load();
 }
@@ -162,7 +169,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
       ++summary.held_steps;
       summary.step_seconds += r.step_seconds;
       summary.messaging_seconds += r.messaging_seconds;
-      history.add("held", r);
+      timed(summary.history_seconds, [&] { history.add("held", r); });
       if (summary.held_steps % every == 0) held_progress.report(r, summary.held_steps, summary);
       if (options.hold.tolerance > 0.0 && r.residual < options.hold.tolerance) {
         progress << "held phase steady after " << summary.held_steps << " steps (residual "
@@ -176,10 +183,14 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
   // The coupled phase (Algorithm 1), with outputs at t = k * output_interval.
   auto write_output = [&] {
     if (options.output_prefix.empty()) return;
+    const auto start = std::chrono::steady_clock::now();
     const cosim::Output o{output_name(options.output_prefix, state.output_index++), coupled.time(),
                           coupled.steps()};
     coupled.fluid().output(o);
     coupled.structure().output(o);
+    ++summary.outputs;
+    summary.output_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   if (!options.resume || state.output_index == 0) {
     // The fluid meets the rod before the first output, so that the output shows it.
@@ -206,7 +217,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     summary.time = r.time;
     summary.step_seconds += r.step_seconds;
     summary.messaging_seconds += r.messaging_seconds;
-    history.add("coupled", r);
+    timed(summary.history_seconds, [&] { history.add("coupled", r); });
     if (summary.steps % every == 0) coupled_progress.report(r, summary.steps, summary);
     if (r.time == t_stop && options.output_interval > 0.0 && r.time < options.t_end - eps) {
       write_output();

@@ -41,6 +41,9 @@ struct RunSummary {
   double step_seconds = 0.0;       // wall time in steps
   double messaging_seconds = 0.0;  // of which outside the solvers
   bool stopped = false;            // by options.stop
+  int outputs = 0;                 // output requests made by this process
+  double output_seconds = 0.0;     // wall time of those (both services writing)
+  double history_seconds = 0.0;    // wall time spent writing the per-step history
   double messaging_fraction() const {
     return step_seconds > 0.0 ? messaging_seconds / step_seconds : 0.0;
   }
