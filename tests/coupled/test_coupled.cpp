@@ -180,7 +180,7 @@ TEST(Coupled, ABadCaseIsRefusedBeforeAnythingStarts) {
 
 namespace {
 
-TEST(Coupled, ARunStoppedAtACheckpointAndResumedEndsBitwiseIdenticalToAStraightRun) {
+TEST(Coupled, ARunStoppedAndResumedPastAnInterruptedCheckpointEndsBitwiseIdentical) {
   const std::string common = kRoot +
                              "/cases/flexible_short.textproto --quiet --threads 1 "
                              "--set hold.max_steps=10 --set hold.max_time=0 --out ";
@@ -188,6 +188,11 @@ TEST(Coupled, ARunStoppedAtACheckpointAndResumedEndsBitwiseIdenticalToAStraightR
   ASSERT_EQ(launch(common + straight.string(), straight).status, 0);
   ASSERT_EQ(launch(common + resumed.string() + " --max-steps 4", resumed).status, 0);
   ASSERT_TRUE(fs::exists(resumed / "checkpoint.json"));
+  // A later checkpoint that died while being written: the services' files half there, the
+  // record not yet replaced. The resumed run must use the last complete one.
+  std::ofstream(resumed / "checkpoint_00000099.fluid") << "truncated";
+  std::ofstream(resumed / "checkpoint_00000099.structure.partial") << "trunc";
+  std::ofstream(resumed / "checkpoint.json.partial") << "{ \"prefix\": \"checkpoint_0000";
   const Result r = launch(common + resumed.string() + " --resume", resumed);
   ASSERT_EQ(r.status, 0) << r.output;
   for (int k = 0; k < 3; ++k) {
