@@ -28,8 +28,11 @@ find_package(cppzmq REQUIRED)
 
 # Warnings for project code (targets opt in through thinfsi_warnings).
 add_library(thinfsi_warnings INTERFACE)
+# -Wno-missing-field-initializers: the message structs are aggregates with default member
+# initializers, so {a, b} leaving the later members at their defaults is intended.
 target_compile_options(thinfsi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                                                  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+                                                  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
+                                                  -Wno-missing-field-initializers)
 
 add_library(thinfsi_flags INTERFACE)
 # No floating-point contraction (FMA): with it, a*b + c*d and c*d + a*b round differently, which

@@ -6,7 +6,7 @@ target_link_libraries(thinfsi_coordinator_lib PUBLIC thinfsi_coupling PRIVATE th
 
 # The coordinator executable (case file -> a run over the protocol).
 if(TARGET thinfsi_ghost)
-  add_executable(coordinator app/coordinator_main.cpp app/figures.cpp)
+  add_executable(coordinator app/coordinator_main.cpp app/figures.cpp app/history_h5.cpp)
   target_include_directories(coordinator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
   target_link_libraries(coordinator PRIVATE thinfsi_coordinator_lib thinfsi_common thinfsi_proto
                                             thinfsi_ghost thinfsi_warnings)

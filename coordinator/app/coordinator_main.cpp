@@ -22,6 +22,7 @@
 #include "coordinator/run.hpp"
 #include "coupled_case.pb.h"
 #include "figures.hpp"
+#include "history_h5.hpp"
 
 namespace {
 
@@ -177,6 +178,7 @@ int main(int argc, char** argv) {
     o.resume = args.resume;
     std::ostringstream silent;
     const coord::RunSummary s = coord::run(coupled, o, args.quiet ? silent : std::cout);
+    coord::write_history_h5(o.history_path, out + "/history.h5");
 
     // The case's own figures: the load on the structure from the flow at the end.
     const cosim::InterfaceState& rod = coupled.interface();

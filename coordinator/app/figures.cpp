@@ -7,28 +7,6 @@
 
 namespace thinfsi::coordinator {
 
-Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p) {
-  const std::size_t n = q.points.size() / 2;
-  Load load;
-  for (std::size_t k = 0; k < n; ++k) {
-    double ds = 0;
-    if (q.weights.size() == n) {
-      ds = q.weights[k];
-    } else {  // half the distance to each neighbour
-      auto dist = [&](std::size_t a, std::size_t b) {
-        return std::hypot(q.points[2 * a] - q.points[2 * b],
-                          q.points[2 * a + 1] - q.points[2 * b + 1]);
-      };
-      if (k > 0) ds += 0.5 * dist(k, k - 1);
-      if (k + 1 < n) ds += 0.5 * dist(k, k + 1);
-    }
-    const double dp = p.p_minus[k] - p.p_plus[k];
-    load.fx += dp * q.normals[2 * k] * ds;
-    load.fy += dp * q.normals[2 * k + 1] * ds;
-  }
-  return load;
-}
-
 PlateFigures plate_figures(const cosim::InterfaceState& plate, const cosim::Pressures& p,
                            double rho_inf, double u_inf, double p_inf, double gamma) {
   PlateFigures f;

@@ -5,17 +5,10 @@
 
 #include <string>
 
+#include "coordinator/coupled_step.hpp"
 #include "coupling/messages.hpp"
 
 namespace thinfsi::coordinator {
-
-struct Load {
-  double fx = 0, fy = 0;  // force per unit span on the structure: integral (p_- - p_+) n ds
-};
-
-// Integrates eq. (21)'s load with the quadrature weights (ds); without weights, with the
-// polyline spacing of the points.
-Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p);
 
 struct PlateFigures {
   double alpha_deg = 0, mach = 0;

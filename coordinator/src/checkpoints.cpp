@@ -19,7 +19,8 @@ void write_record(const std::string& dir, const CheckpointRecord& r) {
         << "\",\n  \"held_steps\": " << r.held_steps << ",\n  \"held_time\": " << r.held_time
         << ",\n  \"steps\": " << r.steps << ",\n  \"time\": " << r.time
         << ",\n  \"output_index\": " << r.output_index
-        << ",\n  \"history_lines\": " << r.history_lines << "\n}\n";
+        << ",\n  \"history_lines\": " << r.history_lines << ",\n  \"middle0_x\": " << r.middle0_x
+        << ",\n  \"middle0_y\": " << r.middle0_y << "\n}\n";
     out.flush();
     if (!out) throw std::runtime_error(tmp.string() + ": cannot write the checkpoint record");
   }
@@ -52,6 +53,8 @@ std::optional<CheckpointRecord> read_record(const std::string& dir) {
     r.time = std::stod(field("time"));
     r.output_index = std::stoi(field("output_index"));
     r.history_lines = std::stoll(field("history_lines"));
+    r.middle0_x = std::stod(field("middle0_x"));
+    r.middle0_y = std::stod(field("middle0_y"));
   } catch (const std::invalid_argument&) {
     throw std::runtime_error(path.string() + ": a value of the checkpoint record is not a number");
   }

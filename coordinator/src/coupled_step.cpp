@@ -23,7 +23,8 @@ double seconds_since(Clock::time_point start) {
 // `fluid_step`.
 cosim::Advanced advance_together(FluidPeer& fluid, StructurePeer& structure,
                                  std::optional<cosim::Pressures> load, double dt, double t,
-                                 std::int64_t n, cosim::StepInfo& fluid_step) {
+                                 std::int64_t n, cosim::StepInfo& fluid_step,
+                                 std::optional<cosim::Pressures>& used_load) {
   try {
     if (!load) {
       fluid.finish_set_interface();
@@ -31,6 +32,7 @@ cosim::Advanced advance_together(FluidPeer& fluid, StructurePeer& structure,
     }
     structure.post_set_pressures(*load);
     structure.post_advance(dt, t, n);
+    used_load = std::move(load);
     const std::array<cosim::Connection*, 2> both{&fluid.connection(), &structure.connection()};
     cosim::await_replies(
         both, std::max(fluid.options().advance_timeout, structure.options().advance_timeout));
@@ -46,6 +48,12 @@ cosim::Advanced advance_together(FluidPeer& fluid, StructurePeer& structure,
 
 }  // namespace
 
+std::array<double, 2> middle_point(const InterfaceGeometry& rod) {
+  const std::size_t n = rod.points.size() / 2;
+  if (n == 0) return {0.0, 0.0};
+  return {rod.points[2 * (n / 2)], rod.points[2 * (n / 2) + 1]};
+}
+
 double max_speed(const InterfaceGeometry& rod) {
   double v2 = 0.0;
   for (std::size_t i = 0; i + 1 < rod.velocities.size(); i += 2) {
@@ -58,6 +66,28 @@ double max_speed(const InterfaceGeometry& rod) {
 double boundary_dt(const InterfaceGeometry& rod, double dx, double dy) {
   const double v = max_speed(rod);
   return v > 0.0 ? std::min(dx, dy) / v : cosim::kInfinity;
+}
+
+Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p) {
+  const std::size_t n = q.points.size() / 2;
+  Load load;
+  for (std::size_t k = 0; k < n; ++k) {
+    double ds = 0;
+    if (q.weights.size() == n) {
+      ds = q.weights[k];
+    } else {  // half the distance to each neighbour
+      auto dist = [&](std::size_t a, std::size_t b) {
+        return std::hypot(q.points[2 * a] - q.points[2 * b],
+                          q.points[2 * a + 1] - q.points[2 * b + 1]);
+      };
+      if (k > 0) ds += 0.5 * dist(k, k - 1);
+      if (k + 1 < n) ds += 0.5 * dist(k, k + 1);
+    }
+    const double dp = p.p_minus[k] - p.p_plus[k];
+    load.fx += dp * q.normals[2 * k] * ds;
+    load.fy += dp * q.normals[2 * k + 1] * ds;
+  }
+  return load;
 }
 
 cosim::PressureQuery pressure_query(const InterfaceState& rod) {
@@ -93,6 +123,7 @@ void CoupledRun::start() {
                              ", dy = " + std::to_string(dy_) + "; both must be > 0");
   }
   interface_ = structure_.interface();
+  middle0_ = middle_point(interface_.geometry);
 }
 
 StepRecord CoupledRun::step(double t_stop) {
@@ -140,9 +171,14 @@ StepRecord CoupledRun::step(double t_stop) {
   //    two run at the same time. The rod's new position is the interface of the next step.
   fluid_.post_advance(r.dt, time_, steps_);
   cosim::StepInfo fluid_step;
-  cosim::Advanced rod =
-      advance_together(fluid_, structure_, std::move(load), r.dt, time_, steps_, fluid_step);
+  std::optional<cosim::Pressures> rod_load;
+  cosim::Advanced rod = advance_together(fluid_, structure_, std::move(load), r.dt, time_, steps_,
+                                         fluid_step, rod_load);
   dt_fluid_ = fluid_step.stable_dt;  // dt_CFL of U^{n+1}, or 0: ask next time
+  const Load force = integrate_load(interface_.quadrature, *rod_load);
+  r.fx = force.fx, r.fy = force.fy;
+  r.iterations = rod.step.iterations;
+  r.totals = fluid_step.totals, r.boundary_flux = fluid_step.boundary_flux;
   interface_ = std::move(*rod.interface);
   time_ =
       (t_stop - (time_ + r.dt) <= 1e-12 * std::max(1.0, std::abs(t_stop))) ? t_stop : time_ + r.dt;
@@ -151,6 +187,8 @@ StepRecord CoupledRun::step(double t_stop) {
   r.step = steps_;
   r.time = time_;
   r.max_speed = max_speed(interface_.geometry);
+  const std::array<double, 2> middle = middle_point(interface_.geometry);
+  r.deflection_x = middle[0] - middle0_[0], r.deflection_y = middle[1] - middle0_[1];
   r.residual = fluid_step.residual;
   r.energies = rod.energies.value_or(cosim::Energies{});
   r.step_seconds = seconds_since(start);
@@ -209,6 +247,7 @@ StepRecord CoupledRun::held_step(double t_stop, double t_held) {
     throw;
   }
   dt_fluid_ = s.stable_dt;
+  r.totals = s.totals, r.boundary_flux = s.boundary_flux;
   r.step = s.step;
   r.time = t_held + r.dt;
   r.residual = s.residual;

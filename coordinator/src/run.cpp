@@ -38,11 +38,13 @@ class History {
     } else {
       out_.open(path);
       out_ << "phase,step,time,dt,dt_fluid,dt_b,dt_structure,limiter,max_speed,residual,"
-              "kinetic,strain,external_work,step_seconds,messaging_seconds\n";
+              "kinetic,strain,external_work,step_seconds,messaging_seconds,fx,fy,deflection_x,"
+              "deflection_y,iterations,mass,momentum_x,momentum_y,energy,outflow_mass,"
+              "outflow_momentum_x,outflow_momentum_y,outflow_energy\n";
       lines_ = 1;
     }
     if (!out_) throw std::runtime_error("cannot write the history file " + path);
-    out_ << std::setprecision(10);
+    out_ << std::setprecision(17);  // every bit: conservation checks need them
   }
   std::int64_t lines() const { return lines_; }
   void flush() {
@@ -54,7 +56,13 @@ class History {
     out_ << phase << ',' << r.step << ',' << r.time << ',' << r.dt << ',' << r.dt_fluid << ','
          << r.dt_b << ',' << r.dt_structure << ',' << limiter_name(r.limiter) << ',' << r.max_speed
          << ',' << r.residual << ',' << r.energies.kinetic << ',' << r.energies.strain << ','
-         << r.energies.external_work << ',' << r.step_seconds << ',' << r.messaging_seconds << '\n';
+         << r.energies.external_work << ',' << r.step_seconds << ',' << r.messaging_seconds << ','
+         << r.fx << ',' << r.fy << ',' << r.deflection_x << ',' << r.deflection_y << ','
+         << r.iterations;
+    for (const std::vector<double>* v : {&r.totals, &r.boundary_flux})
+      for (std::size_t k = 0; k < 4; ++k)
+        out_ << ',' << (k < v->size() ? (*v)[k] : 0.0);
+    out_ << '\n';
   }
 
  private:
@@ -123,6 +131,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
                                   " (a run writes one at its checkpoints and when it stops)");
     state = *record;
     coupled.restore(options.checkpoint_dir + "/" + state.prefix);
+    coupled.set_middle0({state.middle0_x, state.middle0_y});
     progress << "resumed from " << state.prefix << " (" << state.phase << " phase, "
              << state.held_steps << " held + " << state.steps << " coupled steps)" << std::endl;
   }
@@ -142,6 +151,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     history.flush();
     state.prefix = name, state.held_steps = summary.held_steps, state.steps = summary.steps;
     state.time = coupled.time(), state.history_lines = history.lines();
+    state.middle0_x = coupled.middle0()[0], state.middle0_y = coupled.middle0()[1];
     write_record(options.checkpoint_dir, state);
     prune_checkpoints(options.checkpoint_dir, name, previous_checkpoint);
     previous_checkpoint = name;

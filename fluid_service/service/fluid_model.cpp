@@ -102,8 +102,14 @@ cosim::StepInfo CoupledFluid::advance(double dt) {
   } catch (const fluid::NonPhysicalState& e) {
     throw cosim::ModelError(cosim::ErrorCode::model_failure, e.what());
   }
-  // dt_CFL of the new state rides along: the coordinator then needs no separate query.
-  return {solver_.time(), solver_.steps(), solver_.last_relative_change(), solver_.stable_dt()};
+  // dt_CFL of the new state rides along (the coordinator then needs no separate query), with the
+  // totals and what crossed the domain boundary, for the run's conservation record.
+  cosim::StepInfo info{solver_.time(), solver_.steps(), solver_.last_relative_change(),
+                       solver_.stable_dt()};
+  const fluid::Conserved total = solver_.totals(), out = solver_.last_boundary_outflow();
+  info.totals = {total.rho, total.mu, total.mv, total.E};
+  info.boundary_flux = {out.rho, out.mu, out.mv, out.E};
+  return info;
 }
 
 std::vector<double> level_set_field(const fluid::Grid& grid, const ghost::GhostFluid* ghost) {

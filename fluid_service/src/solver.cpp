@@ -115,9 +115,12 @@ THINFSI_FLATTEN void x_fluxes(const Field4& W, int j, const Gas& gas, Scratch& s
 }
 
 // Residual of rows [j0, j1).
+// Also writes, for each row j, the outflow of the four conserved quantities through the domain
+// boundary faces of that row (left and right; bottom for row 0, top for row ny - 1) into
+// boundary[4 j .. 4 j + 3], per unit span.
 template <class Flux>
 void residual_rows(const Grid& grid, const Gas& gas, const Field4& W, Field4& R, int j0, int j1,
-                   Scratch& s) {
+                   Scratch& s, double* boundary) {
   const double idx = 1.0 / grid.dx, idy = 1.0 / grid.dy;
   const int nx = W.ext.nx;
   int below = 0, here = 1;  // which of s.sy holds the slopes of row j-1 / row j
@@ -137,6 +140,12 @@ void residual_rows(const Grid& grid, const Gas& gas, const Field4& W, Field4& R,
 #pragma omp simd
       for (int i = 0; i < nx; ++i)
         r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
+      double out = (fx[nx] - fx[0]) * grid.dy;
+      if (j == 0)
+        for (int i = 0; i < nx; ++i) out -= glo[i] * grid.dx;
+      if (j == W.ext.ny - 1)
+        for (int i = 0; i < nx; ++i) out += ghi[i] * grid.dx;
+      boundary[4 * std::size_t(j) + std::size_t(k)] = out;
     }
     std::swap(below, here);
     std::swap(s.gy[0], s.gy[1]);
@@ -169,6 +178,7 @@ Solver::Solver(const Grid& grid, const Gas& gas, const Boundaries& bc, const Sol
   check_boundaries(bc);
   const Extent e{grid.nx, grid.ny, kHalo};
   U_ = Field4(e), U0_ = Field4(e), W_ = Field4(e), R_ = Field4(e);
+  boundary_rows_.assign(4 * std::size_t(grid.ny), 0.0);
   impl_->threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   impl_->threads = std::max(1, std::min(impl_->threads, grid.ny));
   for (int t = 0; t < impl_->threads; ++t)
@@ -228,7 +238,9 @@ void Solver::compute_residual(Field4& U, Field4& R) {
     {
       const int t = omp_get_thread_num();
       const auto [j0, j1] = chunk(e.ny, t, nt);
-      if (j1 > j0) residual_rows<Flux>(grid_, gas_, W_, R, j0, j1, impl_->scratch[std::size_t(t)]);
+      if (j1 > j0)
+        residual_rows<Flux>(grid_, gas_, W_, R, j0, j1, impl_->scratch[std::size_t(t)],
+                            boundary_rows_.data());
     }
   });
   if (hook_) hook_->correct_residual(grid_, W_, R);
@@ -306,6 +318,14 @@ void Solver::step(double dt) {
   if (!ok) check_state(U_, 1);  // finds the cell and throws (unless the hook repaired it)
   // U^{n+1} = U^n + dt L(U*)
   compute_residual(U_, R_);
+  // Midpoint RK2: U^{n+1} - U^n = dt L(U*), so the step's boundary outflow is dt times that of
+  // the second stage's fluxes (summed row by row, in order: the same on any thread count).
+  Conserved out;
+  for (int j = 0; j < grid_.ny; ++j) {
+    const double* b = boundary_rows_.data() + 4 * std::size_t(j);
+    out += Conserved{b[0], b[1], b[2], b[3]};
+  }
+  last_boundary_outflow_ = dt * out;
   ok = update(U0_, R_, dt, U_);
   if (hook_) hook_->after_update(grid_, U_);
   t_ += dt, ++steps_, last_dt_ = dt;

@@ -67,7 +67,9 @@ cosim::StepInfo CoupledRod::advance(double dt) {
   for (std::size_t k = 0; k < x0.size(); ++k)
     external_work_ += f[Eigen::Index(k)] * (x1[k] - x0[k]);
   ++steps_;
-  return {rod_.time(), steps_, double(rod_.last_report().iterations)};
+  cosim::StepInfo info{rod_.time(), steps_};
+  info.iterations = rod_.last_report().iterations;
+  return info;
 }
 
 cosim::Energies CoupledRod::energies() const {

@@ -128,6 +128,28 @@ TEST(Solver, UniformFlowStaysUniformWithInflowAndOutflow) {
     }
 }
 
+TEST_P(EveryFlux, BoundaryOutflowClosesTheBalanceOfEveryConservedQuantity) {
+  // Inflow left, outflow right and top, a wall below: whatever crosses the boundary is reported,
+  // and the totals change by exactly that (to round-off).
+  Boundaries bc = all(BcKind::kOutflow);
+  bc.left = {BcKind::kInflow, {1.4, 1.5, 0.2, 1.2}};
+  bc.bottom.kind = BcKind::kWall;
+  Solver s(unit_grid(40, 30), Gas{}, bc, {GetParam(), 0.5, CflForm::kSum, 2});
+  s.set_initial(lumpy);
+  for (int n = 0; n < 30; ++n) {
+    const Conserved before = s.totals();
+    s.step(s.stable_dt());
+    const Conserved change = s.totals() - before, out = s.last_boundary_outflow();
+    // round-off of the sums over 1200 cells: 1e-13 of the totals
+    const double tol = 1e-13 * (std::abs(before.rho) + std::abs(before.E));
+    ASSERT_NEAR(change.rho, -out.rho, tol) << "step " << n;
+    ASSERT_NEAR(change.mu, -out.mu, tol) << "step " << n;
+    ASSERT_NEAR(change.mv, -out.mv, tol) << "step " << n;
+    ASSERT_NEAR(change.E, -out.E, tol) << "step " << n;
+  }
+  EXPECT_GT(std::abs(s.last_boundary_outflow().rho), 1e-4);  // something did cross
+}
+
 TEST(Solver, NamesTheCellTimeAndStepOfANonPhysicalState) {
   // Two strong streams colliding at CFL 1 with the max form of the limit blow up; the error says
   // where and when instead of leaving NaNs in the field.

@@ -14,11 +14,12 @@ struct CheckpointRecord {
   std::string prefix;  // file prefix relative to the checkpoint folder
   std::string phase;   // "held" or "coupled"
   std::int64_t held_steps = 0;
-  double held_time = 0.0;          // the fluid's time in the held phase
-  std::int64_t steps = 0;          // coupled steps
-  double time = 0.0;               // coupled time
-  int output_index = 0;            // outputs written so far
-  std::int64_t history_lines = 0;  // lines of history.csv that belong to the run so far
+  double held_time = 0.0;                   // the fluid's time in the held phase
+  std::int64_t steps = 0;                   // coupled steps
+  double time = 0.0;                        // coupled time
+  int output_index = 0;                     // outputs written so far
+  std::int64_t history_lines = 0;           // lines of history.csv that belong to the run so far
+  double middle0_x = 0.0, middle0_y = 0.0;  // the structure's middle point at the start
 };
 
 // Writes dir/checkpoint.json atomically.

@@ -2,8 +2,10 @@
 // protocol: CoupledRun::step() is the whole algorithm, one step from t_n to t_n+1.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "coupling/peer.hpp"
 
@@ -18,8 +20,18 @@ using cosim::StructurePeer;
 // cell per step. Infinity for a rod at rest.
 double boundary_dt(const InterfaceGeometry& rod, double dx, double dy);
 
+// The middle point of the interface (point n/2 of n), for the deflection history.
+std::array<double, 2> middle_point(const InterfaceGeometry& rod);
+
 // max |v_S| over the nodes.
 double max_speed(const InterfaceGeometry& rod);
+
+// The force on the structure, integral of (p_minus - p_plus) n ds (eq. 21 summed), with the
+// quadrature weights (or the spacing of the points when there are none).
+struct Load {
+  double fx = 0, fy = 0;
+};
+Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p);
 
 // Where the fluid samples the load: the structure's quadrature points, their normals and the
 // offset h_s / 2 to each face (ALGORITHM.md section 3, last item).
@@ -40,8 +52,12 @@ struct StepRecord {
   double max_speed = 0.0;
   double residual = 0.0;  // the fluid's
   cosim::Energies energies;
-  double step_seconds = 0.0;       // wall time of the whole step
-  double messaging_seconds = 0.0;  // the part not spent inside a solver
+  double fx = 0.0, fy = 0.0;  // force on the structure over the step (from the load at t_n), N/m
+  double deflection_x = 0.0, deflection_y = 0.0;  // middle interface point minus its start
+  int iterations = 0;                             // the structure's Newton iterations
+  std::vector<double> totals, boundary_flux;      // the fluid's (empty if not reported)
+  double step_seconds = 0.0;                      // wall time of the whole step
+  double messaging_seconds = 0.0;                 // the part not spent inside a solver
 };
 
 class CoupledRun {
@@ -66,6 +82,9 @@ class CoupledRun {
   double time() const { return time_; }
   std::int64_t steps() const { return steps_; }
   const InterfaceState& interface() const { return interface_; }
+  // The middle interface point at the start of the run (kept across a restart by the run loop).
+  const std::array<double, 2>& middle0() const { return middle0_; }
+  void set_middle0(const std::array<double, 2>& m) { middle0_ = m; }
   FluidPeer& fluid() { return fluid_; }
   StructurePeer& structure() { return structure_; }
 
@@ -74,7 +93,10 @@ class CoupledRun {
   StructurePeer& structure_;
   InterfaceState interface_;  // the rod at t_n
   double dx_ = 0.0, dy_ = 0.0;
-  double dt_fluid_ = 0.0;  // dt_CFL of the fluid's current state from its last reply (0: ask)
+  double dt_fluid_ = 0.0;
+  std::array<double, 2> middle0_{0.0,
+                                 0.0};  // the middle interface point at the start  // dt_CFL of the
+                                        // fluid's current state from its last reply (0: ask)
   double time_ = 0.0;
   std::int64_t steps_ = 0;
 };

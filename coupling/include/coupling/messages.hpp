@@ -129,6 +129,9 @@ struct StepInfo {
   std::int64_t step = 0;
   double residual = 0.0;  // fluid: relative change over the step; 0 if not computed
   double stable_dt = 0.0;  // fluid: dt_CFL of the state after the step; 0 if not reported
+  int iterations = 0;      // structure: Newton iterations of the step; 0 if not reported
+  std::vector<double> totals;         // fluid: integrals of rho, rho u, rho v, rho E (or empty)
+  std::vector<double> boundary_flux;  // fluid: their outflow through the domain boundary in the step
 };
 
 struct ErrorInfo {

@@ -91,6 +91,10 @@ class Solver {
   // Relative change of the density over the last step, sum |rho^{n+1} - rho^n| / sum rho^n
   // (0 before the first step): a cheap measure of how far from steady the flow is.
   double last_relative_change() const;
+  // What flowed out through the domain's boundary faces during the last step (mass, momentum,
+  // energy per unit span; negative: inflow). With totals() it closes the balance
+  // totals(n+1) = totals(n) - last_boundary_outflow(), to round-off when nothing else acts.
+  const Conserved& last_boundary_outflow() const { return last_boundary_outflow_; }
 
   // The numerical flux of this solver's kind across an x-normal face, for code that works
   // cell by cell near a boundary (the ghost fluid band). For a y face swap u and v around it.
@@ -112,6 +116,8 @@ class Solver {
   SolverOptions options_;
   Field4 U_, U0_, W_, R_;
   StageHook* hook_ = nullptr;
+  std::vector<double> boundary_rows_;  // per row: boundary outflow of the last stage's fluxes
+  Conserved last_boundary_outflow_;
   double t_ = 0, last_dt_ = 0;
   long steps_ = 0;
   std::unique_ptr<Impl> impl_;
