@@ -52,6 +52,7 @@ void CoupledRod::set_pressures(const cosim::Pressures& p) {
                                 " quadrature points, got " + std::to_string(p.p_plus.size()) +
                                 " p_plus and " + std::to_string(p.p_minus.size()) + " p_minus");
   rod_.set_face_pressures(p.p_plus, p.p_minus);
+  pressures_ = p;
 }
 
 cosim::StepInfo CoupledRod::advance(double dt) {
@@ -77,19 +78,49 @@ cosim::Energies CoupledRod::energies() const {
 }
 
 void CoupledRod::output(const cosim::Output& request) {
-  // One CSV row per node: x, y, theta, vx, vy, omega (docs/output.md).
-  const std::string path = request.path + ".structure.csv";
-  std::ofstream out(path + ".partial");
-  out << std::setprecision(17) << "# t = " << request.time << ", step " << request.step
-      << "\nx,y,theta,vx,vy,omega\n";
   const auto x = rod_.positions(), v = rod_.velocities();
-  for (int a = 0; a < rod_.num_nodes(); ++a) {
-    const std::size_t k = 3 * std::size_t(a);
-    out << x[k] << ',' << x[k + 1] << ',' << x[k + 2] << ',' << v[k] << ',' << v[k + 1] << ','
-        << v[k + 2] << '\n';
+  const int nodes = rod_.num_nodes();
+  // CSV, one row per node: x, y, theta, vx, vy, omega (read by scripts/plot_run.py).
+  const std::string csv = request.path + ".structure.csv";
+  {
+    std::ofstream out(csv + ".partial");
+    out << std::setprecision(17) << "# t = " << request.time << ", step " << request.step
+        << "\nx,y,theta,vx,vy,omega\n";
+    for (int a = 0; a < nodes; ++a) {
+      const std::size_t k = 3 * std::size_t(a);
+      out << x[k] << ',' << x[k + 1] << ',' << x[k + 2] << ',' << v[k] << ',' << v[k + 1] << ','
+          << v[k + 2] << '\n';
+    }
   }
-  out.close();
-  std::filesystem::rename(path + ".partial", path);
+  std::filesystem::rename(csv + ".partial", csv);
+  // HDF5: the same plus the axial force of each element, N = E A ln(l / L), and the two face
+  // pressures at the quadrature points of the last load (docs/output.md).
+  common::H5Writer h5(request.path + ".structure.h5");
+  std::vector<double> pos, rot, vel, omega;
+  for (int a = 0; a < nodes; ++a) {
+    const std::size_t k = 3 * std::size_t(a);
+    pos.push_back(x[k]), pos.push_back(x[k + 1]), rot.push_back(x[k + 2]);
+    vel.push_back(v[k]), vel.push_back(v[k + 1]), omega.push_back(v[k + 2]);
+  }
+  std::vector<double> axial;
+  const auto elements = rod_.elements();
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const double l = std::hypot(x[3 * e + 3] - x[3 * e], x[3 * e + 4] - x[3 * e + 1]);
+    axial.push_back(elements[e].EA * std::log(l / elements[e].L));
+  }
+  const std::size_t n = std::size_t(nodes);
+  h5.write("rod/positions", pos, {n, 2});
+  h5.write("rod/rotations", rot, {n});
+  h5.write("rod/velocities", vel, {n, 2});
+  h5.write("rod/angular_velocities", omega, {n});
+  h5.write("rod/axial_force", axial, {axial.size()});
+  const cosim::Quadrature q = quadrature();
+  h5.write("rod/quadrature_points", q.points, {q.points.size() / 2, 2});
+  h5.write("rod/p_plus", pressures_.p_plus, {pressures_.p_plus.size()});
+  h5.write("rod/p_minus", pressures_.p_minus, {pressures_.p_minus.size()});
+  h5.write_attr("/", "time", request.time);
+  h5.write_attr("/", "step", double(request.step));
+  h5.commit();
 }
 
 void CoupledRod::checkpoint(const std::string& path) {

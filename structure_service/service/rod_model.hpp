@@ -30,6 +30,7 @@ class CoupledRod final : public thinfsi::cosim::StructureModel {
   rod::Rod rod_;
   std::int64_t steps_ = 0;
   double external_work_ = 0;  // work of the face pressures on the rod, summed over the steps
+  thinfsi::cosim::Pressures pressures_;  // the last load
 };
 
 }  // namespace structure_service

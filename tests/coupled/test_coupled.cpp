@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -140,6 +141,23 @@ TEST(Coupled, TheRodServiceRunsTheFlexibleCase) {
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string summary = slurp(dir / "summary.json");
   EXPECT_NE(summary.find("\"structure\": \"thinfsi-rod\""), std::string::npos) << summary;
+
+  // The rod's snapshots and the run's history in HDF5, read back.
+  const common::H5Reader rod((dir / "out_00001.structure.h5").string());
+  std::vector<std::size_t> dims;
+  rod.read("rod/positions", &dims);
+  EXPECT_EQ(dims, (std::vector<std::size_t>{51, 2}));
+  const std::vector<double> axial = rod.read("rod/axial_force", &dims);
+  EXPECT_EQ(dims, std::vector<std::size_t>{50});
+  EXPECT_EQ(rod.read("rod/p_plus").size(), 100u);
+  const common::H5Reader history((dir / "history.h5").string());
+  const std::vector<double> phase = history.read("history/phase");
+  EXPECT_EQ(std::count(phase.begin(), phase.end(), 1.0), 10);  // --max-steps 10 coupled steps
+  EXPECT_EQ(json_value(summary, "held_steps"),
+            std::to_string(std::count(phase.begin(), phase.end(), 0.0)));
+  const std::vector<double> iterations = history.read("history/iterations");
+  EXPECT_GE(iterations.back(), 1.0);                  // Newton iterations of the rod
+  EXPECT_GT(history.read("history/fx").back(), 0.0);  // the flow pushes the rod downstream
 }
 
 TEST(Coupled, AKilledServiceStopsTheRunWithinSecondsNamingIt) {
