@@ -92,6 +92,7 @@ wait_endpoint() {  # wait_endpoint NAME PID
 if [[ -z $fluid_ep ]]; then
   start fluid "$bin/fluid_service" --case "$case_file" "${sets[@]}" ${threads:+--threads "$threads"}
   fluid_ep=$(wait_endpoint fluid "${pids[-1]}")
+  [[ -z $quiet ]] && echo "launch: fluid service (pid ${pids[-1]}) serving $fluid_ep, log $out/fluid.log"
 fi
 if [[ -z $structure_ep ]]; then
   read -r -a geometry <<<"${info[structure_args]}"
@@ -106,6 +107,7 @@ if [[ -z $structure_ep ]]; then
     *) die "unknown structure solver '$structure' (rod, rigid or python)" ;;
   esac
   structure_ep=$(wait_endpoint structure "${pids[-1]}")
+  [[ -z $quiet ]] && echo "launch: $structure structure service (pid ${pids[-1]}) serving $structure_ep, log $out/structure.log"
 fi
 
 # Progress: every coordinator line goes to coordinator.log; in a terminal the step lines share one
