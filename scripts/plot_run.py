@@ -335,7 +335,10 @@ def plot_history(run, history, units, t_hold, path):
     coupled = (np.array(phase) == "coupled") if phase is not None else None
     if t is not None and "dt" in h and np.isfinite(h["dt"]).any():
         panels.append("dt")
-    energy_keys = [k for k in ("kinetic", "strain", "external_work")
+    if t is not None and any(k in h and np.nanmax(np.abs(h[k]), initial=0.0) > 0
+                             for k in ("fx", "fy")):
+        panels.append("force")
+    energy_keys = [k for k in ("kinetic", "strain", "membrane", "bending", "external_work")
                    if k in h and np.nanmax(np.abs(h[k]), initial=0.0) > 0]
     if t is not None and energy_keys:
         panels.append("energy")
@@ -346,7 +349,8 @@ def plot_history(run, history, units, t_hold, path):
     big_y = np.nanmax(np.abs(dy), initial=0.0)
     if td.size >= 2 and max(big_x, big_y) > 0:
         panels.append("deflection")
-    skipped = [what for what, kind in (("energies", "energy"), ("interface speed", "speed"),
+    skipped = [what for what, kind in (("force", "force"), ("energies", "energy"),
+                                       ("interface speed", "speed"),
                                        ("mid-point deflection", "deflection"))
                if kind not in panels]
     if skipped and panels:
@@ -409,11 +413,20 @@ def plot_history(run, history, units, t_hold, path):
         elif kind == "energy":
             sel = coupled if coupled is not None else np.ones(len(t), bool)
             for key, lab, ls in (("kinetic", "kinetic", "-"), ("strain", "strain", "-"),
+                                 ("membrane", "membrane", ":"), ("bending", "bending", ":"),
                                  ("external_work", "work done by the fluid", "--")):
                 if key in energy_keys:
                     ax.plot(tt[sel], h[key][sel], lw=1.3, ls=ls, label=lab)
             ax.set_ylabel("energy" + (" (J/m)" if units.si else ""))
             ax.set_title("structure energies", fontsize=10)
+        elif kind == "force":
+            sel = coupled if coupled is not None else np.ones(len(t), bool)
+            for key, lab, c in (("fx", "along x (drag for a flow along x)", "tab:blue"),
+                                ("fy", "along y (lift)", "tab:orange")):
+                if key in h:
+                    ax.plot(tt[sel], h[key][sel], lw=1.3, color=c, label=lab)
+            ax.set_ylabel("force" + (" (N/m)" if units.si else ""))
+            ax.set_title("force of the flow on the structure", fontsize=10)
         elif kind == "speed":
             sel = coupled if coupled is not None else np.ones(len(t), bool)
             ax.plot(tt[sel], h["max_speed"][sel], color="tab:red", lw=1.3)

@@ -39,7 +39,8 @@ class History {
       out_.open(path);
       out_ << "phase,step,time,dt,dt_fluid,dt_b,dt_structure,limiter,max_speed,residual,"
               "kinetic,strain,external_work,step_seconds,messaging_seconds,fx,fy,deflection_x,"
-              "deflection_y,iterations,mass,momentum_x,momentum_y,energy,outflow_mass,"
+              "deflection_y,iterations,membrane,bending,mass,momentum_x,momentum_y,energy,"
+              "outflow_mass,"
               "outflow_momentum_x,outflow_momentum_y,outflow_energy\n";
       lines_ = 1;
     }
@@ -58,7 +59,7 @@ class History {
          << ',' << r.residual << ',' << r.energies.kinetic << ',' << r.energies.strain << ','
          << r.energies.external_work << ',' << r.step_seconds << ',' << r.messaging_seconds << ','
          << r.fx << ',' << r.fy << ',' << r.deflection_x << ',' << r.deflection_y << ','
-         << r.iterations;
+         << r.iterations << ',' << r.energies.membrane << ',' << r.energies.bending;
     for (const std::vector<double>* v : {&r.totals, &r.boundary_flux})
       for (std::size_t k = 0; k < 4; ++k)
         out_ << ',' << (k < v->size() ? (*v)[k] : 0.0);

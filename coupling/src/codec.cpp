@@ -122,13 +122,17 @@ struct Encoder {
     a->set_residual(m.step.residual);
     a->set_stable_dt(m.step.stable_dt);
     a->set_iterations(m.step.iterations);
-    for (double v : m.step.totals) a->add_totals(v);
-    for (double v : m.step.boundary_flux) a->add_boundary_flux(v);
+    for (double v : m.step.totals)
+      a->add_totals(v);
+    for (double v : m.step.boundary_flux)
+      a->add_boundary_flux(v);
     if (m.interface) to_pb(*m.interface, a->mutable_interface());
     if (m.energies) {
       a->mutable_energies()->set_kinetic(m.energies->kinetic);
       a->mutable_energies()->set_strain(m.energies->strain);
       a->mutable_energies()->set_external_work(m.energies->external_work);
+      a->mutable_energies()->set_membrane(m.energies->membrane);
+      a->mutable_energies()->set_bending(m.energies->bending);
     }
   }
   void operator()(const Output& m) {
@@ -243,14 +247,19 @@ Body body_from_pb(const PbEnvelope& env) {
       return Advance{env.advance().dt(), env.advance().time(), env.advance().step()};
     case PbEnvelope::kAdvanced: {
       const auto& a = env.advanced();
-      Advanced out{StepInfo{a.time(), a.step(), a.residual(), a.stable_dt(), a.iterations(),
+      Advanced out{StepInfo{a.time(),
+                            a.step(),
+                            a.residual(),
+                            a.stable_dt(),
+                            a.iterations(),
                             {a.totals().begin(), a.totals().end()},
                             {a.boundary_flux().begin(), a.boundary_flux().end()}},
                    std::nullopt, std::nullopt};
       if (a.has_interface()) out.interface = from_pb(a.interface());
       if (a.has_energies()) {
         out.energies =
-            Energies{a.energies().kinetic(), a.energies().strain(), a.energies().external_work()};
+            Energies{a.energies().kinetic(), a.energies().strain(), a.energies().external_work(),
+                     a.energies().membrane(), a.energies().bending()};
       }
       return out;
     }

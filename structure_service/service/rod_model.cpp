@@ -74,7 +74,8 @@ cosim::StepInfo CoupledRod::advance(double dt) {
 }
 
 cosim::Energies CoupledRod::energies() const {
-  return {rod_.kinetic_energy(), rod_.membrane_energy() + rod_.bending_energy(), external_work_};
+  const double membrane = rod_.membrane_energy(), bending = rod_.bending_energy();
+  return {rod_.kinetic_energy(), membrane + bending, external_work_, membrane, bending};
 }
 
 void CoupledRod::output(const cosim::Output& request) {

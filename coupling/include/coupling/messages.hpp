@@ -121,6 +121,7 @@ struct Pressures {
 
 struct Energies {
   double kinetic = 0.0, strain = 0.0, external_work = 0.0;  // [J per unit span]
+  double membrane = 0.0, bending = 0.0;  // parts of strain (0, 0 if not told apart)
 };
 
 // What a model reports after a step (or a restore).
