@@ -23,6 +23,7 @@ import argparse
 import csv
 import glob
 import importlib
+import json
 import math
 import os
 import re
@@ -468,6 +469,51 @@ def plot_history(run, history, units, t_hold, path):
 
 
 # --------------------------------------------------------------------------------------- main
+def plot_plate_profiles(run, snap, path):
+    """The plate's horizontal pressure profiles (the paper's Figures 6 to 8) from the last
+    snapshot: one cell above the leading edge, through the plate at mid-height and one cell below
+    the trailing edge, with the exact windward and leeward plateaus from summary.json. Returns
+    False when the run is not a plate run (no "plate" in summary.json, or no rod in the file)."""
+    try:
+        with open(os.path.join(run, "summary.json")) as f:
+            plate = json.load(f).get("plate")
+    except (OSError, ValueError):
+        return False
+    if not plate:
+        return False
+    with h5py.File(snap.path, "r") as f:
+        if "rod/points" not in f:
+            return False
+        rod = f["rod/points"][()]
+        x, y, p = f["grid/x"][()], f["grid/y"][()], f["fields/p"][()]
+    xc, yc = 0.5 * (x[1:] + x[:-1]), 0.5 * (y[1:] + y[:-1])
+    h = y[1] - y[0]
+    p_inf = free_stream(snap, "p")
+    (x_le, y_le), (x_te, y_te) = rod[0], rod[-1]
+    rows = (("one cell above the leading edge", y_le + h),
+            ("through the plate", 0.5 * (y_le + y_te)),
+            ("one cell below the trailing edge", y_te - h))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6), layout="constrained")
+    for ax, (title, yr) in zip(axes, rows):
+        j = int(np.clip(np.searchsorted(yc, yr), 0, len(yc) - 1))
+        ax.plot(xc, p[j] / p_inf, color="black", marker="+", ms=4, lw=1, label="ghost fluid")
+        for key, lab, c in (("p_windward_exact", "exact windward", "tab:red"),
+                            ("p_leeward_exact", "exact leeward", "tab:blue")):
+            ax.axhline(plate[key], color=c, ls="--", lw=1, label=lab)
+        ax.axhline(1.0, color="grey", ls=":", lw=1, label="free stream")
+        ax.set_title(f"{title} (y = {yc[j]:.4f})", fontsize=10)
+        ax.set_xlabel("x")
+        ax.set_ylabel("p / p_inf")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"plate at {plate['alpha_deg']:.1f} deg, Mach {plate['mach']:.2f}: lift "
+                 f"{plate['lift']:.5f} (exact {plate['lift_exact']:.5f}, "
+                 f"{plate['lift_error_percent']:+.2f} %)", fontsize=11)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return True
+
+
 def parse_args(argv):
     p = argparse.ArgumentParser(prog="plot_run.py", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -585,6 +631,11 @@ def run(argv):
         if read_structure(rd, snaps[0].index) is None:
             note(f"no out_{snaps[0].index:05d}.structure.csv with x,y columns: the structure is "
                  "not drawn")
+
+    if snaps and not a.no_fields:
+        path = os.path.join(out, "plate_profiles.png")
+        if plot_plate_profiles(rd, snaps[-1], target("plate_profiles.png")):
+            written.append(path)
 
     if history is not None and not a.no_history:
         path = target("history.png")
