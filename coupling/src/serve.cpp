@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -99,6 +100,20 @@ Message handle_common(const Incoming& in, const SolverInfo& info, bool& greeted,
   return reply;
 }
 
+// OUTPUT and CHECKPOINT are answered alike by either kind of model.
+template <class Model>
+std::optional<Message> files_request(Model& model, const Message& m) {
+  if (const auto* r = std::get_if<Output>(&m.body)) {
+    model.output(*r);
+    return Message{.body = Ack{}};
+  }
+  if (const auto* r = std::get_if<Checkpoint>(&m.body)) {
+    model.checkpoint(r->path);
+    return Message{.body = Ack{}};
+  }
+  return std::nullopt;
+}
+
 void check_dt(const Advance& a) {
   if (!(a.dt > 0.0) || !std::isfinite(a.dt)) {
     throw ModelError(ErrorCode::invalid_argument,
@@ -169,14 +184,7 @@ Message FluidSession::dispatch(const Message& m) {
     interface_set_ = false;
     return {.body = std::move(a)};
   }
-  if (const auto* r = std::get_if<Output>(&m.body)) {
-    model_.output(*r);
-    return {.body = Ack{}};
-  }
-  if (const auto* r = std::get_if<Checkpoint>(&m.body)) {
-    model_.checkpoint(r->path);
-    return {.body = Ack{}};
-  }
+  if (auto reply = files_request(model_, m)) return std::move(*reply);
   if (const auto* r = std::get_if<Restore>(&m.body)) {
     Advanced a{model_.restore(r->path), std::nullopt, std::nullopt};
     interface_set_ = false;
@@ -229,14 +237,7 @@ Message StructureSession::dispatch(const Message& m) {
     pressures_set_ = false;
     return {.body = std::move(a)};
   }
-  if (const auto* r = std::get_if<Output>(&m.body)) {
-    model_.output(*r);
-    return {.body = Ack{}};
-  }
-  if (const auto* r = std::get_if<Checkpoint>(&m.body)) {
-    model_.checkpoint(r->path);
-    return {.body = Ack{}};
-  }
+  if (auto reply = files_request(model_, m)) return std::move(*reply);
   if (const auto* r = std::get_if<Restore>(&m.body)) {
     Advanced a{model_.restore(r->path), state(), model_.energies()};
     quadrature_points_ = a.interface->quadrature.points.size() / 2;
