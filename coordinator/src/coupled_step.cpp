@@ -13,37 +13,36 @@ namespace thinfsi::coordinator {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Step 3 of Algorithm 1 once the fluid's ADVANCE is on its way (behind its SET_INTERFACE and
 // REQUEST_PRESSURE): takes the load, sends the structure its load and ADVANCE, and waits for both
 // advances, which run at the same time. Returns the structure's reply; the fluid's goes to
-// `fluid_step`.
+// `fluid_step`. With `ahead`, the structure's reply (the short step) is taken first and the next
+// step's SET_INTERFACE and REQUEST_PRESSURE, with the rod at t_n+1, go to the fluid at once, to
+// queue behind its ADVANCE. The caller abandons the outstanding replies if this throws.
 cosim::Advanced advance_together(FluidPeer& fluid, StructurePeer& structure,
-                                 std::optional<cosim::Pressures> load, double dt, double t,
-                                 std::int64_t n, cosim::StepInfo& fluid_step,
-                                 std::optional<cosim::Pressures>& used_load) {
-  try {
-    if (!load) {
-      fluid.finish_set_interface();
-      load = fluid.finish_pressures();
-    }
-    structure.post_set_pressures(*load);
-    structure.post_advance(dt, t, n);
-    used_load = std::move(load);
-    const std::array<cosim::Connection*, 2> both{&fluid.connection(), &structure.connection()};
-    cosim::await_replies(
-        both, std::max(fluid.options().advance_timeout, structure.options().advance_timeout));
-    structure.finish_set_pressures();
-    fluid_step = fluid.finish_advance();
-    return structure.finish_advance();
-  } catch (...) {
-    fluid.abandon_outstanding();
-    structure.abandon_outstanding();
-    throw;
+                                 std::optional<cosim::Pressures>& load, double dt, double t,
+                                 std::int64_t n, cosim::StepInfo& fluid_step, bool ahead) {
+  if (!load) {
+    fluid.finish_set_interface();
+    load = fluid.finish_pressures();
   }
+  structure.post_set_pressures(*load);
+  structure.post_advance(dt, t, n);
+  if (ahead) {
+    structure.finish_set_pressures();
+    cosim::Advanced rod = structure.finish_advance();
+    fluid.post_set_interface(rod.interface->geometry);
+    fluid.post_pressures(pressure_query(*rod.interface));
+    fluid_step = fluid.finish_advance();
+    return rod;
+  }
+  const std::array<cosim::Connection*, 2> both{&fluid.connection(), &structure.connection()};
+  cosim::await_replies(
+      both, std::max(fluid.options().advance_timeout, structure.options().advance_timeout));
+  structure.finish_set_pressures();
+  fluid_step = fluid.finish_advance();
+  return structure.finish_advance();
 }
 
 }  // namespace
@@ -126,62 +125,93 @@ void CoupledRun::start() {
   middle0_ = middle_point(interface_.geometry);
 }
 
-StepRecord CoupledRun::step(double t_stop) {
-  const auto start = Clock::now();
+double next_time(double t, double dt, double t_stop) {
+  return (t_stop - (t + dt) <= 1e-12 * std::max(1.0, std::abs(t_stop))) ? t_stop : t + dt;
+}
+
+void CoupledRun::abandon() noexcept {
+  fluid_.abandon_outstanding();
+  structure_.abandon_outstanding();
+  ahead_ = Ahead::none;
+}
+
+void CoupledRun::settle() {
+  if (ahead_ == Ahead::coupled) {
+    throw std::logic_error(
+        "CoupledRun: the next coupled step's SET_INTERFACE and REQUEST_PRESSURE were sent ahead; "
+        "take that step before any other request (NextStepFollows said it would follow)");
+  }
+  if (ahead_ == Ahead::none) return;
+  try {
+    fluid_.finish_set_interface();
+  } catch (...) {
+    abandon();
+    throw;
+  }
+  ahead_ = Ahead::none;
+}
+
+StepRecord CoupledRun::step(double t_stop, const NextStepFollows& next_follows) {
+  if (ahead_ == Ahead::held) settle();
+  const bool posted = ahead_ == Ahead::coupled;  // by the step before (lookahead)
+  const auto start = posted ? last_end_ : Clock::now();
   const auto f0 = fluid_.stats(), s0 = structure_.stats();
   StepRecord r;
-
-  // 1. Boundary conditions from the solution at t_n: the fluid builds its level set and ghost
-  //    band around the rod and samples the pressure on both faces, the structure's load for the
-  //    step.
-  fluid_.post_set_interface(interface_.geometry);
-  fluid_.post_pressures(pressure_query(interface_));
+  cosim::StepInfo fluid_step;
+  cosim::Advanced rod;
   std::optional<cosim::Pressures> load;
-  if (!(dt_fluid_ > 0.0)) {   // dt_CFL of U^n unknown (first step, restart, or a fluid that does
-    fluid_.post_stable_dt();  // not report it with ADVANCE): ask, in the same round trip
-    try {
+  double t_next = 0.0;
+  try {
+    // 1. Boundary conditions from the solution at t_n: the fluid builds its level set and ghost
+    //    band around the rod and samples the pressure on both faces, the structure's load for
+    //    the step (sent by the step before when it looked ahead).
+    if (!posted) {
+      fluid_.post_set_interface(interface_.geometry);
+      fluid_.post_pressures(pressure_query(interface_));
+    }
+    ahead_ = Ahead::none;
+    if (!(dt_fluid_ > 0.0)) {   // dt_CFL of U^n unknown (first step, restart, or a fluid that
+      fluid_.post_stable_dt();  // does not report it with ADVANCE): ask, in the same round trip
       fluid_.finish_set_interface();
       load = fluid_.finish_pressures();
       dt_fluid_ = fluid_.finish_stable_dt();
-    } catch (...) {
-      fluid_.abandon_outstanding();
-      throw;
     }
-  }
 
-  // 2. Time step: dt = min(dt_CFL, dt_b = min(dx, dy) / max |v_S|), never past t_stop.
-  r.dt_fluid = dt_fluid_;
-  r.dt_b = boundary_dt(interface_.geometry, dx_, dy_);
-  r.dt_structure = interface_.dt_limit;
-  r.dt = std::min({r.dt_fluid, r.dt_b, r.dt_structure, t_stop - time_});
-  r.limiter = r.dt == r.dt_fluid       ? Limiter::fluid_cfl
-              : r.dt == r.dt_b         ? Limiter::boundary
-              : r.dt == r.dt_structure ? Limiter::structure
-                                       : Limiter::output;
-  if (!(r.dt > 0.0) || !std::isfinite(r.dt)) {
-    fluid_.abandon_outstanding();
-    throw std::runtime_error("no usable time step at t = " + std::to_string(time_) +
-                             ": dt = " + std::to_string(r.dt) + " (dt_CFL " +
-                             std::to_string(r.dt_fluid) + ", dt_b " + std::to_string(r.dt_b) +
-                             ", t_stop " + std::to_string(t_stop) + ")");
-  }
+    // 2. Time step: dt = min(dt_CFL, dt_b = min(dx, dy) / max |v_S|), never past t_stop.
+    r.dt_fluid = dt_fluid_;
+    r.dt_b = boundary_dt(interface_.geometry, dx_, dy_);
+    r.dt_structure = interface_.dt_limit;
+    r.dt = std::min({r.dt_fluid, r.dt_b, r.dt_structure, t_stop - time_});
+    r.limiter = r.dt == r.dt_fluid       ? Limiter::fluid_cfl
+                : r.dt == r.dt_b         ? Limiter::boundary
+                : r.dt == r.dt_structure ? Limiter::structure
+                                         : Limiter::output;
+    if (!(r.dt > 0.0) || !std::isfinite(r.dt)) {
+      throw std::runtime_error("no usable time step at t = " + std::to_string(time_) +
+                               ": dt = " + std::to_string(r.dt) + " (dt_CFL " +
+                               std::to_string(r.dt_fluid) + ", dt_b " + std::to_string(r.dt_b) +
+                               ", t_stop " + std::to_string(t_stop) + ")");
+    }
 
-  // 3. Advance: the fluid's ADVANCE goes at once (it queues behind the pressure request, so the
-  //    fluid never waits for the coordinator), the structure's as soon as its load is back; the
-  //    two run at the same time. The rod's new position is the interface of the next step.
-  fluid_.post_advance(r.dt, time_, steps_);
-  cosim::StepInfo fluid_step;
-  std::optional<cosim::Pressures> rod_load;
-  cosim::Advanced rod = advance_together(fluid_, structure_, std::move(load), r.dt, time_, steps_,
-                                         fluid_step, rod_load);
+    // 3. Advance: the fluid's ADVANCE goes at once (it queues behind the pressure request, so the
+    //    fluid never waits for the coordinator), the structure's as soon as its load is back; the
+    //    two run at the same time. The rod's new position is the interface of the next step.
+    fluid_.post_advance(r.dt, time_, steps_);
+    t_next = next_time(time_, r.dt, t_stop);
+    const bool ahead = next_follows && next_follows(t_next);
+    rod = advance_together(fluid_, structure_, load, r.dt, time_, steps_, fluid_step, ahead);
+    ahead_ = ahead ? Ahead::coupled : Ahead::none;
+  } catch (...) {
+    abandon();
+    throw;
+  }
   dt_fluid_ = fluid_step.stable_dt;  // dt_CFL of U^{n+1}, or 0: ask next time
-  const Load force = integrate_load(interface_.quadrature, *rod_load);
+  const Load force = integrate_load(interface_.quadrature, *load);
   r.fx = force.fx, r.fy = force.fy;
   r.iterations = rod.step.iterations;
   r.totals = fluid_step.totals, r.boundary_flux = fluid_step.boundary_flux;
   interface_ = std::move(*rod.interface);
-  time_ =
-      (t_stop - (time_ + r.dt) <= 1e-12 * std::max(1.0, std::abs(t_stop))) ? t_stop : time_ + r.dt;
+  time_ = t_next;
   ++steps_;
 
   r.step = steps_;
@@ -191,7 +221,8 @@ StepRecord CoupledRun::step(double t_stop) {
   r.deflection_x = middle[0] - middle0_[0], r.deflection_y = middle[1] - middle0_[1];
   r.residual = fluid_step.residual;
   r.energies = rod.energies.value_or(cosim::Energies{});
-  r.step_seconds = seconds_since(start);
+  last_end_ = Clock::now();
+  r.step_seconds = std::chrono::duration<double>(last_end_ - start).count();
   const double fluid_advance = fluid_.stats().last_service_seconds;
   const double rod_advance = structure_.stats().last_service_seconds;
   const double in_solvers =
@@ -203,11 +234,13 @@ StepRecord CoupledRun::step(double t_stop) {
 }
 
 void CoupledRun::checkpoint(const std::string& prefix) {
+  settle();
   fluid_.checkpoint(prefix + ".fluid");
   structure_.checkpoint(prefix + ".structure");
 }
 
 void CoupledRun::restore(const std::string& prefix) {
+  settle();
   dt_fluid_ = fluid_.restore(prefix + ".fluid").stable_dt;
   cosim::Advanced rod = structure_.restore(prefix + ".structure");
   interface_ = std::move(*rod.interface);
@@ -215,16 +248,21 @@ void CoupledRun::restore(const std::string& prefix) {
   steps_ = rod.step.step;
 }
 
-StepRecord CoupledRun::held_step(double t_stop, double t_held) {
-  const auto start = Clock::now();
+StepRecord CoupledRun::held_step(double t_stop, double t_held,
+                                 const NextStepFollows& next_follows) {
+  if (ahead_ == Ahead::coupled) settle();     // throws: a coupled step is due
+  const bool posted = ahead_ == Ahead::held;  // this step's SET_INTERFACE, by the step before
+  const auto start = posted ? last_end_ : Clock::now();
   const double service0 = fluid_.stats().service_seconds;
   StepRecord r;
   InterfaceGeometry held = interface_.geometry;
   std::fill(held.velocities.begin(), held.velocities.end(), 0.0);  // held: at rest
   cosim::StepInfo s;
   try {
-    // One round trip: SET_INTERFACE and ADVANCE together (dt_CFL came with the last reply).
-    fluid_.post_set_interface(held);
+    // One round trip: SET_INTERFACE and ADVANCE together (dt_CFL came with the last reply), and
+    // with the ADVANCE the next held step's SET_INTERFACE when one follows.
+    if (!posted) fluid_.post_set_interface(held);
+    ahead_ = Ahead::none;
     const bool ask = !(dt_fluid_ > 0.0);
     if (ask) {
       fluid_.post_stable_dt();
@@ -240,10 +278,13 @@ StepRecord CoupledRun::held_step(double t_stop, double t_held) {
                                std::to_string(r.dt));
     }
     fluid_.post_advance(r.dt, t_held, 0);
+    const bool ahead = next_follows && next_follows(t_held + r.dt);
+    if (ahead) fluid_.post_set_interface(held);
     if (!ask) fluid_.finish_set_interface();
     s = fluid_.finish_advance();
+    ahead_ = ahead ? Ahead::held : Ahead::none;
   } catch (...) {
-    fluid_.abandon_outstanding();
+    abandon();
     throw;
   }
   dt_fluid_ = s.stable_dt;
@@ -251,7 +292,8 @@ StepRecord CoupledRun::held_step(double t_stop, double t_held) {
   r.step = s.step;
   r.time = t_held + r.dt;
   r.residual = s.residual;
-  r.step_seconds = seconds_since(start);
+  last_end_ = Clock::now();
+  r.step_seconds = std::chrono::duration<double>(last_end_ - start).count();
   r.messaging_seconds = std::max(0.0, r.step_seconds - (fluid_.stats().service_seconds - service0));
   return r;
 }

@@ -170,13 +170,26 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     Progress held_progress(progress, "held", state.held_time,
                            options.hold.max_time > 0.0 ? options.hold.max_time : cosim::kInfinity,
                            summary.held_steps);
+    // The next held step follows unless the phase ends by its time or step limit, a stop or its
+    // residual tolerance. The residual of a step is only known from its reply, so the next held
+    // SET_INTERFACE goes ahead while the last residual is still far (2x) from the tolerance; if the
+    // phase ends anyway, settle() takes its reply and the repeated held rod changed nothing.
+    double last_residual = cosim::kInfinity;
+    auto held_follows = [&](double t_next) {
+      return options.lookahead && !stop_requested(options) &&
+             !(options.hold.max_time > 0.0 && t_next >= options.hold.max_time) &&
+             !(options.hold.max_steps > 0 && summary.held_steps + 1 >= options.hold.max_steps) &&
+             !(options.hold.tolerance > 0.0 && last_residual <= 2.0 * options.hold.tolerance);
+    };
     for (;;) {
-      if (stop_requested(options)) return checkpoint(), summary.stopped = true, summary;
+      if (stop_requested(options))
+        return coupled.settle(), checkpoint(), summary.stopped = true, summary;
       if (options.hold.max_time > 0.0 && state.held_time >= options.hold.max_time) break;
       if (options.hold.max_steps > 0 && summary.held_steps >= options.hold.max_steps) break;
       const double t_stop = options.hold.max_time > 0.0 ? options.hold.max_time : cosim::kInfinity;
-      StepRecord r = coupled.held_step(t_stop, state.held_time);
+      StepRecord r = coupled.held_step(t_stop, state.held_time, held_follows);
       state.held_time = r.time;
+      last_residual = r.residual;
       ++summary.held_steps;
       summary.step_seconds += r.step_seconds;
       summary.messaging_seconds += r.messaging_seconds;
@@ -188,6 +201,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
         break;
       }
     }
+    coupled.settle();
     state.phase = "coupled";
   }
 
@@ -216,24 +230,38 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
   double next_checkpoint = options.checkpoint_interval > 0.0
                                ? next_multiple(options.checkpoint_interval)
                                : cosim::kInfinity;
+  // What the loop does after a step that ends at t (aiming at t_stop); a step may send the next
+  // one's boundary conditions ahead only when none of it happens (CoupledRun::step, lookahead).
+  auto output_due = [&](double t, double aim) {
+    return t == aim && options.output_interval > 0.0 && t < options.t_end - eps;
+  };
+  auto checkpoint_due = [&](double t) {
+    return t >= next_checkpoint - eps && t < options.t_end - eps;
+  };
+  double t_stop = options.t_end;
+  auto coupled_follows = [&](double t_next) {
+    return options.lookahead && !stop_requested(options) && t_next < options.t_end - eps &&
+           !(options.max_steps > 0 && summary.steps + 1 >= options.max_steps) &&
+           !output_due(t_next, t_stop) && !checkpoint_due(t_next);
+  };
   Progress coupled_progress(progress, "coupled", coupled.time(), options.t_end, summary.steps);
   while (coupled.time() < options.t_end - eps) {
-    if (stop_requested(options)) return checkpoint(), summary.stopped = true, summary;
+    // A stop waits for a step already sent ahead (its boundary conditions are in the fluid).
+    if (stop_requested(options) && !coupled.posted_ahead())
+      return checkpoint(), summary.stopped = true, summary;
     if (options.max_steps > 0 && summary.steps >= options.max_steps) break;
-    double t_stop = options.t_end;
+    t_stop = options.t_end;
     if (options.output_interval > 0.0)
       t_stop = std::min(t_stop, next_multiple(options.output_interval));
-    StepRecord r = coupled.step(t_stop);
+    StepRecord r = coupled.step(t_stop, coupled_follows);
     ++summary.steps;
     summary.time = r.time;
     summary.step_seconds += r.step_seconds;
     summary.messaging_seconds += r.messaging_seconds;
     timed(summary.history_seconds, [&] { history.add("coupled", r); });
     if (summary.steps % every == 0) coupled_progress.report(r, summary.steps, summary);
-    if (r.time == t_stop && options.output_interval > 0.0 && r.time < options.t_end - eps) {
-      write_output();
-    }
-    if (r.time >= next_checkpoint - eps && r.time < options.t_end - eps) {
+    if (output_due(r.time, t_stop)) write_output();
+    if (checkpoint_due(r.time)) {
       checkpoint();
       next_checkpoint = next_multiple(options.checkpoint_interval);
     }

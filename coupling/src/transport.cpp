@@ -121,7 +121,15 @@ void await_replies(std::span<Connection* const> connections, Duration timeout, b
     }
     if (waiting.empty()) return;
     const auto left = std::chrono::duration_cast<Duration>(deadline - Clock::now());
-    zmq::poll(items.data(), items.size(), std::max(left, Duration{0}));
+    try {
+      zmq::poll(items.data(), items.size(), std::max(left, Duration{0}));
+    } catch (const zmq::error_t& e) {
+      // A signal (Ctrl-C) interrupts the wait: wait on; the run loop looks at its stop flag
+      // between steps and stops with a checkpoint.
+      if (e.num() != EINTR) throw;
+      for (zmq::pollitem_t& item : items)
+        item.revents = 0;
+    }
     for (std::size_t i = 0; i < waiting.size(); ++i) {
       Connection* c = waiting[i];
       if (items[2 * i].revents & ZMQ_POLLIN) {

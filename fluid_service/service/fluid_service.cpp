@@ -14,7 +14,8 @@
 #include "fluid_model.hpp"
 
 int main(int argc, char** argv) {
-  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);  // share the cores with the other processes politely
+  // OpenMP settings (OMP_WAIT_POLICY, OMP_NUM_THREADS, ...) come from the environment: libgomp
+  // reads it before main(), so setting them here would change nothing.
   namespace cosim = thinfsi::cosim;
   cosim::ServiceCommandLine args;
   std::string case_path;

@@ -1,6 +1,6 @@
 # Tests of issue 5 (co-simulation): the codec, the protocol in one process over inproc://, and
 # real service processes over localhost tcp.
-add_executable(cosim_protocol_tests codec_test.cpp protocol_test.cpp)
+add_executable(cosim_protocol_tests codec_test.cpp protocol_test.cpp lookahead_test.cpp)
 target_link_libraries(cosim_protocol_tests PRIVATE thinfsi_coordinator_lib GTest::gtest_main
                                                    thinfsi_warnings)
 gtest_discover_tests(cosim_protocol_tests PROPERTIES TIMEOUT 30 LABELS cosim)
@@ -20,4 +20,14 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/process_test.cpp)
     THINFSI_PYTHON_PROTO_DIR="${THINFSI_PYTHON_PROTO_DIR}")
   add_dependencies(cosim_process_tests rigid_structure_service thinfsi_coupling_python)
   gtest_discover_tests(cosim_process_tests PROPERTIES TIMEOUT 60 LABELS cosim)
+endif()
+
+# The lookahead with the real fluid and rod models, served on threads in one process.
+if(TARGET thinfsi_fluid_model AND TARGET thinfsi_rod_model)
+  add_executable(cosim_lookahead_tests lookahead_models_test.cpp)
+  target_link_libraries(cosim_lookahead_tests PRIVATE thinfsi_fluid_model thinfsi_rod_model
+                                                      thinfsi_coordinator_lib thinfsi_proto
+                                                      GTest::gtest_main thinfsi_warnings)
+  target_compile_definitions(cosim_lookahead_tests PRIVATE THINFSI_ROOT="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(cosim_lookahead_tests PROPERTIES TIMEOUT 120 LABELS cosim)
 endif()

@@ -1,5 +1,6 @@
 // Fake participants for the protocol tests: a fluid with a known pressure field and stable dt,
-// a structure moving with a known velocity, and a rendezvous that proves two advances overlap.
+// a structure moving with a known velocity, a rendezvous that proves two advances overlap, and a
+// progress stream that stops a run.
 #pragma once
 
 #include <atomic>
@@ -7,6 +8,8 @@
 #include <condition_variable>
 #include <mutex>
 #include <stdexcept>
+#include <streambuf>
+#include <string>
 #include <thread>
 
 #include "coupling/models.hpp"
@@ -39,6 +42,8 @@ class FakeFluid : public FluidModel {
   Rendezvous* rendezvous = nullptr;
   std::atomic<bool> met{false};
   std::atomic<bool> fail_pressures{false};
+  std::atomic<int> fail_pressure_call{0};  // fail that pressure request (1, 2, ...); 0: none
+  int pressure_calls = 0;
   InterfaceGeometry last_interface;
   int advances = 0;
   double time = 0.0;
@@ -56,7 +61,9 @@ class FakeFluid : public FluidModel {
   }
   double stable_dt() override { return dt_cfl; }
   Pressures pressures(const PressureQuery& q) override {
-    if (fail_pressures) throw std::runtime_error("interpolation stencil left the grid");
+    ++pressure_calls;
+    if (fail_pressures || pressure_calls == fail_pressure_call)
+      throw std::runtime_error("interpolation stencil left the grid");
     Pressures p;
     for (std::size_t k = 0; k < q.offsets.size(); ++k) {
       const double x = q.points[2 * k], y = q.points[2 * k + 1];
@@ -153,6 +160,30 @@ class ServedModel {
   ServerSocket socket_;
   std::string endpoint_;
   std::thread thread_;
+};
+
+// A progress stream that raises the stop flag once a given line has been written: the way to
+// stop a run between a step and the loop's next look at the flag, as Ctrl-C may.
+class StopOnLine : public std::streambuf {
+ public:
+  StopOnLine(std::atomic<bool>& stop, std::string needle)
+      : stop_(stop), needle_(std::move(needle)) {}
+
+ protected:
+  int overflow(int c) override {
+    if (c == traits_type::eof()) return 0;
+    if (c == '\n') {
+      if (line_.find(needle_) != std::string::npos) stop_ = true;
+      line_.clear();
+    } else {
+      line_ += char(c);
+    }
+    return c;
+  }
+
+ private:
+  std::atomic<bool>& stop_;
+  std::string needle_, line_;
 };
 
 }  // namespace thinfsi::cosim::testing

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,9 +58,18 @@ struct StepRecord {
   double deflection_x = 0.0, deflection_y = 0.0;  // middle interface point minus its start
   int iterations = 0;                             // the structure's Newton iterations
   std::vector<double> totals, boundary_flux;      // the fluid's (empty if not reported)
-  double step_seconds = 0.0;                      // wall time of the whole step
-  double messaging_seconds = 0.0;                 // the part not spent inside a solver
+  double step_seconds = 0.0;       // wall time of the step (from the end of the step before when
+                                   // that one sent this one's requests ahead)
+  double messaging_seconds = 0.0;  // the part not spent inside a solver
 };
+
+// t_n+1 = t_n + dt, snapped to t_stop when within rounding of it (so outputs land exactly).
+double next_time(double t, double dt, double t_stop);
+
+// Asked by a step with the time its own end will reach (t_n+1): whether the run goes straight on
+// into another step of the same phase, with no output, checkpoint, stop or end in between. Only
+// then may the step send the next step's boundary conditions ahead ("lookahead", below).
+using NextStepFollows = std::function<bool(double t_next)>;
 
 class CoupledRun {
  public:
@@ -68,11 +79,30 @@ class CoupledRun {
   void start();
 
   // One step of Algorithm 1 from t_n, never past t_stop (the next output or the end).
-  StepRecord step(double t_stop);
+  //
+  // Lookahead: when `next_follows` says yes, the step posts the fluid the NEXT step's
+  // SET_INTERFACE and REQUEST_PRESSURE (the rod at t_n+1, from the structure's ADVANCE reply) as
+  // soon as the structure has answered, so they queue behind the fluid's running ADVANCE: the
+  // fluid builds the next band and samples the next load while its reply travels here and the next
+  // ADVANCE(dt) travels back. The fluid sees exactly the requests of a step without lookahead, in
+  // the same order; only their sending is earlier. The next call must then be step() (see
+  // posted_ahead()).
+  StepRecord step(double t_stop, const NextStepFollows& next_follows = {});
 
   // One fluid-only step with the structure held (fixed, at rest): the steady-state phase that
-  // some cases run before releasing the structure. Does not advance the coupled clock.
-  StepRecord held_step(double t_stop, double t_held);
+  // some cases run before releasing the structure. Does not advance the coupled clock. With
+  // `next_follows`, the next held SET_INTERFACE goes with this step's ADVANCE; if the phase then
+  // ends anyway (the residual tolerance is only known from the reply), settle() takes its reply:
+  // the held rod is the one the fluid already has, so the repeated SET_INTERFACE changes nothing.
+  StepRecord held_step(double t_stop, double t_held, const NextStepFollows& next_follows = {});
+
+  // Whether requests of the next step are out: a coupled step's (then step() must come next) or a
+  // held step's (settle() or held_step() next).
+  bool posted_ahead() const { return ahead_ != Ahead::none; }
+  // Takes the reply of a held SET_INTERFACE sent ahead, so that other requests (outputs,
+  // checkpoints, the run's last pressures) start in step. Throws std::logic_error if a coupled
+  // step was sent ahead: that step must be taken.
+  void settle();
 
   // Both services write a checkpoint: <prefix>.fluid and <prefix>.structure.
   void checkpoint(const std::string& prefix);
@@ -89,16 +119,21 @@ class CoupledRun {
   StructurePeer& structure() { return structure_; }
 
  private:
+  enum class Ahead { none, held, coupled };
+  // After a failure: drop every reply still due from either service, forget the lookahead.
+  void abandon() noexcept;
+
   FluidPeer& fluid_;
   StructurePeer& structure_;
   InterfaceState interface_;  // the rod at t_n
   double dx_ = 0.0, dy_ = 0.0;
-  double dt_fluid_ = 0.0;
-  std::array<double, 2> middle0_{0.0,
-                                 0.0};  // the middle interface point at the start  // dt_CFL of the
-                                        // fluid's current state from its last reply (0: ask)
+  double dt_fluid_ = 0.0;  // dt_CFL of the fluid's state from its last reply (0: ask)
+  std::array<double, 2> middle0_{0.0, 0.0};  // the middle interface point at the start
   double time_ = 0.0;
   std::int64_t steps_ = 0;
+  Ahead ahead_ = Ahead::none;
+  // The end of the last step: a step whose requests went out during the one before starts there.
+  std::chrono::steady_clock::time_point last_end_{};
 };
 
 }  // namespace thinfsi::coordinator

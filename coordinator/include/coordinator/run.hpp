@@ -32,6 +32,9 @@ struct RunOptions {
   std::string checkpoint_dir;
   double checkpoint_interval = 0.0;
   bool resume = false;  // continue from the record in checkpoint_dir
+  // Send each step's boundary conditions during the step before when it follows directly
+  // (CoupledRun::step, "Lookahead"); the results are the same bit for bit either way.
+  bool lookahead = true;
 };
 
 struct RunSummary {

@@ -1,0 +1,8 @@
+# The messaging baseline: a coupled case's steps in one process, through the same models the
+# services wrap (scripts/bench_messaging.sh compares a run through the services with it).
+if(TARGET thinfsi_fluid_model AND TARGET thinfsi_rod_model)
+  add_executable(bench_coupling bench_coupling.cpp)
+  target_link_libraries(bench_coupling PRIVATE thinfsi_fluid_model thinfsi_rod_model
+                                               thinfsi_coordinator_lib thinfsi_proto
+                                               thinfsi_warnings)
+endif()
