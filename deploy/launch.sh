@@ -11,7 +11,8 @@
 #     --threads N                    fluid threads (default: all cores)
 #     --max-steps N                  stop the coupled phase after N steps
 #     --resume                       continue from the last checkpoint in the output folder
-#     --no-plots                     do not draw the pictures at the end (scripts/plot_run.py)
+#     --no-plots                     no pictures or analysis at the end (scripts/plot_run.py, and
+#                                    scripts/analyze_flexible.py for a held-then-released rod)
 #     --quiet                        no progress lines
 #   Environment: THINFSI_BUILD_DIR (default build/), THINFSI_PYTHON (default /usr/bin/python3).
 set -euo pipefail
@@ -146,6 +147,14 @@ if [[ $status -eq 0 && -z $no_plots ]]; then
     /usr/bin/python3 "$root/scripts/plot_run.py" "$out" >"$out/plots.log" 2>&1 \
       && echo "launch: pictures in $out/plots" \
       || echo "launch: the plots failed (see $out/plots.log); the results are complete" >&2
+    # A held-then-released rod (the paper's flexible case): its figures into summary.json, the
+    # frames at the paper's times and the animation into plots/ (docs/validation.md).
+    if [[ ${info[analysis]:-} == flexible && -z $max_steps ]]; then
+      /usr/bin/python3 "$root/scripts/analyze_flexible.py" "$out" --summary >"$out/analysis.log" 2>&1 \
+        && { [[ -n $quiet ]] || grep -E '^ *[0-9]\. |^   ' "$out/analysis.log"
+             echo "launch: the flexible case's figures in $out/summary.json (\"flexible\"), report $out/flexible_report.json"; } \
+        || echo "launch: the analysis failed (see $out/analysis.log); the results are complete" >&2
+    fi
   fi
 fi
 exit "$status"

@@ -1,13 +1,17 @@
 #!/usr/bin/python3
 """Analysis of a finished run of the paper's flexible case (cases/flexible.textproto, ALGORITHM.md 4.2).
 
-usage: analyze_flexible.py RUN_DIR [--no-frames] [--window x0,x1,y0,y1] [--no-gif]
+usage: analyze_flexible.py RUN_DIR [--summary] [--no-frames] [--window x0,x1,y0,y1] [--no-gif]
 
-Reads RUN_DIR/history.csv, RUN_DIR/out_NNNNN.structure.csv (the rod's nodes at each output) and
-RUN_DIR/fields_NNNNNN.h5 (docs/output.md), prints a report and writes
-  RUN_DIR/flexible_report.json     every number printed (summary.json is never touched)
-  RUN_DIR/flexible_history.png     mid-point deflection, rod energies, shock position on the centre line
-  RUN_DIR/flexible_frames/         pressure frames at the paper's times (via scripts/plot_run.py) + GIF
+Reads RUN_DIR/history.csv, RUN_DIR/out_NNNNN.structure.csv and .structure.h5 (the rod's nodes and
+face pressures at each output) and RUN_DIR/fields_NNNNNN.h5 (docs/output.md), prints a report and
+writes
+  RUN_DIR/flexible_report.json          every number printed, with the series behind them
+  RUN_DIR/plots/flexible_history.png    mid-point deflection, rod energies, shock on the centre line
+  RUN_DIR/plots/flexible_t+T.png        pressure at the paper's times T (ms after the release,
+                                        via scripts/plot_run.py), and flexible.gif over the whole run
+With --summary (the launcher passes it) the headline figures also go into RUN_DIR/summary.json as
+its "flexible" block (the file is rewritten atomically; nothing else in it changes).
 
 Clocks: history.csv and the structure files carry the coupled clock (0 at the release); the
 snapshots carry the fluid clock, which includes the held phase. Every time this script reports is
@@ -188,6 +192,25 @@ def front_distance(theta, s_ref):
     return max(ds)
 
 
+def face_pressures(run, rods):
+    """(t, mean windward, mean leeward) face pressure over the central 80 % of the rod at each
+    output, from out_NNNNN.structure.h5 (p_plus: the + normal's side, which faces upstream)."""
+    out = []
+    for r in rods:
+        path = os.path.join(run, f"out_{r['index']:05d}.structure.h5")
+        if not os.path.isfile(path):
+            continue
+        with h5py.File(path, "r") as f:
+            q = np.asarray(f["rod/quadrature_points"]).reshape(-1, 2)
+            pp, pm = np.asarray(f["rod/p_plus"]), np.asarray(f["rod/p_minus"])
+        # the central 80 %: the quadrature points run along the rod from node 0 to the last
+        s = (np.arange(len(q)) + 0.5) / len(q)
+        mid = np.abs(s - 0.5) <= 0.4
+        if len(pp) == len(q) and np.any(pp[mid] != 0):  # the first output precedes any load
+            out.append((r["t"], float(np.mean(pp[mid])), float(np.mean(pm[mid]))))
+    return out
+
+
 # ------------------------------------------------------------------------------------ analysis
 def analyze(run, args):
     hist = read_history(run)
@@ -316,6 +339,25 @@ def analyze(run, args):
         "global_max_sample_t_ms": 1e3 * float(t[kg]), "global_max_sample_m": float(defl[kg]),
         "max_diff_vs_initial_x_definition_m": float(np.max(np.abs(defl - defl0))),
     }
+    # the same from history.csv, every step (deflection_x: the middle interface point's x minus
+    # its start, = the middle node's, the tips being restrained in x): no output-interval limit
+    if "deflection_x" in hist:
+        tc_, dc_ = hist["time"][coupled], hist["deflection_x"][coupled]
+        k1 = next((k for k in range(1, len(dc_) - 1) if dc_[k] >= dc_[k - 1] and dc_[k] > dc_[k + 1]
+                   and dc_[k] > 0.5 * dm), None)
+        if k1 is not None:
+            rep["max_deflection"]["every_step_t_ms"] = 1e3 * float(tc_[k1])
+            rep["max_deflection"]["every_step_m"] = float(dc_[k1])
+            rep["max_deflection"]["every_step_n"] = int(k1 + 1)
+            # the top is flat for a while: the recoil starts when the middle is back upstream by
+            # 1 % of the first swing's maximum (the largest deflection before twice the time of
+            # the first local maximum)
+            top = int(np.argmax(np.where(tc_ <= 2 * tc_[k1], dc_, -np.inf)))
+            back = next((k for k in range(top, len(dc_)) if dc_[k] < 0.99 * dc_[top]), None)
+            if back is not None:
+                rep["max_deflection"]["recoil_1pc_t_ms"] = 1e3 * float(tc_[back])
+            rep["max_deflection"]["first_swing_max_m"] = float(dc_[top])
+            rep["max_deflection"]["first_swing_max_t_ms"] = 1e3 * float(tc_[top])
     # recoil: first output after the first maximum where the middle moves upstream
     rec = [k for k in range(1, len(t)) if t[k] > tm and vxmid[k] < 0]
     rep["max_deflection"]["recoil_first_output_ms"] = 1e3 * float(t[rec[0]]) if rec else math.nan
@@ -417,6 +459,21 @@ def analyze(run, args):
     c["non_finite"] = bad
     c["no_nan"] = not bad
     c["snapshots_checked"] = len(snaps)
+    # energy: the work done by the flow = kinetic + strain + what the Newmark scheme dissipates;
+    # gamma > 1/2 dissipates, so that part never decreases (to round-off of the work sum)
+    diss = hist["external_work"][coupled] - kin - hist["strain"][coupled]
+    w_scale = float(np.max(np.abs(hist["external_work"][coupled]))) or 1.0
+    step_d = np.diff(diss)
+    c["dissipated_min_step_J"] = float(step_d.min()) if step_d.size else 0.0
+    c["dissipation_never_decreases"] = bool(step_d.size == 0 or step_d.min() >= -1e-12 * w_scale)
+    # cross-pollution: with a leak through the rod its leeward face would see the windward state;
+    # the face pressures the rod was loaded with, over its central 80 %, at every output
+    face_series = face_pressures(run, rods)
+    if face_series:
+        c["leeward_face_max_p_over_p_inf"] = max(f[2] for f in face_series) / p_inf
+        c["face_jump_min_p_over_p_inf"] = min(f[1] - f[2] for f in face_series) / p_inf
+        c["windward_face_min_p_over_p_inf"] = min(f[1] for f in face_series) / p_inf
+        c["face_outputs_checked"] = len(face_series)
     rep["checks"] = c
 
     rep["_series"] = {"t": t, "defl": defl, "vxmid": vxmid, "dfront": dfront, "track": tr,
@@ -434,8 +491,11 @@ def history_png(rep, path):
     ax.plot(1e3 * S["t"], 1e3 * S["defl"], "o-", ms=3, color="C0", label="x(mid) - x(tips)")
     ax.set_ylabel("mid-point deflection (mm)")
     m = rep["max_deflection"]
-    ax.plot([m["first_max_t_ms"]], [1e3 * m["first_max_m"]], "v", color="C3",
-            label=f"first max {1e3 * m['first_max_m']:.0f} mm at {m['first_max_t_ms']:.2f} ms")
+    tm, dm = m.get("every_step_t_ms", m["first_max_t_ms"]), m.get("every_step_m", m["first_max_m"])
+    ax.plot([tm], [1e3 * dm], "v", color="C3", label=f"first max {1e3 * dm:.0f} mm at {tm:.2f} ms")
+    if "recoil_1pc_t_ms" in m:
+        ax.axvline(m["recoil_1pc_t_ms"], color="C3", ls=":",
+                   label=f"recoil starts {m['recoil_1pc_t_ms']:.2f} ms")
     if math.isfinite(rep["waves_meet"]["t_ms"]):
         ax.axvline(rep["waves_meet"]["t_ms"], color="C2", ls=":",
                    label=f"waves meet {rep['waves_meet']['t_ms']:.2f} ms")
@@ -481,9 +541,10 @@ def frames(run, rep, window, gif):
         yc = rep["_series"]["rods"][0]["y"]
         ym = 0.5 * (yc[0] + yc[-1])
         window = f"{x0:.2f},{rep['_series']['x_rod'] + 1.2:.2f},{ym - 1.3:.2f},{ym + 1.3:.2f}"
-    out = os.path.join(run, "flexible_frames")
+    out = os.path.join(run, "plots")
     cmd = [sys.executable, os.path.join(here, "plot_run.py"), run, "--out", out,
-           "--times", times, "--window", window, "--no-history"]
+           "--times", times, "--window", window, "--no-history", "--prefix", "flexible",
+           "--release-clock"]
     if gif:
         cmd.append("--gif")
     print(f"{PROG}: frames: {' '.join(cmd)}")
@@ -527,7 +588,11 @@ def print_report(rep):
     pr(f"3. first maximum deflection {1e3 * M['first_max_m']:.1f} mm at {M['first_max_t_ms']:.3f} ms "
        f"(sample {1e3 * M['first_max_sample_m']:.1f} mm at {M['first_max_sample_t_ms']:.2f} ms; paper "
        f"~3.60 ms); global max sample {1e3 * M['global_max_sample_m']:.1f} mm at "
-       f"{M['global_max_sample_t_ms']:.2f} ms; recoil (middle moving upstream) first seen at "
+       f"{M['global_max_sample_t_ms']:.2f} ms; every step (history.csv): "
+       f"{1e3 * M.get('every_step_m', math.nan):.1f} mm at {M.get('every_step_t_ms', math.nan):.3f} ms"
+       f" (top of the first swing {1e3 * M.get('first_swing_max_m', math.nan):.1f} mm at "
+       f"{M.get('first_swing_max_t_ms', math.nan):.3f} ms), back upstream by 1 % of it at "
+       f"{M.get('recoil_1pc_t_ms', math.nan):.3f} ms; recoil (middle moving upstream) first seen at "
        f"{M['recoil_first_output_ms']:.2f} ms")
     pr(f"4. final shape at {F['t_ms']:.2f} ms: depth {1e3 * F['depth_m']:.1f} mm, chord "
        f"{F['chord_m']:.4f} m (semicircle: depth {1e3 * F['semicircle_depth_m']:.1f} mm); deflection over "
@@ -541,6 +606,16 @@ def print_report(rep):
            f"{r3(T.get('first_move_ms'))}, turns downstream at {r3(T.get('turns_downstream_ms'))}, "
            f"most downstream {r3(T.get('most_downstream'))}, first turns back upstream at "
            f"{r3(T.get('first_turn_upstream_ms'))}, x range {r3(T.get('x_range_m'))}")
+    if "face_jump_min_p_over_p_inf" in C:
+        pr(f"5. faces (central 80 %, {C['face_outputs_checked']} outputs): leeward p/p_inf at most "
+           f"{C['leeward_face_max_p_over_p_inf']:.3f}, windward at least "
+           f"{C['windward_face_min_p_over_p_inf']:.3f}, jump at least "
+           f"{C['face_jump_min_p_over_p_inf']:.3f} (a leak through the rod would close it)")
+    pr(f"   energy: work done by the flow {C['external_work_end_J']:.1f} J/m = kinetic "
+       f"{C['kinetic_end_J']:.1f} + strain {C['strain_end_J']:.1f} + dissipated "
+       f"{C['dissipated_end_J']:.1f}; dissipation "
+       f"{'never decreases' if C['dissipation_never_decreases'] else 'DECREASES'} (smallest step "
+       f"{C['dissipated_min_step_J']:.3g} J/m)")
     pr(f"6. checks: max |v_S| dt / h = {C['max_speed_dt_over_h']:.4f} ({'ok' if C['dt_b_holds'] else 'FAIL'}); "
        f"kinetic end/max = {C['kinetic_end_over_max']:.4f}, last-4-ms max/max = "
        f"{C['kinetic_max_last_4ms_over_max']:.4f} ({'at rest' if C['at_rest'] else 'NOT at rest'}); "
@@ -549,9 +624,59 @@ def print_report(rep):
        f"non-finite: {C['non_finite'] or 'none'} ({C['snapshots_checked']} snapshots)")
 
 
+def headline(rep):
+    """The figures the issue asks of a run of this case, for summary.json's "flexible" block."""
+    H, W, M, F, C, T = (rep["held"], rep["waves_meet"], rep["max_deflection"], rep["final_shape"],
+                        rep["checks"], rep.get("shock_track", {}))
+    P = PAPER
+    return clean({
+        "definitions": "scripts/analyze_flexible.py; docs/validation.md, the flexible structure",
+        "times": "ms after the release",
+        "held": {"windward_p_over_p_inf": H["windward"], "leeward_p_over_p_inf": H["leeward"],
+                 "paper_windward": P["p_windward"], "paper_leeward": P["p_leeward"],
+                 "shock_x_m": H["shock_x_m"], "standoff_m": H["standoff_m"],
+                 "hold_s": rep["t_hold_s"], "final_residual": rep.get("held_final_residual")},
+        "waves_meet_ms": W["t_ms"], "paper_waves_meet_ms": P["t_meet_ms"],
+        "max_deflection_ms": M.get("every_step_t_ms", M["first_max_t_ms"]),
+        "max_deflection_m": M.get("every_step_m", M["first_max_m"]),
+        "recoil_starts_ms": M.get("recoil_1pc_t_ms"),
+        "paper_max_deflection_ms": P["t_max_deflection_ms"],
+        "shock_turns_back_upstream_ms": T.get("first_turn_upstream_ms"),
+        "paper_compression_at_shock_ms": P["t_compression_at_shock_ms"],
+        "final": {"t_ms": F["t_ms"], "depth_m": F["depth_m"], "chord_m": F["chord_m"],
+                  "deflection_range_last_8ms_m": F["deflection_range_last_8ms_m"]},
+        "checks": {k: C.get(k) for k in (
+            "max_speed_dt_over_h", "dt_b_holds", "no_fold", "no_nan",
+            "leeward_face_max_p_over_p_inf", "face_jump_min_p_over_p_inf",
+            "dissipation_never_decreases", "kinetic_end_over_max",
+            "kinetic_max_last_4ms_over_max", "at_rest")},
+        "pictures": "plots/flexible_history.png, plots/flexible_t+*.png, plots/flexible.gif",
+    })
+
+
+def merge_summary(run, block):
+    """Adds block as "flexible" to RUN/summary.json, atomically (a .partial renamed over it)."""
+    path = os.path.join(run, "summary.json")
+    if not os.path.isfile(path):
+        die(f"--summary: no {path} (the coordinator writes it at the end of a run)")
+    with open(path) as f:
+        try:
+            summary = json.load(f)
+        except json.JSONDecodeError as e:
+            die(f"--summary: {path} is not JSON ({e}); left as it is")
+    summary["flexible"] = block
+    tmp = path + ".partial"
+    with open(tmp, "w") as f:
+        json.dump(summary, f, indent=2)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     ap.add_argument("run", metavar="RUN_DIR")
+    ap.add_argument("--summary", action="store_true",
+                    help='also put the headline figures into RUN_DIR/summary.json ("flexible")')
     ap.add_argument("--no-frames", action="store_true", help="no pressure frames, no GIF")
     ap.add_argument("--no-gif", action="store_true", help="frames but no GIF")
     ap.add_argument("--window", metavar="x0,x1,y0,y1", help="frame window (default: rod + bow shock)")
@@ -559,16 +684,21 @@ def main(argv=None):
     if not os.path.isdir(a.run):
         die(f"no folder {a.run}")
     rep = analyze(a.run, a)
-    png = os.path.join(a.run, "flexible_history.png")
+    os.makedirs(os.path.join(a.run, "plots"), exist_ok=True)
+    png = os.path.join(a.run, "plots", "flexible_history.png")
     history_png(rep, png)
     rep["history_png"] = png
     if not a.no_frames:
         rep["frames"] = frames(a.run, rep, a.window, not a.no_gif)
     print_report(rep)
     out = os.path.join(a.run, "flexible_report.json")
-    with open(out, "w") as f:
+    with open(out + ".partial", "w") as f:
         json.dump(clean(rep), f, indent=1)
-    print(f"{PROG}: wrote {out} and {png}")
+    os.replace(out + ".partial", out)
+    if a.summary:
+        merge_summary(a.run, headline(rep))
+    print(f"{PROG}: wrote {out} and {png}" + (", and the \"flexible\" block of summary.json"
+                                               if a.summary else ""))
     return 0
 
 

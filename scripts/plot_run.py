@@ -3,6 +3,7 @@
 
 usage: plot_run.py RUN_DIR [--out DIR] [--times t1,t2,...] [--field p|rho|mach] [--gif]
                    [--p-inf P] [--window x0,x1,y0,y1] [--no-fields] [--no-history]
+                   [--prefix NAME] [--release-clock]
 
 Writes into RUN_DIR/plots/ (or --out DIR):
   pressure_t<time>.png   filled contours of p/p_inf of each snapshot fields_NNNNNN.h5 (or of the
@@ -11,6 +12,8 @@ Writes into RUN_DIR/plots/ (or --out DIR):
   history.png            dt and its limiter, structure energies, max interface speed (history.csv)
                          and the rod's mid-point deflection (out_NNNNN.structure.csv) over time
   pressure.gif           with --gif: the field over all snapshots (needs python3-pil)
+  --prefix NAME replaces "pressure" (or "density", "mach") in those names; --release-clock names the
+  pictures by the time after the release in ms instead, NAME_t+2.80ms.png (cases with a hold).
 
 Times (titles, file names, --times) are the fluid's clock, the `time` attribute of the snapshots:
 it runs through the held phase, so for a case with a hold the release is at t = hold time.
@@ -529,6 +532,10 @@ def parse_args(argv):
     p.add_argument("--window", metavar="x0,x1,y0,y1", help="show only this part of the domain")
     p.add_argument("--no-fields", action="store_true", help="no contour pictures")
     p.add_argument("--no-history", action="store_true", help="no history.png")
+    p.add_argument("--prefix", metavar="NAME", help="file name prefix of the field pictures "
+                   "(default: pressure, density or mach)")
+    p.add_argument("--release-clock", action="store_true",
+                   help="name the field pictures by the time after the release, in ms")
     a = p.parse_args(argv)
 
     def floats(text, what, n=None):
@@ -546,6 +553,8 @@ def parse_args(argv):
         p.error("--window wants x0 < x1 and y0 < y1")
     if a.p_inf is not None and not (a.p_inf > 0 and math.isfinite(a.p_inf)):
         p.error("--p-inf must be a positive number")
+    if a.prefix is not None and not re.fullmatch(r"[A-Za-z0-9_.-]+", a.prefix):
+        p.error(f"--prefix takes a plain file name part (letters, digits, _ . -), got '{a.prefix}'")
     return a
 
 
@@ -587,6 +596,7 @@ def run(argv):
     t_hold = hold_time(history)
 
     dataset, prefix, label, normalised = FIELDS[a.field]
+    prefix = a.prefix or prefix
     ref = None
     if snaps:
         if a.field == "p" and a.p_inf is not None:
@@ -619,7 +629,11 @@ def run(argv):
         if not a.no_fields:
             taken = set()
             for s in chosen:
-                name = time_name(s.time, taken)
+                if a.release_clock:  # milliseconds after the release, e.g. flexible_t+2.80ms
+                    name = f"{1e3 * (s.time - t_hold):+.2f}ms"
+                    name = name if name not in taken else time_name(s.time, taken)
+                else:
+                    name = time_name(s.time, taken)
                 taken.add(name)
                 path = target(f"{prefix}_t{name}.png")
                 plotter.png(s, path)

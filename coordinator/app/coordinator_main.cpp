@@ -87,7 +87,8 @@ Args parse(int argc, char** argv) {
 }
 
 // For the launcher: which structure service the case names, its command-line options for the
-// structure's geometry, and the output folder, as key=value lines.
+// structure's geometry, the output folder and the analysis the case gets at the end, as key=value
+// lines.
 int describe(const thinfsi::CoupledCase& c, const std::string& out) {
   const auto& st = c.structure();
   std::cout << "solver=" << (st.solver().empty() ? "rod" : st.solver()) << "\n";
@@ -107,6 +108,10 @@ int describe(const thinfsi::CoupledCase& c, const std::string& out) {
   std::cout << "structure_args=" << g.str() << "\n"
             << "mass_per_length=" << st.material().density() * st.section().area() << "\n"
             << "out=" << out << "\n";
+  // A rod held and then released (the paper's flexible case, ALGORITHM.md 4.2): the launcher runs
+  // scripts/analyze_flexible.py at the end, which adds the case's figures to summary.json.
+  const std::string solver = st.solver().empty() ? "rod" : st.solver();
+  if (c.hold().enabled() && solver == "rod") std::cout << "analysis=flexible\n";
   return 0;
 }
 
@@ -200,6 +205,8 @@ int main(int argc, char** argv) {
        << ",\n  \"step_seconds\": " << s.step_seconds << ",\n  \"outputs\": " << s.outputs
        << ",\n  \"output_seconds\": " << s.output_seconds
        << ",\n  \"history_seconds\": " << s.history_seconds
+       << ",\n  \"fluid_service_seconds\": " << fluid.stats().service_seconds
+       << ",\n  \"structure_service_seconds\": " << structure.stats().service_seconds
        << ",\n  \"force\": {\"fx\": " << load.fx << ", \"fy\": " << load.fy << "}";
     if (c.boundaries().left().kind() == thinfsi::BoundarySpec::INFLOW &&
         c.structure().solver() == "rigid") {

@@ -5,12 +5,34 @@
 #include <fstream>
 #include <iomanip>
 
+#include "common/case_file.hpp"
 #include "common/h5.hpp"
+#include "coupled_case.pb.h"
+#include "rod_case.hpp"
+#include "rod_case.pb.h"
 
 namespace structure_service {
 namespace cosim = thinfsi::cosim;
 
-CoupledRod::CoupledRod(rod::RodParams params) : rod_(std::move(params)) {}
+rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin) {
+  const auto& s = c.structure();
+  thinfsi::RodCase r;
+  r.set_name(c.name());
+  *r.mutable_material() = s.material();
+  *r.mutable_section() = s.section();
+  *r.mutable_geometry() = s.geometry();
+  *r.mutable_supports() = s.supports();
+  *r.mutable_newmark() = s.newmark();
+  r.mutable_newmark()->set_dt(1.0);  // not used: the coordinator sets each step's dt
+  r.mutable_newmark()->set_end_time(1.0);
+  r.set_quadrature_points_per_element(s.quadrature_points_per_element());
+  r.mutable_output()->set_path("unused.h5");
+  r.mutable_output()->set_interval(1);
+  return rod_app::parse_rod_case(common::to_text(r), origin).params;
+}
+
+CoupledRod::CoupledRod(rod::RodParams params)
+    : rod_(std::move(params)), previous_load_(Eigen::VectorXd::Zero(3 * rod_.num_nodes())) {}
 
 cosim::SolverInfo CoupledRod::info() const {
   cosim::SolverInfo i;
@@ -56,17 +78,26 @@ void CoupledRod::set_pressures(const cosim::Pressures& p) {
 }
 
 cosim::StepInfo CoupledRod::advance(double dt) {
-  // Work of the load over the step, trapezoidal in the velocities: F . (x_n+1 - x_n).
+  // Work of the load over the step as the Newmark scheme applies it: a_n balances the previous
+  // step's load F_n-1 and a_n+1 this step's F_n (both on the configuration where the pressures
+  // were sampled), weighted as the velocity update weighs a_n and a_n+1:
+  // [(1 - gamma) F_n-1 + gamma F_n] . (x_n+1 - x_n). For a linear rod the trapezoidal rule
+  // (beta = 1/4, gamma = 1/2) then keeps kinetic + strain = work, and beta = 1/2, gamma = 1
+  // dissipates dx^T K dx / 2 >= 0 every step.
   const std::vector<double> x0(rod_.positions().begin(), rod_.positions().end());
   const Eigen::VectorXd f = rod_.external_force();
+  const double gamma = rod_.params().newmark.gamma;
   try {
     rod_.advance(dt);
   } catch (const std::exception& e) {
     throw cosim::ModelError(cosim::ErrorCode::model_failure, e.what());
   }
   const auto x1 = rod_.positions();
-  for (std::size_t k = 0; k < x0.size(); ++k)
-    external_work_ += f[Eigen::Index(k)] * (x1[k] - x0[k]);
+  for (std::size_t k = 0; k < x0.size(); ++k) {
+    const Eigen::Index i = Eigen::Index(k);
+    external_work_ += ((1 - gamma) * previous_load_[i] + gamma * f[i]) * (x1[k] - x0[k]);
+  }
+  previous_load_ = f;
   ++steps_;
   cosim::StepInfo info{rod_.time(), steps_};
   info.iterations = rod_.last_report().iterations;
@@ -130,6 +161,10 @@ void CoupledRod::checkpoint(const std::string& path) {
   h5.write("rod/state", s, {s.size()});
   h5.write_int("rod/step", {steps_}, {1});
   h5.write("rod/external_work", {external_work_}, {1});
+  h5.write(
+      "rod/previous_load",
+      std::vector<double>(previous_load_.data(), previous_load_.data() + previous_load_.size()),
+      {std::size_t(previous_load_.size())});
   h5.commit();
 }
 
@@ -139,6 +174,8 @@ cosim::StepInfo CoupledRod::restore(const std::string& path) {
     rod_.restore_state(h5.read("rod/state"));
     steps_ = h5.read_int("rod/step").at(0);
     external_work_ = h5.read("rod/external_work").at(0);
+    const std::vector<double> load = h5.read("rod/previous_load");
+    previous_load_ = Eigen::Map<const Eigen::VectorXd>(load.data(), Eigen::Index(load.size()));
   } catch (const std::exception& e) {
     throw cosim::ModelError(cosim::ErrorCode::invalid_argument, e.what());
   }

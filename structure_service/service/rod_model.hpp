@@ -8,7 +8,16 @@
 #include "coupling/models.hpp"
 #include "rod/rod.hpp"
 
+namespace thinfsi {
+class CoupledCase;
+}
+
 namespace structure_service {
+
+// The rod of a coupled case (its `structure` part), checked as a standalone rod case by the same
+// code (rod_app) with the same messages; `origin` names it in errors. The time step and end come
+// from the coordinator.
+rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin);
 
 class CoupledRod final : public thinfsi::cosim::StructureModel {
  public:
@@ -29,7 +38,8 @@ class CoupledRod final : public thinfsi::cosim::StructureModel {
  private:
   rod::Rod rod_;
   std::int64_t steps_ = 0;
-  double external_work_ = 0;  // work of the face pressures on the rod, summed over the steps
+  double external_work_ = 0;       // work of the face pressures on the rod, summed over the steps
+  Eigen::VectorXd previous_load_;  // the load of the last step (zero before the first)
   thinfsi::cosim::Pressures pressures_;  // the last load
 };
 

@@ -20,48 +20,13 @@
 #include "coupled_case.pb.h"
 #include "figures.hpp"
 #include "fluid_model.hpp"
+#include "launch.hpp"
 #include "rigid_structure.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
 namespace cosim = thinfsi::cosim;
-
-const std::string kRoot = THINFSI_ROOT;
-
-struct Result {
-  int status;
-  std::string output;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("thinfsi_coupled_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-Result launch(const std::string& args, const fs::path& dir) {
-  const std::string log = (dir / "launch.log").string();
-  const std::string cmd = "THINFSI_BUILD_DIR=" + std::string(THINFSI_BUILD) + " bash " + kRoot +
-                          "/deploy/launch.sh " + args + " > " + log + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(log)};
-}
-
-// A number from summary.json, as printed (17 significant digits: the bits of the double).
-std::string json_value(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": ([^,}\\n]+)");
-  std::smatch m;
-  return std::regex_search(json, m, re) ? m[1].str() : "";
-}
+using namespace thinfsi::testing;
 
 TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOneProcess) {
   const int steps = 40;
@@ -201,7 +166,8 @@ namespace {
 TEST(Coupled, ARunStoppedAndResumedPastAnInterruptedCheckpointEndsBitwiseIdentical) {
   const std::string common = kRoot +
                              "/cases/flexible_short.textproto --quiet --threads 1 "
-                             "--set hold.max_steps=10 --set hold.max_time=0 --out ";
+                             "--set hold.max_steps=10 --set hold.max_time=0 --set end_time=0.001 "
+                             "--out ";
   const fs::path straight = scratch("straight"), resumed = scratch("resumed");
   ASSERT_EQ(launch(common + straight.string(), straight).status, 0);
   ASSERT_EQ(launch(common + resumed.string() + " --max-steps 4", resumed).status, 0);

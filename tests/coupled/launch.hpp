@@ -1,0 +1,54 @@
+// Running deploy/launch.sh from a test: a scratch folder, the launcher's status and output, and
+// values from the summary.json it leaves.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace thinfsi::testing {
+
+namespace fs = std::filesystem;
+
+inline const std::string kRoot = THINFSI_ROOT;
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+inline std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("thinfsi_coupled_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+inline Result launch(const std::string& args, const fs::path& dir) {
+  const std::string log = (dir / "launch.log").string();
+  const std::string cmd = "THINFSI_BUILD_DIR=" + std::string(THINFSI_BUILD) + " bash " + kRoot +
+                          "/deploy/launch.sh " + args + " > " + log + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(log)};
+}
+
+// A number from summary.json, as printed (17 significant digits: the bits of the double).
+inline std::string json_value(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": ([^,}\\n]+)");
+  std::smatch m;
+  return std::regex_search(json, m, re) ? m[1].str() : "";
+}
+
+}  // namespace thinfsi::testing
