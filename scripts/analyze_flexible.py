@@ -407,8 +407,10 @@ def analyze(run, args):
         kmax = int(np.nanargmax(xs))
         rep["shock_track"]["most_downstream"] = [float(tr[kmax, 0]), float(xs[kmax])]
         # first turn back upstream after moving downstream (a compression reaching the shock)
+        # (a local maximum more than a cell downstream of the held position, followed by a drop of
+        # a quarter cell or more over the next two outputs)
         turn = [k for k in range(1, len(xs) - 1) if xs[k] > xs0 + h and xs[k] >= xs[k - 1]
-                and xs[k + 1] < xs[k] - 0.25 * h]
+                and xs[k + 1] < xs[k] and xs[k] - np.nanmin(xs[k + 1:k + 3]) >= 0.25 * h]
         rep["shock_track"]["first_turn_upstream_ms"] = float(tr[turn[0], 0]) if turn else math.nan
         rep["shock_track"]["x_range_m"] = [float(np.nanmin(xs)), float(np.nanmax(xs))]
 

@@ -28,25 +28,30 @@ THINFSI_BUILD_DIR=${bin%/bin} bash "$root/deploy/launch.sh" "$case_file" "$@" --
   --fluid-endpoint "$(cat "$endpoint")" --out "$out/run"
 wait "$perf_pid" || true
 trap - EXIT
-perf report -i "$out/perf.data" --stdio --no-children --sort sym --percent-limit 0 2>/dev/null \
+perf report -i "$out/perf.data" --stdio --no-children --sort dso,sym --percent-limit 0 2>/dev/null \
   >"$out/perf_report.txt"
 
 /usr/bin/python3 - "$out" <<'EOF'
 import json, re, sys
 out = sys.argv[1]
-groups = {"fluid solver": 0.0, "ghost band": 0.0, "messaging": 0.0, "output": 0.0, "other": 0.0}
+groups = {"fluid solver": 0.0, "ghost band": 0.0, "OpenMP waits": 0.0, "kernel": 0.0,
+          "messaging": 0.0, "output": 0.0, "other": 0.0}
 for line in open(f"{out}/perf_report.txt"):
-    m = re.match(r"\s*([0-9.]+)%\s+\[[.k]\]\s+(.*)", line)
+    m = re.match(r"\s*([0-9.]+)%\s+(\S+)\s+\[([.k])\]\s+(.*)", line)
     if not m:
         continue
-    share, sym = float(m.group(1)), m.group(2)
-    if "ghost::" in sym:
-        groups["ghost band"] += share
-    elif re.search(r"zmq|protobuf|google::|thinfsi::cosim|coupling", sym):
+    share, dso, kind, sym = float(m.group(1)), m.group(2), m.group(3), m.group(4)
+    if kind == "k" or "kernel" in dso:
+        groups["kernel"] += share
+    elif "libgomp" in dso:
+        groups["OpenMP waits"] += share
+    elif re.search(r"zmq|protobuf", dso) or re.search(r"zmq|google::|thinfsi::cosim", sym):
         groups["messaging"] += share
-    elif re.search(r"H5|hdf5|snapshot|write_", sym):
+    elif "hdf5" in dso or re.search(r"H5|Snapshot|write_checkpoint", sym):
         groups["output"] += share
-    elif "fluid::" in sym or "residual_rows" in sym or "muscl" in sym.lower():
+    elif "ghost::" in sym:
+        groups["ghost band"] += share
+    elif "fluid::" in sym:
         groups["fluid solver"] += share
     else:
         groups["other"] += share

@@ -203,13 +203,18 @@ double Solver::stable_dt() const {
   for (int j = 0; j < e.ny; ++j) {
     const std::size_t n = e.idx(0, j);
     const double *r = U_[0] + n, *mu = U_[1] + n, *mv = U_[2] + n, *E = U_[3] + n;
+    double row = 0;  // a max is exact in any order: the SIMD reduction gives the same bits
+#pragma omp simd reduction(max : row)
     for (int i = 0; i < e.nx; ++i) {
-      const double u = mu[i] / r[i], v = mv[i] / r[i];
+      const double ir = 1.0 / r[i];  // one division a cell: this loop is division-bound
+      const double u = mu[i] * ir, v = mv[i] * ir;
       const double p = (g - 1) * (E[i] - 0.5 * r[i] * (u * u + v * v));
-      const double c = std::sqrt(g * p / r[i]);
+      const double c = std::sqrt(g * p * ir);
       const double sx = (std::abs(u) + c) * idx, sy = (std::abs(v) + c) * idy;
-      rate = std::max(rate, sum ? sx + sy : std::max(sx, sy));
+      const double s = sum ? sx + sy : (sx > sy ? sx : sy);
+      row = row > s ? row : s;
     }
+    rate = std::max(rate, row);
   }
   return rate > 0 ? options_.cfl / rate : std::numeric_limits<double>::infinity();
 }
