@@ -144,6 +144,7 @@ void CoupledRun::settle() {
   if (ahead_ == Ahead::none) return;
   try {
     fluid_.finish_set_interface();
+    fluid_.finish_pressures();
   } catch (...) {
     abandon();
     throw;
@@ -259,14 +260,21 @@ StepRecord CoupledRun::held_step(double t_stop, double t_held,
   std::fill(held.velocities.begin(), held.velocities.end(), 0.0);  // held: at rest
   cosim::StepInfo s;
   try {
-    // One round trip: SET_INTERFACE and ADVANCE together (dt_CFL came with the last reply), and
-    // with the ADVANCE the next held step's SET_INTERFACE when one follows.
-    if (!posted) fluid_.post_set_interface(held);
+    // One round trip: SET_INTERFACE, REQUEST_PRESSURE (the load the held rod carries, for the
+    // history) and ADVANCE together (dt_CFL came with the last reply), and with the ADVANCE the
+    // next held step's SET_INTERFACE and REQUEST_PRESSURE when one follows.
+    const cosim::PressureQuery query = pressure_query(interface_);
+    if (!posted) {
+      fluid_.post_set_interface(held);
+      fluid_.post_pressures(query);
+    }
     ahead_ = Ahead::none;
     const bool ask = !(dt_fluid_ > 0.0);
+    std::optional<cosim::Pressures> load;
     if (ask) {
       fluid_.post_stable_dt();
       fluid_.finish_set_interface();
+      load = fluid_.finish_pressures();
       dt_fluid_ = fluid_.finish_stable_dt();
     }
     r.dt_fluid = dt_fluid_;
@@ -279,10 +287,18 @@ StepRecord CoupledRun::held_step(double t_stop, double t_held,
     }
     fluid_.post_advance(r.dt, t_held, 0);
     const bool ahead = next_follows && next_follows(t_held + r.dt);
-    if (ahead) fluid_.post_set_interface(held);
-    if (!ask) fluid_.finish_set_interface();
+    if (ahead) {
+      fluid_.post_set_interface(held);
+      fluid_.post_pressures(query);
+    }
+    if (!ask) {
+      fluid_.finish_set_interface();
+      load = fluid_.finish_pressures();
+    }
     s = fluid_.finish_advance();
     ahead_ = ahead ? Ahead::held : Ahead::none;
+    const Load force = integrate_load(interface_.quadrature, *load);
+    r.fx = force.fx, r.fy = force.fy;
   } catch (...) {
     abandon();
     throw;

@@ -90,18 +90,20 @@ class CoupledRun {
   StepRecord step(double t_stop, const NextStepFollows& next_follows = {});
 
   // One fluid-only step with the structure held (fixed, at rest): the steady-state phase that
-  // some cases run before releasing the structure. Does not advance the coupled clock. With
-  // `next_follows`, the next held SET_INTERFACE goes with this step's ADVANCE; if the phase then
-  // ends anyway (the residual tolerance is only known from the reply), settle() takes its reply:
-  // the held rod is the one the fluid already has, so the repeated SET_INTERFACE changes nothing.
+  // some cases run before releasing the structure. Does not advance the coupled clock. The
+  // record's fx, fy are the load the held rod carries at t_n (REQUEST_PRESSURE in the same round
+  // trip). With `next_follows`, the next held SET_INTERFACE and REQUEST_PRESSURE go with this
+  // step's ADVANCE; if the phase then ends anyway (the residual tolerance is only known from the
+  // reply), settle() takes their replies: the held rod is the one the fluid already has, so the
+  // repeated SET_INTERFACE changes nothing.
   StepRecord held_step(double t_stop, double t_held, const NextStepFollows& next_follows = {});
 
   // Whether requests of the next step are out: a coupled step's (then step() must come next) or a
   // held step's (settle() or held_step() next).
   bool posted_ahead() const { return ahead_ != Ahead::none; }
-  // Takes the reply of a held SET_INTERFACE sent ahead, so that other requests (outputs,
-  // checkpoints, the run's last pressures) start in step. Throws std::logic_error if a coupled
-  // step was sent ahead: that step must be taken.
+  // Takes the replies of a held SET_INTERFACE and REQUEST_PRESSURE sent ahead, so that other
+  // requests (outputs, checkpoints, the run's last pressures) start in step. Throws
+  // std::logic_error if a coupled step was sent ahead: that step must be taken.
   void settle();
 
   // Both services write a checkpoint: <prefix>.fluid and <prefix>.structure.
