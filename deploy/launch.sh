@@ -149,7 +149,7 @@ if [[ $status -eq 0 && -z $no_plots ]]; then
       || echo "launch: the plots failed (see $out/plots.log); the results are complete" >&2
     # A held-then-released rod (the paper's flexible case): its figures into summary.json, the
     # frames at the paper's times and the animation into plots/ (docs/validation.md).
-    if [[ ${info[analysis]:-} == flexible && -z $max_steps ]]; then
+    if [[ ${info[analysis]:-} == flexible && $structure == rod && -z $max_steps ]]; then
       /usr/bin/python3 "$root/scripts/analyze_flexible.py" "$out" --summary >"$out/analysis.log" 2>&1 \
         && { [[ -n $quiet ]] || grep -E '^ *[0-9]\. |^   ' "$out/analysis.log"
              echo "launch: the flexible case's figures in $out/summary.json (\"flexible\"), report $out/flexible_report.json"; } \
