@@ -378,11 +378,16 @@ def analyze(run, args):
     }
 
     # ---------------------------------------------------------------- shock track
-    track = []
+    # (one read of every snapshot: the same pass checks its fields for the checks below)
+    track, snap_bad = [], []
     for sn in snaps:
+        _, _, G = load_fields(sn["path"])
+        name = os.path.basename(sn["path"])
+        snap_bad += [f"{name}:{key}" for key, a in G.items() if not np.all(np.isfinite(a))]
+        if G["p"].min() <= 0 or G["rho"].min() <= 0:
+            snap_bad.append(f"{name}:non-positive p or rho")
         if sn["time"] < t_hold - 1e-9:
             continue
-        xf_, yf_, G = load_fields(sn["path"], ("p",))
         tc = sn["time"] - t_hold
         kr = int(np.argmin(np.abs(t - tc)))
         xr = float(rods[kr]["x"][mid]) if abs(t[kr] - tc) < 1e-7 else x_rod
@@ -451,13 +456,7 @@ def analyze(run, args):
         for key in ("x", "y", "theta", "vx", "vy", "omega"):
             if not np.all(np.isfinite(r[key])):
                 bad.append(f"out_{r['index']:05d}:{key}")
-    for sn in snaps:
-        _, _, G = load_fields(sn["path"])
-        for key, a in G.items():
-            if not np.all(np.isfinite(a)):
-                bad.append(f"{os.path.basename(sn['path'])}:{key}")
-        if G["p"].min() <= 0 or G["rho"].min() <= 0:
-            bad.append(f"{os.path.basename(sn['path'])}:non-positive p or rho")
+    bad += snap_bad
     c["non_finite"] = bad
     c["no_nan"] = not bad
     c["snapshots_checked"] = len(snaps)

@@ -120,7 +120,8 @@ int run(const Args& a) {
   cosim::InterfaceState interface = state();
   std::vector<Row> rows;
 
-  // Held phase (CoupledRun::held_step): the rod at rest where it is; SET_INTERFACE, ADVANCE.
+  // Held phase (CoupledRun::held_step): the rod at rest where it is; SET_INTERFACE,
+  // REQUEST_PRESSURE (the held rod's load, for the history), ADVANCE.
   double dt_fluid = 0.0, t_held = 0.0;
   const double t_hold_end = c.hold().max_time() > 0.0 ? c.hold().max_time() : cosim::kInfinity;
   const auto or_default = [](long given, long from_case) {
@@ -133,6 +134,8 @@ int run(const Args& a) {
   for (long n = 0; n < held && t_held < t_hold_end; ++n) {
     const auto t0 = Clock::now();
     fluid.set_interface(at_rest);
+    (void)coord::integrate_load(interface.quadrature,
+                                fluid.pressures(coord::pressure_query(interface)));
     if (!(dt_fluid > 0.0)) dt_fluid = fluid.stable_dt();
     const double dt = std::min(dt_fluid, t_hold_end - t_held);
     const cosim::StepInfo s = fluid.advance(dt);
@@ -161,7 +164,7 @@ int run(const Args& a) {
     interface = state();
     (void)rod.energies();
     dt_fluid = fluid.advance(dt).stable_dt;
-    time = (t_stop - (time + dt) <= 1e-12 * std::max(1.0, std::abs(t_stop))) ? t_stop : time + dt;
+    time = coord::next_time(time, dt, t_stop);
     rows.push_back({"coupled", n + 1, dt, seconds_since(t0)});
   }
 
