@@ -91,7 +91,8 @@ Args parse(int argc, char** argv) {
 // lines.
 int describe(const thinfsi::CoupledCase& c, const std::string& out) {
   const auto& st = c.structure();
-  std::cout << "solver=" << (st.solver().empty() ? "rod" : st.solver()) << "\n";
+  const std::string solver = st.solver().empty() ? "rod" : st.solver();
+  std::cout << "solver=" << solver << "\n";
   std::ostringstream g;
   g.precision(17);
   const auto& geo = st.geometry();
@@ -110,7 +111,6 @@ int describe(const thinfsi::CoupledCase& c, const std::string& out) {
             << "out=" << out << "\n";
   // A rod held and then released (the paper's flexible case, ALGORITHM.md 4.2): the launcher runs
   // scripts/analyze_flexible.py at the end, which adds the case's figures to summary.json.
-  const std::string solver = st.solver().empty() ? "rod" : st.solver();
   if (c.hold().enabled() && solver == "rod") std::cout << "analysis=flexible\n";
   return 0;
 }
