@@ -1,10 +1,13 @@
 // The coupled step (ALGORITHM.md section 0, the paper's Algorithm 1).
 #include "coordinator/coupled_step.hpp"
 
+#include "coupling/errors.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -13,37 +16,6 @@ namespace thinfsi::coordinator {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Step 3 of Algorithm 1 once the fluid's ADVANCE is on its way (behind its SET_INTERFACE and
-// REQUEST_PRESSURE): takes the load, sends the structure its load and ADVANCE, and waits for both
-// advances, which run at the same time. Returns the structure's reply; the fluid's goes to
-// `fluid_step`. With `ahead`, the structure's reply (the short step) is taken first and the next
-// step's SET_INTERFACE and REQUEST_PRESSURE, with the rod at t_n+1, go to the fluid at once, to
-// queue behind its ADVANCE. The caller abandons the outstanding replies if this throws.
-cosim::Advanced advance_together(FluidPeer& fluid, StructurePeer& structure,
-                                 std::optional<cosim::Pressures>& load, double dt, double t,
-                                 std::int64_t n, cosim::StepInfo& fluid_step, bool ahead) {
-  if (!load) {
-    fluid.finish_set_interface();
-    load = fluid.finish_pressures();
-  }
-  structure.post_set_pressures(*load);
-  structure.post_advance(dt, t, n);
-  if (ahead) {
-    structure.finish_set_pressures();
-    cosim::Advanced rod = structure.finish_advance();
-    fluid.post_set_interface(rod.interface->geometry);
-    fluid.post_pressures(pressure_query(*rod.interface));
-    fluid_step = fluid.finish_advance();
-    return rod;
-  }
-  const std::array<cosim::Connection*, 2> both{&fluid.connection(), &structure.connection()};
-  cosim::await_replies(
-      both, std::max(fluid.options().advance_timeout, structure.options().advance_timeout));
-  structure.finish_set_pressures();
-  fluid_step = fluid.finish_advance();
-  return structure.finish_advance();
-}
 
 }  // namespace
 
@@ -123,6 +95,95 @@ void CoupledRun::start() {
   }
   interface_ = structure_.interface();
   middle0_ = middle_point(interface_.geometry);
+  pipelined_ = extensions_ && fluid_.offers(cosim::kPipelinedStep);
+  load_with_advance_ = extensions_ && structure_.offers(cosim::kAdvanceWithPressures);
+}
+
+void CoupledRun::post_interface(const InterfaceState& rod, const InterfaceGeometry& geometry) {
+  if (pipelined_) {
+    fluid_.post_set_interface(geometry, pressure_query(rod));
+  } else {
+    fluid_.post_set_interface(geometry);
+    fluid_.post_pressures(pressure_query(rod));
+  }
+}
+
+cosim::Pressures CoupledRun::finish_interface() {
+  if (!pipelined_) fluid_.finish_set_interface();
+  return fluid_.finish_pressures();
+}
+
+void CoupledRun::post_advance_ahead(double bound, double t_next, double hold_tolerance) {
+  cosim::Advance a{.dt = bound, .time = t_next, .step = steps_ + 1, .cfl_bounded = true};
+  a.skip_below_residual = hold_tolerance;
+  fluid_.post_advance(std::move(a));
+  ahead_advance_ = true;
+}
+
+void CoupledRun::post_structure_advance(const cosim::Pressures& load, double dt) {
+  if (load_with_advance_) {
+    structure_.post_advance(cosim::Advance{.dt = dt, .time = time_, .step = steps_, .load = load});
+  } else {
+    structure_.post_set_pressures(load);
+    structure_.post_advance(dt, time_, steps_);
+  }
+}
+
+cosim::Advanced CoupledRun::finish_structure_advance() {
+  if (!load_with_advance_) structure_.finish_set_pressures();
+  return structure_.finish_advance();
+}
+
+void CoupledRun::check_fluid_step(const cosim::StepInfo& s, double dt) const {
+  auto violation = [&](const std::string& what) {
+    throw cosim::ProtocolViolation(cosim::ErrorInfo{
+        .code = cosim::ErrorCode::protocol_violation,
+        .message =
+            fluid_.name() + " answering ADVANCE at t = " + std::to_string(time_) + ": " + what,
+        .origin = fluid_.name()});
+  };
+  if (s.skipped) violation("it skipped a step that the run takes (skip_below_residual)");
+  if (s.dt != 0.0 && s.dt != dt) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "it took dt = %.17g, the coordinator's step is dt = %.17g", s.dt,
+                  dt);
+    violation(buf);
+  }
+  if (pipelined_ && !(s.stable_dt > 0.0)) {
+    violation(
+        "it offers \"pipelined_step\" but sent no dt_CFL (Advanced.stable_dt) with its reply; the "
+        "bounded ADVANCE needs it");
+  }
+}
+
+// Step 3 of Algorithm 1 once the fluid's ADVANCE is on its way (behind its SET_INTERFACE): takes
+// the load, sends the structure its load and ADVANCE, and waits for both advances, which run at
+// the same time. Returns the structure's reply; the fluid's goes to `fluid_step`. With `next`,
+// the structure's reply (the short step) is taken first and the next step's requests, with the
+// rod at t_n+1, go to the fluid at once, to queue behind its ADVANCE. The caller abandons the
+// outstanding replies if this throws.
+cosim::Advanced CoupledRun::advance_together(std::optional<cosim::Pressures>& load, double dt,
+                                             const std::optional<NextStep>& next, double t_next,
+                                             cosim::StepInfo& fluid_step) {
+  if (!load) load = finish_interface();
+  post_structure_advance(*load, dt);
+  if (next) {
+    cosim::Advanced rod = finish_structure_advance();
+    post_interface(*rod.interface, rod.interface->geometry);
+    ahead_ = Ahead::coupled;
+    ahead_t_stop_ = next->t_stop;
+    const double bound = std::min({boundary_dt(rod.interface->geometry, dx_, dy_),
+                                   rod.interface->dt_limit, next->t_stop - t_next});
+    if (pipelined_ && bound > 0.0) post_advance_ahead(bound, t_next, 0.0);
+    fluid_step = fluid_.finish_advance();
+    return rod;
+  }
+  const std::array<cosim::Connection*, 2> both{&fluid_.connection(), &structure_.connection()};
+  cosim::await_replies(
+      both, std::max(fluid_.options().advance_timeout, structure_.options().advance_timeout));
+  cosim::Advanced rod = finish_structure_advance();
+  fluid_step = fluid_.finish_advance();
+  return rod;
 }
 
 double next_time(double t, double dt, double t_stop) {
@@ -133,28 +194,40 @@ void CoupledRun::abandon() noexcept {
   fluid_.abandon_outstanding();
   structure_.abandon_outstanding();
   ahead_ = Ahead::none;
+  ahead_advance_ = false;
 }
 
 void CoupledRun::settle() {
   if (ahead_ == Ahead::coupled) {
     throw std::logic_error(
-        "CoupledRun: the next coupled step's SET_INTERFACE and REQUEST_PRESSURE were sent ahead; "
-        "take that step before any other request (NextStepFollows said it would follow)");
+        "CoupledRun: the next coupled step's requests were sent ahead; take that step before any "
+        "other request (NextStepFollows said it would follow)");
   }
   if (ahead_ == Ahead::none) return;
   try {
-    fluid_.finish_set_interface();
-    fluid_.finish_pressures();
+    finish_interface();
+    if (ahead_advance_ && !fluid_.finish_advance().skipped) {
+      throw std::logic_error(
+          "CoupledRun: the fluid took the held step sent ahead (its residual was not below the "
+          "hold's tolerance); the run must take that step with held_step() before settle()");
+    }
   } catch (...) {
     abandon();
     throw;
   }
   ahead_ = Ahead::none;
+  ahead_advance_ = false;
 }
 
 StepRecord CoupledRun::step(double t_stop, const NextStepFollows& next_follows) {
   if (ahead_ == Ahead::held) settle();
   const bool posted = ahead_ == Ahead::coupled;  // by the step before (lookahead)
+  const bool advance_posted = posted && ahead_advance_;
+  if (advance_posted && t_stop != ahead_t_stop_) {
+    throw std::logic_error("CoupledRun::step: the step sent ahead was bounded by t_stop = " +
+                           std::to_string(ahead_t_stop_) +
+                           ", this call gives t_stop = " + std::to_string(t_stop));
+  }
   const auto start = posted ? last_end_ : Clock::now();
   const auto f0 = fluid_.stats(), s0 = structure_.stats();
   StepRecord r;
@@ -166,15 +239,12 @@ StepRecord CoupledRun::step(double t_stop, const NextStepFollows& next_follows) 
     // 1. Boundary conditions from the solution at t_n: the fluid builds its level set and ghost
     //    band around the rod and samples the pressure on both faces, the structure's load for
     //    the step (sent by the step before when it looked ahead).
-    if (!posted) {
-      fluid_.post_set_interface(interface_.geometry);
-      fluid_.post_pressures(pressure_query(interface_));
-    }
+    if (!posted) post_interface(interface_, interface_.geometry);
     ahead_ = Ahead::none;
+    ahead_advance_ = false;
     if (!(dt_fluid_ > 0.0)) {   // dt_CFL of U^n unknown (first step, restart, or a fluid that
       fluid_.post_stable_dt();  // does not report it with ADVANCE): ask, in the same round trip
-      fluid_.finish_set_interface();
-      load = fluid_.finish_pressures();
+      load = finish_interface();
       dt_fluid_ = fluid_.finish_stable_dt();
     }
 
@@ -195,13 +265,15 @@ StepRecord CoupledRun::step(double t_stop, const NextStepFollows& next_follows) 
     }
 
     // 3. Advance: the fluid's ADVANCE goes at once (it queues behind the pressure request, so the
-    //    fluid never waits for the coordinator), the structure's as soon as its load is back; the
-    //    two run at the same time. The rod's new position is the interface of the next step.
-    fluid_.post_advance(r.dt, time_, steps_);
+    //    fluid never waits for the coordinator; a pipelined fluid has it already), the structure's
+    //    as soon as its load is back; the two run at the same time. The rod's new position is the
+    //    interface of the next step.
+    if (!advance_posted) fluid_.post_advance(r.dt, time_, steps_);
     t_next = next_time(time_, r.dt, t_stop);
-    const bool ahead = next_follows && next_follows(t_next);
-    rod = advance_together(fluid_, structure_, load, r.dt, time_, steps_, fluid_step, ahead);
-    ahead_ = ahead ? Ahead::coupled : Ahead::none;
+    const std::optional<NextStep> next =
+        next_follows ? next_follows(t_next) : std::optional<NextStep>{};
+    rod = advance_together(load, r.dt, next, t_next, fluid_step);
+    check_fluid_step(fluid_step, r.dt);
   } catch (...) {
     abandon();
     throw;
@@ -252,7 +324,13 @@ void CoupledRun::restore(const std::string& prefix) {
 StepRecord CoupledRun::held_step(double t_stop, double t_held,
                                  const NextStepFollows& next_follows) {
   if (ahead_ == Ahead::coupled) settle();     // throws: a coupled step is due
-  const bool posted = ahead_ == Ahead::held;  // this step's SET_INTERFACE, by the step before
+  const bool posted = ahead_ == Ahead::held;  // this step's requests, by the step before
+  const bool advance_posted = posted && ahead_advance_;
+  if (advance_posted && t_stop != ahead_t_stop_) {
+    throw std::logic_error("CoupledRun::held_step: the step sent ahead was bounded by t_stop = " +
+                           std::to_string(ahead_t_stop_) +
+                           ", this call gives t_stop = " + std::to_string(t_stop));
+  }
   const auto start = posted ? last_end_ : Clock::now();
   const double service0 = fluid_.stats().service_seconds;
   StepRecord r;
@@ -260,21 +338,17 @@ StepRecord CoupledRun::held_step(double t_stop, double t_held,
   std::fill(held.velocities.begin(), held.velocities.end(), 0.0);  // held: at rest
   cosim::StepInfo s;
   try {
-    // One round trip: SET_INTERFACE, REQUEST_PRESSURE (the load the held rod carries, for the
-    // history) and ADVANCE together (dt_CFL came with the last reply), and with the ADVANCE the
-    // next held step's SET_INTERFACE and REQUEST_PRESSURE when one follows.
-    const cosim::PressureQuery query = pressure_query(interface_);
-    if (!posted) {
-      fluid_.post_set_interface(held);
-      fluid_.post_pressures(query);
-    }
+    // One round trip: SET_INTERFACE with REQUEST_PRESSURE (the load the held rod carries, for the
+    // history) and ADVANCE together (dt_CFL came with the last reply), and with them the next
+    // held step's requests when one follows.
+    if (!posted) post_interface(interface_, held);
     ahead_ = Ahead::none;
+    ahead_advance_ = false;
     const bool ask = !(dt_fluid_ > 0.0);
     std::optional<cosim::Pressures> load;
     if (ask) {
       fluid_.post_stable_dt();
-      fluid_.finish_set_interface();
-      load = fluid_.finish_pressures();
+      load = finish_interface();
       dt_fluid_ = fluid_.finish_stable_dt();
     }
     r.dt_fluid = dt_fluid_;
@@ -285,18 +359,20 @@ StepRecord CoupledRun::held_step(double t_stop, double t_held,
       throw std::runtime_error("no usable time step in the held phase: dt = " +
                                std::to_string(r.dt));
     }
-    fluid_.post_advance(r.dt, t_held, 0);
-    const bool ahead = next_follows && next_follows(t_held + r.dt);
-    if (ahead) {
-      fluid_.post_set_interface(held);
-      fluid_.post_pressures(query);
+    if (!advance_posted) fluid_.post_advance(r.dt, t_held, 0);
+    const double t_next = t_held + r.dt;
+    const std::optional<NextStep> next =
+        next_follows ? next_follows(t_next) : std::optional<NextStep>{};
+    if (next) {
+      post_interface(interface_, held);
+      ahead_ = Ahead::held;
+      ahead_t_stop_ = next->t_stop;
+      const double bound = next->t_stop - t_next;
+      if (pipelined_ && bound > 0.0) post_advance_ahead(bound, t_next, next->hold_tolerance);
     }
-    if (!ask) {
-      fluid_.finish_set_interface();
-      load = fluid_.finish_pressures();
-    }
+    if (!ask) load = finish_interface();
     s = fluid_.finish_advance();
-    ahead_ = ahead ? Ahead::held : Ahead::none;
+    check_fluid_step(s, r.dt);
     const Load force = integrate_load(interface_.quadrature, *load);
     r.fx = force.fx, r.fy = force.fy;
   } catch (...) {

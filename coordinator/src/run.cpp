@@ -172,21 +172,26 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
                            summary.held_steps);
     // The next held step follows unless the phase ends by its time or step limit, a stop or its
     // residual tolerance. The residual of a step is only known from its reply, so the next held
-    // SET_INTERFACE goes ahead while the last residual is still far (2x) from the tolerance; if the
-    // phase ends anyway, settle() takes its reply and the repeated held rod changed nothing.
+    // requests go ahead while the last residual is still far (2x) from the tolerance; if the phase
+    // ends anyway, settle() takes their replies (the fluid skips an ADVANCE sent ahead once the
+    // residual is below the tolerance, and the repeated held rod changes nothing).
+    const double t_stop = options.hold.max_time > 0.0 ? options.hold.max_time : cosim::kInfinity;
     double last_residual = cosim::kInfinity;
-    auto held_follows = [&](double t_next) {
-      return options.lookahead && !stop_requested(options) &&
-             !(options.hold.max_time > 0.0 && t_next >= options.hold.max_time) &&
-             !(options.hold.max_steps > 0 && summary.held_steps + 1 >= options.hold.max_steps) &&
-             !(options.hold.tolerance > 0.0 && last_residual <= 2.0 * options.hold.tolerance);
+    auto held_follows = [&](double t_next) -> std::optional<NextStep> {
+      const bool follows =
+          options.lookahead && !stop_requested(options) &&
+          !(options.hold.max_time > 0.0 && t_next >= options.hold.max_time) &&
+          !(options.hold.max_steps > 0 && summary.held_steps + 1 >= options.hold.max_steps) &&
+          !(options.hold.tolerance > 0.0 && last_residual <= 2.0 * options.hold.tolerance);
+      if (!follows) return std::nullopt;
+      return NextStep{t_stop, std::max(0.0, options.hold.tolerance)};
     };
     for (;;) {
-      if (stop_requested(options))
+      // A stop waits for a step whose ADVANCE went ahead.
+      if (stop_requested(options) && !coupled.advance_ahead())
         return coupled.settle(), checkpoint(), summary.stopped = true, summary;
       if (options.hold.max_time > 0.0 && state.held_time >= options.hold.max_time) break;
       if (options.hold.max_steps > 0 && summary.held_steps >= options.hold.max_steps) break;
-      const double t_stop = options.hold.max_time > 0.0 ? options.hold.max_time : cosim::kInfinity;
       StepRecord r = coupled.held_step(t_stop, state.held_time, held_follows);
       state.held_time = r.time;
       last_residual = r.residual;
@@ -224,12 +229,18 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     write_output();
   }
   const double eps = 1e-12 * std::max(1.0, std::abs(options.t_end));
-  auto next_multiple = [&](double interval) {
-    return (std::floor((coupled.time() + eps) / interval) + 1.0) * interval;
+  auto next_multiple = [&](double t, double interval) {
+    return (std::floor((t + eps) / interval) + 1.0) * interval;
   };
   double next_checkpoint = options.checkpoint_interval > 0.0
-                               ? next_multiple(options.checkpoint_interval)
+                               ? next_multiple(coupled.time(), options.checkpoint_interval)
                                : cosim::kInfinity;
+  // A step from t aims at the end or the next output, whichever is first.
+  auto stop_after = [&](double t) {
+    return options.output_interval > 0.0
+               ? std::min(options.t_end, next_multiple(t, options.output_interval))
+               : options.t_end;
+  };
   // What the loop does after a step that ends at t (aiming at t_stop); a step may send the next
   // one's boundary conditions ahead only when none of it happens (CoupledRun::step, lookahead).
   auto output_due = [&](double t, double aim) {
@@ -239,10 +250,13 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     return t >= next_checkpoint - eps && t < options.t_end - eps;
   };
   double t_stop = options.t_end;
-  auto coupled_follows = [&](double t_next) {
-    return options.lookahead && !stop_requested(options) && t_next < options.t_end - eps &&
-           !(options.max_steps > 0 && summary.steps + 1 >= options.max_steps) &&
-           !output_due(t_next, t_stop) && !checkpoint_due(t_next);
+  auto coupled_follows = [&](double t_next) -> std::optional<NextStep> {
+    const bool follows = options.lookahead && !stop_requested(options) &&
+                         t_next < options.t_end - eps &&
+                         !(options.max_steps > 0 && summary.steps + 1 >= options.max_steps) &&
+                         !output_due(t_next, t_stop) && !checkpoint_due(t_next);
+    if (!follows) return std::nullopt;
+    return NextStep{stop_after(t_next)};
   };
   Progress coupled_progress(progress, "coupled", coupled.time(), options.t_end, summary.steps);
   while (coupled.time() < options.t_end - eps) {
@@ -250,9 +264,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     if (stop_requested(options) && !coupled.posted_ahead())
       return checkpoint(), summary.stopped = true, summary;
     if (options.max_steps > 0 && summary.steps >= options.max_steps) break;
-    t_stop = options.t_end;
-    if (options.output_interval > 0.0)
-      t_stop = std::min(t_stop, next_multiple(options.output_interval));
+    t_stop = stop_after(coupled.time());
     StepRecord r = coupled.step(t_stop, coupled_follows);
     ++summary.steps;
     summary.time = r.time;
@@ -263,7 +275,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     if (output_due(r.time, t_stop)) write_output();
     if (checkpoint_due(r.time)) {
       checkpoint();
-      next_checkpoint = next_multiple(options.checkpoint_interval);
+      next_checkpoint = next_multiple(coupled.time(), options.checkpoint_interval);
     }
   }
   // The checkpoint first: it records the output count before this last output, so a resumed

@@ -47,6 +47,17 @@ void to_pb(const InterfaceState& s, pb::InterfaceReply* out) {
   out->set_dt_limit(s.dt_limit == kInfinity ? 0.0 : s.dt_limit);  // 0 = no limit on the wire
 }
 
+void to_pb(const PressureQuery& q, pb::RequestPressure* out) {
+  put(out->mutable_points(), q.points);
+  put(out->mutable_normals(), q.normals);
+  put(out->mutable_offsets(), q.offsets);
+}
+
+void to_pb(const Pressures& p, pb::SetPressures* out) {
+  put(out->mutable_p_plus(), p.p_plus);
+  put(out->mutable_p_minus(), p.p_minus);
+}
+
 void to_pb(const SolverInfo& info, pb::HelloReply* out) {
   out->set_role(static_cast<pb::Role>(info.role));
   out->set_solver_name(info.name);
@@ -91,13 +102,9 @@ struct Encoder {
   void operator()(const Error& m) { to_pb(m.info, env.mutable_error()); }
   void operator()(const SetInterface& m) {
     to_pb(m.geometry, env.mutable_set_interface()->mutable_geometry());
+    if (m.pressures) to_pb(*m.pressures, env.mutable_set_interface()->mutable_pressures());
   }
-  void operator()(const RequestPressure& m) {
-    auto* r = env.mutable_request_pressure();
-    put(r->mutable_points(), m.query.points);
-    put(r->mutable_normals(), m.query.normals);
-    put(r->mutable_offsets(), m.query.offsets);
-  }
+  void operator()(const RequestPressure& m) { to_pb(m.query, env.mutable_request_pressure()); }
   void operator()(const PressureReply& m) {
     put(env.mutable_pressure_reply()->mutable_p_plus(), m.pressures.p_plus);
     put(env.mutable_pressure_reply()->mutable_p_minus(), m.pressures.p_minus);
@@ -106,14 +113,15 @@ struct Encoder {
   void operator()(const StableDtReply& m) { env.mutable_stable_dt_reply()->set_dt(m.dt); }
   void operator()(const GetInterface&) { env.mutable_get_interface(); }
   void operator()(const InterfaceReply& m) { to_pb(m.state, env.mutable_interface_reply()); }
-  void operator()(const SetPressures& m) {
-    put(env.mutable_set_pressures()->mutable_p_plus(), m.pressures.p_plus);
-    put(env.mutable_set_pressures()->mutable_p_minus(), m.pressures.p_minus);
-  }
+  void operator()(const SetPressures& m) { to_pb(m.pressures, env.mutable_set_pressures()); }
   void operator()(const Advance& m) {
-    env.mutable_advance()->set_dt(m.dt);
-    env.mutable_advance()->set_time(m.time);
-    env.mutable_advance()->set_step(m.step);
+    auto* a = env.mutable_advance();
+    a->set_dt(m.dt);
+    a->set_time(m.time);
+    a->set_step(m.step);
+    a->set_cfl_bounded(m.cfl_bounded);
+    a->set_skip_below_residual(m.skip_below_residual);
+    if (m.load) to_pb(*m.load, a->mutable_load());
   }
   void operator()(const Advanced& m) {
     auto* a = env.mutable_advanced();
@@ -122,6 +130,8 @@ struct Encoder {
     a->set_residual(m.step.residual);
     a->set_stable_dt(m.step.stable_dt);
     a->set_iterations(m.step.iterations);
+    a->set_dt(m.step.dt);
+    a->set_skipped(m.step.skipped);
     for (double v : m.step.totals)
       a->add_totals(v);
     for (double v : m.step.boundary_flux)
@@ -190,6 +200,14 @@ Pressures pressures(const auto& m) {
   return p;
 }
 
+PressureQuery query(const pb::RequestPressure& r) {
+  PressureQuery q{get(r.points()), get(r.normals()), get(r.offsets())};
+  check_pairs(q.points, "pressure points");
+  check_same(q.points.size(), q.normals.size(), "pressure points and normals");
+  check_same(q.points.size() / 2, q.offsets.size(), "pressure points and offsets");
+  return q;
+}
+
 SolverInfo from_pb(const pb::HelloReply& r) {
   SolverInfo info;
   info.role = static_cast<Role>(r.role());
@@ -221,16 +239,14 @@ Body body_from_pb(const PbEnvelope& env) {
                              static_cast<Kind>(e.expected()), static_cast<Kind>(e.received()),
                              e.expected_version(), e.received_version()}};
     }
-    case PbEnvelope::kSetInterface:
-      return SetInterface{from_pb(env.set_interface().geometry())};
-    case PbEnvelope::kRequestPressure: {
-      const auto& r = env.request_pressure();
-      PressureQuery q{get(r.points()), get(r.normals()), get(r.offsets())};
-      check_pairs(q.points, "pressure points");
-      check_same(q.points.size(), q.normals.size(), "pressure points and normals");
-      check_same(q.points.size() / 2, q.offsets.size(), "pressure points and offsets");
-      return RequestPressure{std::move(q)};
+    case PbEnvelope::kSetInterface: {
+      SetInterface out{from_pb(env.set_interface().geometry()), std::nullopt};
+      if (env.set_interface().has_pressures())
+        out.pressures = query(env.set_interface().pressures());
+      return out;
     }
+    case PbEnvelope::kRequestPressure:
+      return RequestPressure{query(env.request_pressure())};
     case PbEnvelope::kPressureReply:
       return PressureReply{pressures(env.pressure_reply())};
     case PbEnvelope::kQueryStableDt:
@@ -243,8 +259,13 @@ Body body_from_pb(const PbEnvelope& env) {
       return InterfaceReply{from_pb(env.interface_reply())};
     case PbEnvelope::kSetPressures:
       return SetPressures{pressures(env.set_pressures())};
-    case PbEnvelope::kAdvance:
-      return Advance{env.advance().dt(), env.advance().time(), env.advance().step()};
+    case PbEnvelope::kAdvance: {
+      const auto& a = env.advance();
+      Advance out{a.dt(),      a.time(), a.step(), a.cfl_bounded(), a.skip_below_residual(),
+                  std::nullopt};
+      if (a.has_load()) out.load = pressures(a.load());
+      return out;
+    }
     case PbEnvelope::kAdvanced: {
       const auto& a = env.advanced();
       Advanced out{StepInfo{a.time(),
@@ -253,7 +274,9 @@ Body body_from_pb(const PbEnvelope& env) {
                             a.stable_dt(),
                             a.iterations(),
                             {a.totals().begin(), a.totals().end()},
-                            {a.boundary_flux().begin(), a.boundary_flux().end()}},
+                            {a.boundary_flux().begin(), a.boundary_flux().end()},
+                            a.dt(),
+                            a.skipped()},
                    std::nullopt, std::nullopt};
       if (a.has_interface()) out.interface = from_pb(a.interface());
       if (a.has_energies()) {

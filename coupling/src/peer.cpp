@@ -71,6 +71,15 @@ void Peer::post_advance(double dt, double time, std::int64_t step) {
   post(Advance{dt, time, step}, Kind::advanced);
 }
 
+void Peer::post_advance(Advance request) {
+  post(std::move(request), Kind::advanced);
+}
+
+bool Peer::offers(std::string_view capability) const {
+  return std::find(info_.capabilities.begin(), info_.capabilities.end(), capability) !=
+         info_.capabilities.end();
+}
+
 Message Peer::call(Body request, Kind reply_kind, Duration timeout) {
   post(std::move(request), reply_kind);
   return collect(reply_kind, timeout);
@@ -180,6 +189,9 @@ const FluidGridInfo& FluidPeer::grid() const {
 
 void FluidPeer::post_set_interface(const InterfaceGeometry& geometry) {
   post(SetInterface{geometry}, Kind::ack);
+}
+void FluidPeer::post_set_interface(const InterfaceGeometry& geometry, const PressureQuery& query) {
+  post(SetInterface{geometry, query}, Kind::pressure_reply, query.offsets.size());
 }
 void FluidPeer::finish_set_interface() {
   collect(Kind::ack, options().call_timeout);

@@ -6,6 +6,7 @@
 // Output, checkpoint, restore and queries are accepted in READY and in the middle state.
 #include "coupling/serve.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -115,9 +116,10 @@ std::optional<Message> files_request(Model& model, const Message& m) {
 }
 
 void check_dt(const Advance& a) {
-  if (!(a.dt > 0.0) || !std::isfinite(a.dt)) {
-    throw ModelError(ErrorCode::invalid_argument,
-                     "ADVANCE needs a finite dt > 0; got " + std::to_string(a.dt));
+  if (!(a.dt > 0.0) || (!std::isfinite(a.dt) && !a.cfl_bounded)) {
+    throw ModelError(ErrorCode::invalid_argument, std::string("ADVANCE needs a ") +
+                                                      (a.cfl_bounded ? "" : "finite ") +
+                                                      "dt > 0; got " + std::to_string(a.dt));
   }
 }
 
@@ -155,6 +157,7 @@ constexpr const char* kStructureAccepts =
 
 FluidSession::FluidSession(FluidModel& model) : model_(model), info_(model.info()) {
   info_.role = Role::fluid;
+  info_.capabilities.push_back(kPipelinedStep);  // the session implements it for any model
 }
 
 Message FluidSession::handle(const Incoming& request) {
@@ -168,6 +171,16 @@ Message FluidSession::dispatch(const Message& m) {
     }
     model_.set_interface(r->geometry);
     interface_set_ = true;
+    if (r->pressures) {
+      try {
+        return {.body = PressureReply{model_.pressures(*r->pressures)}};
+      } catch (const CouplingError& e) {  // say which half of the request failed
+        throw ModelError(e.code(), "its pressure request: " + e.info().message);
+      } catch (const std::exception& e) {
+        throw ModelError(ErrorCode::model_failure,
+                         std::string("its pressure request: ") + e.what());
+      }
+    }
     return {.body = Ack{}};
   }
   if (const auto* r = std::get_if<RequestPressure>(&m.body)) {
@@ -179,15 +192,18 @@ Message FluidSession::dispatch(const Message& m) {
   }
   if (const auto* r = std::get_if<Advance>(&m.body)) {
     if (!interface_set_) return violation(m, info_, Kind::set_interface, "SET_INTERFACE first");
-    check_dt(*r);
-    Advanced a{model_.advance(r->dt), std::nullopt, std::nullopt};
-    interface_set_ = false;
-    return {.body = std::move(a)};
+    if (r->load) {
+      throw ModelError(ErrorCode::invalid_argument,
+                       "ADVANCE with a load is for structures; a fluid takes no load");
+    }
+    return advance(*r);
   }
   if (auto reply = files_request(model_, m)) return std::move(*reply);
   if (const auto* r = std::get_if<Restore>(&m.body)) {
     Advanced a{model_.restore(r->path), std::nullopt, std::nullopt};
     interface_set_ = false;
+    last_stable_dt_ = a.step.stable_dt;
+    last_residual_ = kInfinity;
     return {.body = std::move(a)};
   }
   if (std::holds_alternative<Shutdown>(m.body)) {
@@ -197,10 +213,34 @@ Message FluidSession::dispatch(const Message& m) {
   return violation(m, info_, interface_set_ ? Kind::advance : Kind::set_interface, kFluidAccepts);
 }
 
+// ADVANCE, with the "pipelined_step" options: the coordinator may send it before it knows the
+// dt_CFL of the state the step starts from, so the fluid applies the bound itself.
+Message FluidSession::advance(const Advance& r) {
+  check_dt(r);
+  interface_set_ = false;
+  if (r.skip_below_residual > 0.0 && last_residual_ < r.skip_below_residual) {
+    StepInfo held_back{.skipped = true};
+    held_back.residual = last_residual_;
+    held_back.stable_dt = last_stable_dt_;
+    return {.body = Advanced{held_back, std::nullopt, std::nullopt}};
+  }
+  double dt = r.dt;
+  if (r.cfl_bounded)
+    dt = std::min(dt, last_stable_dt_ > 0.0 ? last_stable_dt_ : model_.stable_dt());
+  Advanced a{model_.advance(dt), std::nullopt, std::nullopt};
+  a.step.dt = dt;
+  // The coordinator bounds the next step with this dt_CFL (a pipelined step needs it).
+  if (!(a.step.stable_dt > 0.0)) a.step.stable_dt = model_.stable_dt();
+  last_stable_dt_ = a.step.stable_dt;
+  last_residual_ = a.step.residual;
+  return {.body = std::move(a)};
+}
+
 // ---- structure ----
 
 StructureSession::StructureSession(StructureModel& model) : model_(model), info_(model.info()) {
   info_.role = Role::structure;
+  info_.capabilities.push_back(kAdvanceWithPressures);
 }
 
 Message StructureSession::handle(const Incoming& request) {
@@ -218,21 +258,20 @@ Message StructureSession::dispatch(const Message& m) {
     return {.body = InterfaceReply{std::move(s)}};
   }
   if (const auto* r = std::get_if<SetPressures>(&m.body)) {
-    if (r->pressures.p_plus.size() != quadrature_points_) {
-      throw ModelError(ErrorCode::invalid_argument,
-                       "SET_PRESSURES carries " + std::to_string(r->pressures.p_plus.size()) +
-                           " values per face; the structure has " +
-                           std::to_string(quadrature_points_) +
-                           " quadrature points (send GET_INTERFACE first)");
-    }
-    model_.set_pressures(r->pressures);
-    pressures_set_ = true;
+    set_pressures(r->pressures, "SET_PRESSURES");
     return {.body = Ack{}};
   }
   if (const auto* r = std::get_if<Advance>(&m.body)) {
+    if (r->cfl_bounded || r->skip_below_residual > 0.0) {
+      throw ModelError(ErrorCode::invalid_argument,
+                       "ADVANCE: cfl_bounded and skip_below_residual are for fluids; a structure "
+                       "takes the dt it is given");
+    }
+    check_dt(*r);  // before the load is taken: a refused ADVANCE leaves the structure as it was
+    if (r->load) set_pressures(*r->load, "ADVANCE's load");
     if (!pressures_set_) return violation(m, info_, Kind::set_pressures, "SET_PRESSURES first");
-    check_dt(*r);
     Advanced a{model_.advance(r->dt), state(), model_.energies()};
+    a.step.dt = r->dt;
     quadrature_points_ = a.interface->quadrature.points.size() / 2;
     pressures_set_ = false;
     return {.body = std::move(a)};
@@ -250,6 +289,18 @@ Message StructureSession::dispatch(const Message& m) {
   }
   return violation(m, info_, pressures_set_ ? Kind::advance : Kind::set_pressures,
                    kStructureAccepts);
+}
+
+void StructureSession::set_pressures(const Pressures& p, const char* what) {
+  if (p.p_plus.size() != quadrature_points_) {
+    throw ModelError(ErrorCode::invalid_argument,
+                     std::string(what) + " carries " + std::to_string(p.p_plus.size()) +
+                         " values per face; the structure has " +
+                         std::to_string(quadrature_points_) +
+                         " quadrature points (send GET_INTERFACE first)");
+  }
+  model_.set_pressures(p);
+  pressures_set_ = true;
 }
 
 ServeResult serve(FluidModel& model, ServerSocket& socket, const ServeOptions& options) {

@@ -32,13 +32,16 @@ PeerOptions quick() {
 }
 
 // Fake services and the coordinator's peers and run on them, one set per coordinator under test.
+// `extensions`: whether the run uses the protocol extensions (the pipelined step: the next
+// ADVANCE goes ahead too) or the basic messages.
 struct Services {
-  explicit Services(zmq::context_t& context, const std::string& name)
+  Services(zmq::context_t& context, const std::string& name, bool extensions)
       : fluid_service(context, fluid_model, "inproc://fluid-" + name),
         structure_service(context, structure_model, "inproc://structure-" + name),
         fluid(context, fluid_service.endpoint(), quick()),
         structure(context, structure_service.endpoint(), quick()),
         run(fluid, structure) {
+    run.use_protocol_extensions(extensions);
     run.start();
   }
   FakeFluid fluid_model;
@@ -49,17 +52,28 @@ struct Services {
   coordinator::CoupledRun run;
 };
 
-const coordinator::NextStepFollows kAlways = [](double) { return true; };
+class Lookahead : public ::testing::TestWithParam<bool> {
+ protected:
+  bool extensions() const { return GetParam(); }
+  // The requests of the next step out after a step: SET_INTERFACE (with the pressures) and the
+  // ADVANCE, or SET_INTERFACE and REQUEST_PRESSURE.
+  std::size_t ahead() const { return 2; }
+};
 
-TEST(Lookahead, TheNextStepsBoundaryConditionsAreOutWhenAStepReturns) {
+const coordinator::NextStepFollows kAlways = [](double) {
+  return std::optional<coordinator::NextStep>(coordinator::NextStep{1.0});
+};
+
+TEST_P(Lookahead, TheNextStepsBoundaryConditionsAreOutWhenAStepReturns) {
   zmq::context_t context;
-  Services a(context, "a"), b(context, "b");
+  Services a(context, "a", extensions()), b(context, "b", extensions());
   for (int n = 0; n < 3; ++n) {
     const coordinator::StepRecord ra = a.run.step(1.0, kAlways);
     const coordinator::StepRecord rb = b.run.step(1.0);
     EXPECT_TRUE(a.run.posted_ahead());
     EXPECT_FALSE(b.run.posted_ahead());
-    EXPECT_EQ(a.fluid.connection().outstanding(), 2u);  // SET_INTERFACE, REQUEST_PRESSURE
+    EXPECT_EQ(a.fluid.connection().outstanding(), ahead());
+    EXPECT_EQ(a.run.advance_ahead(), extensions());
     EXPECT_EQ(b.fluid.connection().outstanding(), 0u);
     // The same algorithm either way: the same steps, loads and rod.
     EXPECT_EQ(ra.dt, rb.dt);
@@ -76,9 +90,9 @@ TEST(Lookahead, TheNextStepsBoundaryConditionsAreOutWhenAStepReturns) {
   EXPECT_EQ(a.structure_model.advances, 4);
 }
 
-TEST(Lookahead, AStepSentAheadMustBeTakenBeforeACheckpoint) {
+TEST_P(Lookahead, AStepSentAheadMustBeTakenBeforeACheckpoint) {
   zmq::context_t context;
-  Services s(context, "c");
+  Services s(context, "c", extensions());
   s.run.step(1.0, kAlways);
   EXPECT_THROW(s.run.checkpoint("/nonexistent/x"), std::logic_error);
   EXPECT_THROW(s.run.held_step(1.0, 0.0), std::logic_error);
@@ -86,9 +100,9 @@ TEST(Lookahead, AStepSentAheadMustBeTakenBeforeACheckpoint) {
   EXPECT_EQ(s.fluid.connection().outstanding(), 0u);
 }
 
-TEST(Lookahead, AFailureOfTheRequestsSentAheadIsReportedByTheirStepAndLeavesThePeersInStep) {
+TEST_P(Lookahead, AFailureOfTheRequestsSentAheadIsReportedByTheirStepAndLeavesThePeersInStep) {
   zmq::context_t context;
-  Services s(context, "d");
+  Services s(context, "d", extensions());
   s.fluid_model.fail_pressure_call = 3;  // step 3's, sent ahead by step 2
   s.run.step(1.0, kAlways);
   s.run.step(1.0, kAlways);
@@ -98,8 +112,9 @@ TEST(Lookahead, AFailureOfTheRequestsSentAheadIsReportedByTheirStepAndLeavesTheP
     ADD_FAILURE() << "the pressures sent ahead must fail their step";
   } catch (const CouplingError& e) {
     EXPECT_EQ(e.code(), ErrorCode::model_failure);
-    EXPECT_NE(std::string(e.what()).find("refused REQUEST_PRESSURE"), std::string::npos)
-        << e.what();
+    const std::string refused =
+        extensions() ? "refused SET_INTERFACE: its pressure request" : "refused REQUEST_PRESSURE";
+    EXPECT_NE(std::string(e.what()).find(refused), std::string::npos) << e.what();
   }
   EXPECT_FALSE(s.run.posted_ahead());
   EXPECT_EQ(s.fluid.connection().outstanding(), 0u);
@@ -108,9 +123,9 @@ TEST(Lookahead, AFailureOfTheRequestsSentAheadIsReportedByTheirStepAndLeavesTheP
   s.run.step(1.0);
 }
 
-TEST(Lookahead, AStopWhileAStepIsSentAheadTakesThatStepAndEndsInStep) {
+TEST_P(Lookahead, AStopWhileAStepIsSentAheadTakesThatStepAndEndsInStep) {
   zmq::context_t context;
-  Services s(context, "e");
+  Services s(context, "e", extensions());
   s.structure_model.vy = 0.1;  // dt = dt_CFL = 0.04
   std::atomic<bool> stop{false};
   StopOnLine stopper(stop, "coupled step 3 ");
@@ -129,9 +144,9 @@ TEST(Lookahead, AStopWhileAStepIsSentAheadTakesThatStepAndEndsInStep) {
   EXPECT_EQ(s.fluid.stable_dt(), 0.04);  // the peers are in step
 }
 
-TEST(Lookahead, AStopInTheHeldPhaseSettlesTheHeldInterfaceSentAhead) {
+TEST_P(Lookahead, AStopInTheHeldPhaseSettlesTheHeldInterfaceSentAhead) {
   zmq::context_t context;
-  Services s(context, "f");
+  Services s(context, "f", extensions());
   std::atomic<bool> stop{false};
   StopOnLine stopper(stop, "held step 3 ");
   std::ostream progress(&stopper);
@@ -142,17 +157,19 @@ TEST(Lookahead, AStopInTheHeldPhaseSettlesTheHeldInterfaceSentAhead) {
   o.stop = &stop;
   const coordinator::RunSummary summary = coordinator::run(s.run, o, progress);
   EXPECT_TRUE(summary.stopped);
-  EXPECT_EQ(summary.held_steps, 3);
-  EXPECT_EQ(s.fluid_model.advances, 3);
-  // The fourth held SET_INTERFACE had gone ahead; its reply was taken, nothing is left.
+  // The fourth held SET_INTERFACE had gone ahead; its reply was taken, nothing is left. With the
+  // extensions its ADVANCE had gone too: that step is taken, then the run stops.
+  const int held = extensions() ? 4 : 3;
+  EXPECT_EQ(summary.held_steps, held);
+  EXPECT_EQ(s.fluid_model.advances, held);
   EXPECT_EQ(s.fluid_model.resting_interfaces, 4);
   EXPECT_EQ(s.fluid.connection().outstanding(), 0u);
   EXPECT_EQ(s.fluid.stable_dt(), 0.04);
 }
 
-TEST(Lookahead, ARunGivesTheSameStepsWithAndWithoutIt) {
+TEST_P(Lookahead, ARunGivesTheSameStepsWithAndWithoutIt) {
   zmq::context_t context;
-  Services a(context, "g"), b(context, "h");
+  Services a(context, "g", extensions()), b(context, "h", extensions());
   for (Services* s : {&a, &b})
     s->structure_model.vy = 0.1;
   coordinator::RunOptions o;
@@ -173,7 +190,7 @@ TEST(Lookahead, ARunGivesTheSameStepsWithAndWithoutIt) {
   EXPECT_EQ(a.fluid.connection().outstanding(), 0u);
 }
 
-TEST(Lookahead, ASignalDuringAStepDoesNotBreakIt) {
+TEST_P(Lookahead, ASignalDuringAStepDoesNotBreakIt) {
   // Ctrl-C reaches the coordinator while it waits for replies: the wait goes on and the run loop
   // stops with a checkpoint between steps (a handler without SA_RESTART, like the coordinator's).
   struct sigaction action {};
@@ -182,7 +199,7 @@ TEST(Lookahead, ASignalDuringAStepDoesNotBreakIt) {
   struct sigaction previous {};
   sigaction(SIGUSR1, &action, &previous);
   zmq::context_t context;
-  Services s(context, "i");
+  Services s(context, "i", extensions());
   s.structure_model.hang = true;  // the structure's advance waits for `release`
   const pthread_t waiting = pthread_self();
   std::thread signaller([&] {
@@ -196,6 +213,9 @@ TEST(Lookahead, ASignalDuringAStepDoesNotBreakIt) {
   sigaction(SIGUSR1, &previous, nullptr);
   EXPECT_EQ(s.structure_model.advances, 1);
 }
+
+INSTANTIATE_TEST_SUITE_P(, Lookahead, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "pipelined" : "basic"; });
 
 }  // namespace
 }  // namespace thinfsi::cosim

@@ -152,24 +152,34 @@ TEST_F(Protocol, ModelFailuresAndBadSizesComeBackAsErrors) {
 }
 
 TEST_F(Protocol, AFailureInsideAPipelinedStepLeavesThePeersInStep) {
-  FluidPeer fluid(context, "inproc://fluid", quick());
-  StructurePeer structure(context, "inproc://structure", quick());
-  coordinator::CoupledRun coupled(fluid, structure);
-  coupled.start();
-  fluid_model.fail_pressures = true;  // the second of three pipelined requests fails
-  try {
-    coupled.step(1.0);
-    FAIL();
-  } catch (const CouplingError& e) {
-    EXPECT_EQ(e.code(), ErrorCode::model_failure);
-    EXPECT_NE(std::string(e.what()).find("fluid service 'fake-fluid' at inproc://fluid refused "
-                                         "REQUEST_PRESSURE"),
-              std::string::npos)
-        << e.what();
+  // Basic messages: SET_INTERFACE, REQUEST_PRESSURE (fails), ADVANCE; with the extensions the
+  // pressures go with SET_INTERFACE, which then fails, ahead of the ADVANCE.
+  for (const bool extensions : {false, true}) {
+    SCOPED_TRACE(extensions ? "extensions" : "basic");
+    FluidPeer fluid(context, "inproc://fluid", quick());
+    StructurePeer structure(context, "inproc://structure", quick());
+    coordinator::CoupledRun coupled(fluid, structure);
+    coupled.use_protocol_extensions(extensions);
+    coupled.start();
+    fluid_model.fail_pressures = true;
+    try {
+      coupled.step(1.0);
+      ADD_FAILURE() << "the step must fail";
+    } catch (const CouplingError& e) {
+      EXPECT_EQ(e.code(), ErrorCode::model_failure);
+      const std::string refused = extensions ? "refused SET_INTERFACE: its pressure request: "
+                                             : "refused REQUEST_PRESSURE: ";
+      EXPECT_NE(
+          std::string(e.what()).find("fluid service 'fake-fluid' at inproc://fluid " + refused),
+          std::string::npos)
+          << e.what();
+    }
+    fluid_model.fail_pressures = false;
+    const std::int64_t before = structure_model.advances;
+    EXPECT_EQ(coupled.step(1.0).step, 1);  // the next step runs normally
+    EXPECT_EQ(structure_model.advances, before + 1);
+    EXPECT_EQ(fluid.connection().outstanding(), 0u);
   }
-  fluid_model.fail_pressures = false;
-  EXPECT_EQ(coupled.step(1.0).step, 1);  // the next step runs normally
-  EXPECT_EQ(structure_model.advances, 1);
 }
 
 TEST_F(Protocol, CoupledStepsFollowAlgorithm1) {

@@ -19,6 +19,13 @@ namespace thinfsi::cosim {
 // Equals PROTOCOL_VERSION_CURRENT in proto/coupling.proto (the codec checks it at compile time).
 inline constexpr std::uint32_t kProtocolVersion = 1;
 
+// Capabilities (HelloReply.capabilities) that allow the optional fields of the step's messages
+// (docs/protocol.md section 5); a coordinator uses none of them with a service that does not offer
+// them. Fluids: SET_INTERFACE with pressures, ADVANCE cfl_bounded and skip_below_residual.
+inline constexpr const char* kPipelinedStep = "pipelined_step";
+// Structures: ADVANCE with its load.
+inline constexpr const char* kAdvanceWithPressures = "advance_with_pressures";
+
 enum class Role { unspecified = 0, fluid = 1, structure = 2, coordinator = 3 };
 
 // The message kinds; the numbers are those of proto/coupling.proto.
@@ -128,11 +135,14 @@ struct Energies {
 struct StepInfo {
   double time = 0.0;
   std::int64_t step = 0;
-  double residual = 0.0;  // fluid: relative change over the step; 0 if not computed
-  double stable_dt = 0.0;  // fluid: dt_CFL of the state after the step; 0 if not reported
-  int iterations = 0;      // structure: Newton iterations of the step; 0 if not reported
-  std::vector<double> totals;         // fluid: integrals of rho, rho u, rho v, rho E (or empty)
-  std::vector<double> boundary_flux;  // fluid: their outflow through the domain boundary in the step
+  double residual = 0.0;       // fluid: relative change over the step; 0 if not computed
+  double stable_dt = 0.0;      // fluid: dt_CFL of the state after the step; 0 if not reported
+  int iterations = 0;          // structure: Newton iterations of the step; 0 if not reported
+  std::vector<double> totals;  // fluid: integrals of rho, rho u, rho v, rho E (or empty)
+  std::vector<double>
+      boundary_flux;     // fluid: their outflow through the domain boundary in the step
+  double dt = 0.0;       // the step taken; 0 if not reported
+  bool skipped = false;  // fluid: Advance.skip_below_residual held the step back
 };
 
 struct ErrorInfo {
@@ -160,6 +170,7 @@ struct Error {
 };
 struct SetInterface {
   InterfaceGeometry geometry;
+  std::optional<PressureQuery> pressures;  // "pipelined_step" fluids: reply PressureReply
 };
 struct RequestPressure {
   PressureQuery query;
@@ -182,6 +193,9 @@ struct Advance {
   double dt = 0.0;
   double time = 0.0;
   std::int64_t step = 0;
+  bool cfl_bounded = false;          // "pipelined_step" fluids: take min(dt, dt_CFL)
+  double skip_below_residual = 0.0;  // "pipelined_step" fluids, held steps
+  std::optional<Pressures> load;     // "advance_with_pressures" structures
 };
 struct Advanced {
   StepInfo step;

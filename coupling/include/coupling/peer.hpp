@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <string_view>
 
 #include "coupling/errors.hpp"
 #include "coupling/messages.hpp"
@@ -52,8 +53,13 @@ class Peer {
   void checkpoint(const std::string& path);
   void shutdown(const std::string& reason);
 
-  // Sends ADVANCE without waiting; finish with the role's finish_advance().
+  // Sends ADVANCE without waiting; finish with the role's finish_advance(). The second form sets
+  // the optional fields too (only those the service offers: offers()).
   void post_advance(double dt, double time, std::int64_t step);
+  void post_advance(Advance request);
+
+  // Whether the service listed `capability` in its HelloReply (after hello()).
+  bool offers(std::string_view capability) const;
 
   // After a failure elsewhere: takes and drops the replies of everything posted, so that later
   // calls start in step with the service (or finds the connection broken and forgets them).
@@ -98,6 +104,9 @@ class FluidPeer : public Peer {
   Pressures pressures(const PressureQuery& query);
   double stable_dt();
   void post_set_interface(const InterfaceGeometry& geometry);
+  // SET_INTERFACE that also asks for the pressures (fluids offering kPipelinedStep); finish with
+  // finish_pressures().
+  void post_set_interface(const InterfaceGeometry& geometry, const PressureQuery& query);
   void post_pressures(const PressureQuery& query);
   void post_stable_dt();
   void finish_set_interface();

@@ -33,11 +33,16 @@ class FluidSession {
 
  private:
   Message dispatch(const Message& request);
+  Message advance(const Advance& request);
   FluidModel& model_;
   SolverInfo info_;
   bool greeted_ = false;
   bool interface_set_ = false;
   bool finished_ = false;
+  // From the last ADVANCE or RESTORE reply: what a cfl_bounded ADVANCE and a held step's
+  // skip_below_residual compare with (the values the coordinator saw).
+  double last_stable_dt_ = 0.0;
+  double last_residual_ = kInfinity;
 };
 
 class StructureSession {
@@ -49,6 +54,7 @@ class StructureSession {
  private:
   Message dispatch(const Message& request);
   InterfaceState state() const;
+  void set_pressures(const Pressures& pressures, const char* what);
   StructureModel& model_;
   SolverInfo info_;
   bool greeted_ = false;
