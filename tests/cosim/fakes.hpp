@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <stdexcept>
@@ -76,8 +77,11 @@ class FakeFluid : public FluidModel {
   StepInfo advance(double dt) override {
     if (rendezvous) met = rendezvous->arrive(std::chrono::milliseconds(2000));
     time += dt;
-    return {time, ++advances, 1.0 / advances};
+    ++advances;
+    return {time, advances,
+            residual_drop > 0.0 ? std::pow(residual_drop, -advances) : 1.0 / advances};
   }
+  double residual_drop = 0.0;  // > 0: the residual of step n is residual_drop^-n instead of 1/n
   void output(const Output&) override {}
 };
 

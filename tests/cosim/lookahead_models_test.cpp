@@ -42,7 +42,8 @@ thinfsi::CoupledCase the_case() {
 
 // One coordinator with its two services, as deploy/launch.sh and coordinator_main.cpp set them up.
 struct CoupledServices {
-  CoupledServices(zmq::context_t& context, const thinfsi::CoupledCase& c, const std::string& name)
+  CoupledServices(zmq::context_t& context, const thinfsi::CoupledCase& c, const std::string& name,
+                  bool extensions = true)
       : fluid_model(setup(c)),
         rod_model(structure_service::rod_params_of(c, "flexible_short (structure)")),
         fluid_service(context, fluid_model, "inproc://fluid-" + name),
@@ -50,6 +51,7 @@ struct CoupledServices {
         fluid(context, fluid_service.endpoint()),
         structure(context, structure_service.endpoint()),
         run(fluid, structure) {
+    run.use_protocol_extensions(extensions);
     run.start();
   }
   static fluid_app::FluidSetup setup(const thinfsi::CoupledCase& c) {
@@ -144,6 +146,23 @@ TEST(LookaheadModels, TheFlexibleCaseIsBitwiseTheSameWithAndWithoutIt) {
   expect_same_state(a, b);
   expect_same_outputs(da, db, sa.outputs);
   EXPECT_EQ(a.fluid.connection().outstanding(), 0u);  // the run leaves nothing out
+}
+
+TEST(LookaheadModels, TheProtocolExtensionsChangeNoBit) {
+  // The pipelined step (SET_INTERFACE with the pressures, the bounded ADVANCE sent ahead, the
+  // structure's ADVANCE with its load) against the basic messages, both with the lookahead.
+  const thinfsi::CoupledCase c = the_case();
+  const fs::path da = scratch("extended"), db = scratch("basic");
+  zmq::context_t context;
+  CoupledServices a(context, c, "extended"), b(context, c, "basic", false);
+  std::ostringstream progress;
+  const coordinator::RunSummary sa = coordinator::run(a.run, options(c, da), progress);
+  const coordinator::RunSummary sb = coordinator::run(b.run, options(c, db), progress);
+  EXPECT_EQ(sa.held_steps, sb.held_steps);
+  EXPECT_EQ(sa.steps, sb.steps);
+  EXPECT_EQ(history(da), history(db));
+  expect_same_state(a, b);
+  expect_same_outputs(da, db, sa.outputs);
 }
 
 TEST(LookaheadModels, ARunStoppedWhileAStepWasSentAheadResumesToTheSameBits) {

@@ -167,6 +167,24 @@ TEST_P(Lookahead, AStopInTheHeldPhaseSettlesTheHeldInterfaceSentAhead) {
   EXPECT_EQ(s.fluid.stable_dt(), 0.04);
 }
 
+TEST_P(Lookahead, AHoldEndingByItsToleranceLeavesNoStepSentAhead) {
+  // The residual falls 100-fold a step, from above twice the tolerance to below it: the held step
+  // sent ahead (with the extensions) is skipped by the fluid and settled by the run.
+  zmq::context_t context;
+  Services s(context, "j", extensions());
+  s.fluid_model.residual_drop = 100.0;
+  coordinator::RunOptions o;
+  o.t_end = 0.025;
+  o.hold = {true, 10.0, 100, 1e-5};  // residuals 1e-2, 1e-4, 1e-6: steady after 3 steps
+  std::ostringstream progress;
+  const coordinator::RunSummary summary = coordinator::run(s.run, o, progress);
+  EXPECT_EQ(summary.held_steps, 3);
+  EXPECT_EQ(summary.steps, 1);
+  EXPECT_EQ(s.fluid_model.advances, 4);  // 3 held + 1 coupled: the one sent ahead was skipped
+  EXPECT_DOUBLE_EQ(s.fluid_model.time, 3 * 0.04 + 0.025);  // the coupled step: dt_b
+  EXPECT_EQ(s.fluid.connection().outstanding(), 0u);
+}
+
 TEST_P(Lookahead, ARunGivesTheSameStepsWithAndWithoutIt) {
   zmq::context_t context;
   Services a(context, "g", extensions()), b(context, "h", extensions());
