@@ -14,6 +14,9 @@
 #     --no-plots                     no pictures or analysis at the end (scripts/plot_run.py, and
 #                                    scripts/analyze_flexible.py for a held-then-released rod)
 #     --quiet                        no progress lines
+#     --basic-protocol               the coordinator uses none of the protocol extensions
+#                                    (docs/protocol.md section 5; for comparisons)
+#     --no-pin                       let the kernel place every process (see "Placement" below)
 #   Environment: THINFSI_BUILD_DIR (default build/), THINFSI_PYTHON (default /usr/bin/python3).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -25,7 +28,7 @@ die() { echo "launch: $*" >&2; exit 2; }
 case_file=$1; shift
 [[ -r $case_file ]] || die "cannot read the case file '$case_file'"
 structure="" out="" fluid_ep="" structure_ep="" threads="" max_steps="" quiet="" resume=""
-no_plots=""
+no_plots="" basic="" pin=1
 sets=()
 while [[ $# -gt 0 ]]; do
   case $1 in
@@ -39,6 +42,8 @@ while [[ $# -gt 0 ]]; do
     --quiet) quiet=--quiet; shift ;;
     --resume) resume=--resume; shift ;;
     --no-plots) no_plots=1; shift ;;
+    --basic-protocol) basic=--basic-protocol; shift ;;
+    --no-pin) pin=""; shift ;;
     *) die "unknown option '$1'" ;;
   esac
 done
@@ -90,8 +95,34 @@ wait_endpoint() {  # wait_endpoint NAME PID
   exit 3
 }
 
+# Placement (docs/performance.md "Messaging"): the fluid computes on every CPU it is given, one
+# OpenMP thread bound to each (the first T when --threads T leaves some free); the coordinator, the
+# structure and the fluid's ZeroMQ I/O thread run on one helper CPU, the first free one or else the
+# last (where the fluid's last worker waits while its first thread does the serial work and the
+# messaging). Unbound, they land on whichever core the kernel picks, often the fluid's first
+# thread's, and each message delays it. OMP_PROC_BIND / OMP_PLACES set by the caller are kept.
+cpu_list() {  # the CPUs this shell may run on, e.g. "0 1 2 3" from "0-3"
+  local spec part
+  spec=$(taskset -pc $$ 2>/dev/null) || return 1
+  spec=${spec##*: }
+  for part in ${spec//,/ }; do
+    if [[ $part == *-* ]]; then seq "${part%-*}" "${part#*-}"; else echo "$part"; fi
+  done
+}
+helper=() fluid_env=() io_cpu=()
+if [[ -n $pin ]] && command -v taskset >/dev/null && mapfile -t cpus < <(cpu_list) &&
+   [[ ${#cpus[@]} -ge 2 ]]; then
+  spare=${cpus[-1]}
+  [[ -n $threads && $threads =~ ^[0-9]+$ && $threads -ge 1 && $threads -lt ${#cpus[@]} ]] &&
+    spare=${cpus[$threads]}
+  helper=(taskset -c "$spare")
+  fluid_env=(env "OMP_PROC_BIND=${OMP_PROC_BIND:-close}" "OMP_PLACES=${OMP_PLACES:-threads}")
+  io_cpu=(--io-cpu "$spare")
+fi
+
 if [[ -z $fluid_ep ]]; then
-  start fluid "$bin/fluid_service" --case "$case_file" "${sets[@]}" ${threads:+--threads "$threads"}
+  start fluid "${fluid_env[@]}" "$bin/fluid_service" --case "$case_file" "${sets[@]}" \
+    ${threads:+--threads "$threads"} "${io_cpu[@]}"
   fluid_ep=$(wait_endpoint fluid "${pids[-1]}")
   [[ -z $quiet ]] && echo "launch: fluid service (pid ${pids[-1]}) serving $fluid_ep, log $out/fluid.log"
 fi
@@ -99,11 +130,12 @@ if [[ -z $structure_ep ]]; then
   read -r -a geometry <<<"${info[structure_args]}"
   case $structure in
     rod) [[ -x $bin/structure_service ]] || die "$bin/structure_service is missing"
-         start structure "$bin/structure_service" --case "$case_file" "${sets[@]}" ;;
-    rigid) start structure "$bin/rigid_structure_service" "${geometry[@]}" --name rigid-plate ;;
+         start structure "${helper[@]}" "$bin/structure_service" --case "$case_file" "${sets[@]}" ;;
+    rigid) start structure "${helper[@]}" "$bin/rigid_structure_service" "${geometry[@]}" \
+             --name rigid-plate ;;
     python) mass=()
             [[ ${info[mass_per_length]} != 0 ]] && mass=(--mass-per-length "${info[mass_per_length]}")
-            start structure "$python" "$root/python/structure_solver.py" "${geometry[@]}" \
+            start structure "${helper[@]}" "$python" "$root/python/structure_solver.py" "${geometry[@]}" \
               "${mass[@]}" --proto-dir "${bin%/bin}/python" ;;
     *) die "unknown structure solver '$structure' (rod, rigid or python)" ;;
   esac
@@ -131,8 +163,8 @@ show_progress() {
 : >"$out/coordinator.log"
 
 set +e
-"$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --fluid "$fluid_ep" \
-  --structure "$structure_ep" ${max_steps:+--max-steps "$max_steps"} $quiet $resume \
+"${helper[@]}" "$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --fluid "$fluid_ep" \
+  --structure "$structure_ep" ${max_steps:+--max-steps "$max_steps"} $quiet $resume $basic \
   > >(show_progress) 2>&1 &
 coordinator=$!
 pids+=("$coordinator")

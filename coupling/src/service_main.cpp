@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 #include "coupling/serve.hpp"
 #include "coupling/transport.hpp"
@@ -44,6 +45,13 @@ int run(Model& model, const ServiceCommandLine& args) {
   const std::string name = model.info().name;
   try {
     zmq::context_t context;
+    // Before the first socket: the I/O thread starts with it.
+    if (args.io_cpu >= 0 &&
+        zmq_ctx_set(context.handle(), ZMQ_THREAD_AFFINITY_CPU_ADD, args.io_cpu) != 0) {
+      throw std::runtime_error("--io-cpu " + std::to_string(args.io_cpu) +
+                               ": ZeroMQ refused the I/O thread's affinity (" +
+                               zmq_strerror(zmq_errno()) + ")");
+    }
     ServerSocket socket(context, args.endpoint);
     const std::string bound = socket.endpoint();
     if (!args.endpoint_file.empty()) write_endpoint_file(args.endpoint_file, bound);
@@ -82,6 +90,18 @@ ServiceCommandLine parse_service_args(int argc, char** argv) {
       out.idle_timeout_s = std::stod(value());
     } else if (arg == "--allow-remote") {
       out.allow_remote = true;
+    } else if (arg == "--io-cpu") {
+      const std::string v = value();
+      std::size_t used = 0;
+      int cpu = -1;
+      try {
+        cpu = std::stoi(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || cpu < 0)
+        throw std::invalid_argument("--io-cpu needs a CPU number >= 0; got '" + v + "'");
+      out.io_cpu = cpu;
     } else {
       out.rest.push_back(arg);
     }

@@ -1,7 +1,7 @@
 // fluid_service: the fluid of a coupled case behind the coupling protocol (docs/protocol.md).
 //
 //   fluid_service --case CASE.textproto [--set key=value]... [--threads N]
-//                 [--endpoint E] [--endpoint-file F] [--idle-timeout S] [--allow-remote]
+//                 [--endpoint E] [--endpoint-file F] [--idle-timeout S] [--allow-remote] [--io-cpu N]
 //
 // Reads the fluid part of a thinfsi.CoupledCase, binds E (a free loopback port by default),
 // serves until SHUTDOWN, SIGINT or SIGTERM.
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "fluid_service: " << e.what()
               << "\nusage: fluid_service --case CASE.textproto [--set key=value]... [--threads N] "
-                 "[--endpoint E] [--endpoint-file F] [--idle-timeout S]\n";
+                 "[--endpoint E] [--endpoint-file F] [--idle-timeout S] [--io-cpu N]\n";
     return 2;
   }
   std::unique_ptr<fluid_service::CoupledFluid> model;

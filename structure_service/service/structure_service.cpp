@@ -1,7 +1,7 @@
 // structure_service: the rod of a coupled case behind the coupling protocol (docs/protocol.md).
 //
 //   structure_service --case CASE.textproto [--set key=value]...
-//                     [--endpoint E] [--endpoint-file F] [--idle-timeout S] [--allow-remote]
+//                     [--endpoint E] [--endpoint-file F] [--idle-timeout S] [--allow-remote] [--io-cpu N]
 //
 // Reads the `structure` part of a thinfsi.CoupledCase (the rod's material, section, geometry,
 // supports and Newmark parameters), binds E, serves until SHUTDOWN, SIGINT or SIGTERM.
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "structure_service: " << e.what()
               << "\nusage: structure_service --case CASE.textproto [--set key=value]... "
-                 "[--endpoint E] [--endpoint-file F] [--idle-timeout S]\n";
+                 "[--endpoint E] [--endpoint-file F] [--idle-timeout S] [--io-cpu N]\n";
     return 2;
   }
   std::unique_ptr<structure_service::CoupledRod> model;

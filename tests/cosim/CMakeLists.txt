@@ -1,6 +1,7 @@
 # Tests of issue 5 (co-simulation): the codec, the protocol in one process over inproc://, and
 # real service processes over localhost tcp.
-add_executable(cosim_protocol_tests codec_test.cpp protocol_test.cpp lookahead_test.cpp)
+add_executable(cosim_protocol_tests codec_test.cpp protocol_test.cpp lookahead_test.cpp
+                                   service_args_test.cpp)
 target_link_libraries(cosim_protocol_tests PRIVATE thinfsi_coordinator_lib GTest::gtest_main
                                                    thinfsi_warnings)
 gtest_discover_tests(cosim_protocol_tests PROPERTIES TIMEOUT 30 LABELS cosim)

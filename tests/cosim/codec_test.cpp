@@ -78,6 +78,35 @@ TEST(Codec, StepMessagesRoundTrip) {
   EXPECT_FALSE(std::get<Advanced>(round_trip(Advanced{}).body).interface);
 }
 
+TEST(Codec, TheOptionalFieldsOfThePipelinedStepRoundTrip) {
+  const PressureQuery q{{1.0, 2.0}, {0.0, 1.0}, {1e-3}};
+  const auto si = std::get<SetInterface>(round_trip(SetInterface{rod().geometry, q}).body);
+  ASSERT_TRUE(si.pressures);
+  EXPECT_EQ(si.pressures->normals, q.normals);
+  EXPECT_FALSE(std::get<SetInterface>(round_trip(SetInterface{rod().geometry}).body).pressures);
+  const auto bounded = std::get<Advance>(
+      round_trip(Advance{.dt = kInfinity, .cfl_bounded = true, .skip_below_residual = 1e-5}).body);
+  EXPECT_EQ(bounded.dt, kInfinity);
+  EXPECT_TRUE(bounded.cfl_bounded);
+  EXPECT_EQ(bounded.skip_below_residual, 1e-5);
+  EXPECT_FALSE(bounded.load);
+  const Pressures p{{1e5, 2e5}, {3e5, 4e5}};
+  const auto loaded = std::get<Advance>(round_trip(Advance{.dt = 1e-6, .load = p}).body);
+  ASSERT_TRUE(loaded.load);
+  EXPECT_EQ(loaded.load->p_minus, p.p_minus);
+  EXPECT_FALSE(loaded.cfl_bounded);
+  StepInfo held_back{.skipped = true};
+  held_back.dt = 7e-6;
+  const auto a = std::get<Advanced>(round_trip(Advanced{held_back}).body).step;
+  EXPECT_TRUE(a.skipped);
+  EXPECT_EQ(a.dt, 7e-6);
+  // A malformed optional part is refused like the message it stands for.
+  const PressureQuery odd{{1.0, 2.0, 3.0}, {0.0, 1.0, 0.0}, {1e-3}};
+  EXPECT_THROW(decode(encode(Message{.body = SetInterface{rod().geometry, odd}})), CouplingError);
+  EXPECT_THROW(decode(encode(Message{.body = Advance{.dt = 1e-6, .load = Pressures{{1.0}, {}}}})),
+               CouplingError);
+}
+
 TEST(Codec, ControlMessagesRoundTrip) {
   EXPECT_EQ(std::get<Output>(round_trip(Output{"out/run", 2.0, 3}).body).path, "out/run");
   EXPECT_EQ(std::get<Checkpoint>(round_trip(Checkpoint{"c.bin"}).body).path, "c.bin");

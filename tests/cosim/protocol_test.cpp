@@ -151,6 +151,66 @@ TEST_F(Protocol, ModelFailuresAndBadSizesComeBackAsErrors) {
   }
 }
 
+TEST_F(Protocol, TheServicesOfferTheExtensionsAndTakeThemAsDocumented) {
+  FluidPeer fluid(context, "inproc://fluid", quick());
+  StructurePeer structure(context, "inproc://structure", quick());
+  fluid.hello();
+  structure.hello();
+  EXPECT_TRUE(fluid.offers(kPipelinedStep));
+  EXPECT_TRUE(structure.offers(kAdvanceWithPressures));
+  EXPECT_FALSE(structure.offers(kPipelinedStep));
+  const InterfaceState rod = structure.interface();
+  auto refused = [](auto&& f) {
+    try {
+      f();
+    } catch (const CouplingError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // SET_INTERFACE with the pressures answers with them; a bounded ADVANCE takes min(dt, dt_CFL).
+  fluid.post_set_interface(rod.geometry, coordinator::pressure_query(rod));
+  EXPECT_EQ(fluid.finish_pressures().p_plus.size(), 2u);
+  fluid.post_advance(Advance{.dt = kInfinity, .cfl_bounded = true});
+  EXPECT_EQ(fluid.finish_advance().dt, 0.04);  // the fake's dt_CFL
+  fluid.set_interface(rod.geometry);
+  fluid.post_advance(Advance{.dt = 0.01, .cfl_bounded = true});
+  EXPECT_EQ(fluid.finish_advance().dt, 0.01);
+  fluid.set_interface(rod.geometry);
+  // The residual of the fake's second step is 1/2: a held step below 0.6 is skipped, not taken.
+  fluid.post_advance(Advance{.dt = 0.01, .cfl_bounded = true, .skip_below_residual = 0.6});
+  const StepInfo skipped = fluid.finish_advance();
+  EXPECT_TRUE(skipped.skipped);
+  EXPECT_EQ(fluid_model.advances, 2);
+  fluid.set_interface(rod.geometry);
+  EXPECT_NE(refused([&] { fluid.advance(kInfinity, 0.0, 0); }).find("needs a finite dt > 0"),
+            std::string::npos);
+  fluid.set_interface(rod.geometry);
+  EXPECT_NE(refused([&] {
+              fluid.post_advance(Advance{.dt = 0.01, .load = Pressures{{1.0}, {1.0}}});
+              fluid.finish_advance();
+            }).find("a fluid takes no load"),
+            std::string::npos);
+  // A structure takes its load with ADVANCE, checked as SET_PRESSURES is; a refused one leaves it
+  // as it was.
+  EXPECT_NE(refused([&] {
+              structure.post_advance(Advance{.dt = 0.01, .load = Pressures{{1.0}, {1.0}}});
+              structure.finish_advance();
+            }).find("ADVANCE's load carries 1 values per face; the structure has 2"),
+            std::string::npos);
+  EXPECT_NE(refused([&] {
+              structure.post_advance(Advance{.dt = 0.01, .cfl_bounded = true});
+              structure.finish_advance();
+            }).find("are for fluids"),
+            std::string::npos);
+  EXPECT_EQ(structure_model.advances, 0);
+  structure.post_advance(Advance{.dt = 0.01, .load = Pressures{{1.0, 2.0}, {3.0, 4.0}}});
+  const Advanced a = structure.finish_advance();
+  EXPECT_EQ(a.step.dt, 0.01);
+  EXPECT_EQ(structure_model.advances, 1);
+  EXPECT_EQ(structure_model.last_pressures.p_minus, (std::vector<double>{3.0, 4.0}));
+}
+
 TEST_F(Protocol, AFailureInsideAPipelinedStepLeavesThePeersInStep) {
   // Basic messages: SET_INTERFACE, REQUEST_PRESSURE (fails), ADVANCE; with the extensions the
   // pressures go with SET_INTERFACE, which then fails, ahead of the ADVANCE.

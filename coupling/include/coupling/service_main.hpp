@@ -7,6 +7,8 @@
 //   --endpoint-file F  write the bound endpoint to F once listening (for launchers and tests)
 //   --idle-timeout S   exit after S seconds without a request (default 0: never)
 //   --allow-remote     permit a non-loopback tcp endpoint
+//   --io-cpu N         run ZeroMQ's I/O thread on CPU N only (a launcher keeps it off the cores
+//                      the solver's threads compute on; default: anywhere)
 #pragma once
 
 #include <atomic>
@@ -22,6 +24,7 @@ struct ServiceCommandLine {
   std::string endpoint_file;
   double idle_timeout_s = 0.0;
   bool allow_remote = false;
+  int io_cpu = -1;                // >= 0: ZMQ_THREAD_AFFINITY_CPU_ADD for the I/O thread
   std::vector<std::string> rest;  // the options the common parser does not know
 };
 
