@@ -41,12 +41,15 @@ struct Args {
   bool quiet = false;
   bool describe = false;
   bool resume = false;
+  bool basic_protocol = false;
 };
 
 [[noreturn]] void usage(const std::string& problem) {
   std::cerr << "coordinator: " << problem << "\n"
             << "usage: coordinator --case CASE.textproto --fluid ENDPOINT --structure ENDPOINT "
-               "[--set key=value]... [--out DIR] [--max-steps N] [--resume] [--quiet]\n";
+               "[--set key=value]... [--out DIR] [--max-steps N] [--resume] [--quiet] "
+               "[--basic-protocol]\n"
+            << "  --basic-protocol: none of the protocol extensions (docs/protocol.md section 5)\n";
   std::exit(2);
 }
 
@@ -76,6 +79,8 @@ Args parse(int argc, char** argv) {
       a.describe = true;
     else if (s == "--resume")
       a.resume = true;
+    else if (s == "--basic-protocol")
+      a.basic_protocol = true;
     else
       usage("unknown option '" + s + "'");
   }
@@ -165,6 +170,7 @@ int main(int argc, char** argv) {
   cosim::StructurePeer structure(context, args.structure);
   try {
     coord::CoupledRun coupled(fluid, structure);
+    coupled.use_protocol_extensions(!args.basic_protocol);
     coupled.start();
     if (!args.quiet)
       std::cout << "coordinator: " << fluid.name() << " and " << structure.name() << " ready"

@@ -69,6 +69,17 @@ TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOnePr
   ASSERT_TRUE(std::regex_search(summary, m, force)) << summary;
   EXPECT_EQ(m[1].str(), fy.str()) << "service run and in-process run differ";
 
+  // The same through the basic messages and with every process left where the kernel puts it.
+  const fs::path basic = scratch("plate_basic");
+  const Result rb = launch(kRoot + "/cases/plate_18.textproto --quiet --no-plots --max-steps " +
+                               std::to_string(steps) +
+                               " --threads 1 --basic-protocol --no-pin --out " + basic.string(),
+                           basic);
+  ASSERT_EQ(rb.status, 0) << rb.output;
+  const std::string basic_summary = slurp(basic / "summary.json");
+  ASSERT_TRUE(std::regex_search(basic_summary, m, force)) << basic_summary;
+  EXPECT_EQ(m[1].str(), fy.str()) << "the basic messages give another lift";
+
   // What the run leaves for ParaView: snapshots with the level set and the rod as the fluid saw
   // it, one XDMF time series holding both.
   const common::H5Reader first((dir / "fields_000000.h5").string());
