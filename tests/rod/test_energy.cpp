@@ -1,4 +1,4 @@
-// Energy of a large-amplitude free vibration: conserved by the trapezoidal rule (beta = 1/4,
+// Energy of a free vibration: conserved by the trapezoidal rule (beta = 1/4,
 // gamma = 1/2), dissipated by the paper's beta = 1/2, gamma = 1.
 #include <gtest/gtest.h>
 
@@ -94,6 +94,41 @@ TEST(RodEnergy, PaperNewmarkParametersDissipateEnergy) {
       "iterations\n",
       h.final, h.max_iter);
   EXPECT_LT(h.final, 0.1);
+}
+
+// The spectral radius of Newmark's amplification matrix for x'' + omega^2 x = 0 at
+// Omega = omega dt (consistent initial acceleration): per step a mode keeps rho of its amplitude.
+double newmark_rho(double beta, double gamma, double Omega) {
+  const double O2 = Omega * Omega, d = 1.0 + beta * O2;
+  // State (x, dt v): x1 = a x0 + b u0, u1 = c x0 + e u0.
+  const double a = (1.0 - (0.5 - beta) * O2) / d, b = 1.0 / d;
+  const double c = -O2 * ((1.0 - gamma) + gamma * a), e = 1.0 - O2 * gamma * b;
+  const double tr = a + e, det = a * e - b * c, disc = tr * tr / 4.0 - det;
+  if (disc < 0.0) return std::sqrt(det);  // complex pair: |lambda|^2 = det
+  return std::max(std::abs(tr / 2.0 + std::sqrt(disc)), std::abs(tr / 2.0 - std::sqrt(disc)));
+}
+
+// How much the paper's beta = 1/2, gamma = 1 damps a mode, measured on the rod against the exact
+// discrete decay: a small (linear) first-mode swing for 10 periods at 860, 100 and 25 steps a
+// period keeps rho^(2N) of its energy, rho the scheme's spectral radius at Omega = 2 pi / steps.
+// 860 steps a period is the flexible case's breathing (6 ms at 7 us): 1.1 % of the amplitude a
+// cycle (docs/validation.md, "Settled shape"), so the scheme cannot bring that mode to rest in
+// 24 ms; 25 steps a period loses 32 % a cycle. Tolerance: 1 % of the logarithm (measured 0.01-0.7 %;
+// the energy of a damped swing wobbles within a cycle, and a little of it starts in faster modes).
+TEST(RodEnergy, PaperNewmarkDampsAModeAsItsAmplificationMatrixSays) {
+  for (const int per_period : {860, 100, 25}) {
+    const int steps = 10 * per_period;
+    const EnergyHistory h = swing(0.5, 1.0, 1e-3, per_period, steps);
+    const double rho = newmark_rho(0.5, 1.0, 2.0 * std::numbers::pi / per_period);
+    const double expected = std::pow(rho, 2.0 * steps);
+    std::printf(
+        "  %4d steps a period, 10 periods: E_end/E0 = %.4e, exact discrete %.4e (amplitude kept "
+        "per cycle %.4f)\n",
+        per_period, h.final, expected, std::pow(rho, per_period));
+    EXPECT_NEAR(std::log(h.final) / std::log(expected), 1.0, 0.01) << per_period;
+  }
+  // The trapezoidal rule keeps every mode: rho = 1.
+  EXPECT_NEAR(newmark_rho(0.25, 0.5, 0.3), 1.0, 1e-14);
 }
 
 }  // namespace
