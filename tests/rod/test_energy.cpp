@@ -113,8 +113,8 @@ double newmark_rho(double beta, double gamma, double Omega) {
 // period keeps rho^(2N) of its energy, rho the scheme's spectral radius at Omega = 2 pi / steps.
 // 860 steps a period is the flexible case's breathing (6 ms at 7 us): 1.1 % of the amplitude a
 // cycle (docs/validation.md, "Settled shape"), so the scheme cannot bring that mode to rest in
-// 24 ms; 25 steps a period loses 32 % a cycle. Tolerance: 1 % of the logarithm (measured 0.01-0.7
-// %; the energy of a damped swing wobbles within a cycle, and a little of it starts in faster
+// 24 ms; 25 steps a period loses 32 % a cycle. Tolerance: 1 % of the logarithm, measured 0.01 to
+// 0.7 % (the energy of a damped swing wobbles within a cycle, and a little of it starts in faster
 // modes).
 TEST(RodEnergy, PaperNewmarkDampsAModeAsItsAmplificationMatrixSays) {
   for (const int per_period : {860, 100, 25}) {
