@@ -583,8 +583,11 @@ def print_report(rep):
        f"normal shock {H['normal_shock_p_ratio']:.3f}, pitot {H['pitot_p_ratio']:.3f}")
     pr(f"   bow shock on the centre line at x = {H['shock_x_m']:.4f} m: stand-off "
        f"{H['standoff_m']:.4f} m = {H['standoff_over_length']:.3f} rod lengths")
-    pr(f"2. waves meet at {W['t_ms']:.3f} ms (bracket "
-       f"{[round(v, 3) for v in W.get('bracket_ms', [])]}, paper 2.80); "
+    meet = (f"at {W['t_ms']:.3f} ms (bracket {[round(v, 3) for v in W.get('bracket_ms', [])]}"
+            if math.isfinite(W['t_ms']) else
+            "not seen (the front where |theta| > 0.1 rad never comes within one element of "
+            "the middle")
+    pr(f"2. waves meet {meet}, paper 2.80); "
        f"centre speed peaks at {W['t_centre_speed_max_ms']:.3f} ms ({W['centre_speed_max_m_per_s']:.1f} m/s)")
     pr(f"3. first maximum deflection {1e3 * M['first_max_m']:.1f} mm at {M['first_max_t_ms']:.3f} ms "
        f"(sample {1e3 * M['first_max_sample_m']:.1f} mm at {M['first_max_sample_t_ms']:.2f} ms; paper "
