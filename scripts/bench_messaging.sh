@@ -7,7 +7,7 @@
 #
 #   scripts/bench_messaging.sh [--case CASE] [--held N] [--coupled M] [--repeats R] [--skip K]
 #                              [--threads T] [--no-build] [--keep DIR] [--set key=value]...
-#                              [--services-build DIR]
+#                              [--services-build DIR] [--launch-args "ARGS"]
 #
 # Defaults: cases/flexible.textproto (260 x 480, the paper's flexible case), 200 held + 200
 # coupled steps, 3 repeats (one in-process run and one service run each, alternating), the first
@@ -15,13 +15,14 @@
 # median and the minimum over the repeats (the machine is shared: take the minimum as the least
 # disturbed). It also checks that both ran the same steps (every dt equal to the last bit).
 # --services-build DIR: take the services and the coordinator from another build (to compare two
-# versions of the messaging against the same baseline). Environment: THINFSI_BUILD_DIR (default
-# build/).
+# versions of the messaging against the same baseline). --launch-args: more options for
+# deploy/launch.sh, e.g. "--basic-protocol --no-pin" (the messages and the placement of the last
+# stop). Environment: THINFSI_BUILD_DIR (default build/).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${THINFSI_BUILD_DIR:-$root/build}
 case_file=$root/cases/flexible.textproto
-held=200 coupled=200 repeats=3 skip=10 threads="" do_build=1 keep="" services_build=""
+held=200 coupled=200 repeats=3 skip=10 threads="" do_build=1 keep="" services_build="" launch_args=""
 sets=()
 while [[ $# -gt 0 ]]; do
   case $1 in
@@ -34,6 +35,7 @@ while [[ $# -gt 0 ]]; do
     --no-build) do_build=""; shift ;;
     --keep) keep=${2:?}; shift 2 ;;
     --services-build) services_build=${2:?}; shift 2 ;;
+    --launch-args) launch_args=${2?}; shift 2 ;;
     --set) sets+=(--set "${2:?}"); shift 2 ;;
     *) echo "bench_messaging: unknown option '$1'" >&2; exit 2 ;;
   esac
@@ -56,7 +58,7 @@ for r in $(seq "$repeats"); do
   "$build/bin/bench_coupling" --case "$case_file" "${steps[@]}" --coupled "$coupled" \
     --skip "$skip" ${threads:+--threads "$threads"} --history "$work/inprocess_$r.csv" >/dev/null
   THINFSI_BUILD_DIR=${services_build:-$build} bash "$root/deploy/launch.sh" "$case_file" --quiet --no-plots \
-    "${steps[@]}" --max-steps "$coupled" ${threads:+--threads "$threads"} \
+    "${steps[@]}" --max-steps "$coupled" ${threads:+--threads "$threads"} $launch_args \
     --out "$work/services_$r" >"$work/launch_$r.log" 2>&1 ||
     { echo "bench_messaging: the service run failed:" >&2; cat "$work/launch_$r.log" >&2; exit 1; }
 done
