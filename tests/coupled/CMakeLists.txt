@@ -14,3 +14,11 @@ if(TARGET fluid_service AND TARGET structure_service AND TARGET coordinator)
   gtest_discover_tests(coupled_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS coupled TIMEOUT 300)
 endif()
+
+# Every coupled case file in cases/ parses and names its structure (the coordinator reads the whole
+# schema: a misspelt key or a wrong type fails here, not in a user's run).
+if(TARGET coordinator)
+  add_test(NAME coupled_case_files_parse
+           COMMAND bash -c "set -e; n=0; for f in '${PROJECT_SOURCE_DIR}'/cases/*.textproto; do grep -q '^structure {' \"$f\" || continue; out=$('$<TARGET_FILE:coordinator>' --case \"$f\" --describe); grep -q '^solver=' <<<\"$out\" || { echo \"no solver in $f\"; exit 1; }; n=$((n+1)); done; echo \"$n coupled cases parse\"; test $n -ge 6")
+  set_tests_properties(coupled_case_files_parse PROPERTIES LABELS coupled TIMEOUT 60)
+endif()
