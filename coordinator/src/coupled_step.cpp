@@ -219,15 +219,20 @@ void CoupledRun::settle() {
   ahead_advance_ = false;
 }
 
-StepRecord CoupledRun::step(double t_stop, const NextStepFollows& next_follows) {
-  if (ahead_ == Ahead::held) settle();
-  const bool posted = ahead_ == Ahead::coupled;  // by the step before (lookahead)
-  const bool advance_posted = posted && ahead_advance_;
-  if (advance_posted && t_stop != ahead_t_stop_) {
-    throw std::logic_error("CoupledRun::step: the step sent ahead was bounded by t_stop = " +
+bool CoupledRun::sent_ahead(Ahead phase, double t_stop, const char* caller) {
+  if (ahead_ != Ahead::none && ahead_ != phase) settle();  // a held step's: taken; coupled: throws
+  if (ahead_ != phase) return false;
+  if (ahead_advance_ && t_stop != ahead_t_stop_) {
+    throw std::logic_error(std::string(caller) + ": the step sent ahead was bounded by t_stop = " +
                            std::to_string(ahead_t_stop_) +
                            ", this call gives t_stop = " + std::to_string(t_stop));
   }
+  return true;
+}
+
+StepRecord CoupledRun::step(double t_stop, const NextStepFollows& next_follows) {
+  const bool posted = sent_ahead(Ahead::coupled, t_stop, "CoupledRun::step");
+  const bool advance_posted = posted && ahead_advance_;
   const auto start = posted ? last_end_ : Clock::now();
   const auto f0 = fluid_.stats(), s0 = structure_.stats();
   StepRecord r;
@@ -323,14 +328,8 @@ void CoupledRun::restore(const std::string& prefix) {
 
 StepRecord CoupledRun::held_step(double t_stop, double t_held,
                                  const NextStepFollows& next_follows) {
-  if (ahead_ == Ahead::coupled) settle();     // throws: a coupled step is due
-  const bool posted = ahead_ == Ahead::held;  // this step's requests, by the step before
+  const bool posted = sent_ahead(Ahead::held, t_stop, "CoupledRun::held_step");
   const bool advance_posted = posted && ahead_advance_;
-  if (advance_posted && t_stop != ahead_t_stop_) {
-    throw std::logic_error("CoupledRun::held_step: the step sent ahead was bounded by t_stop = " +
-                           std::to_string(ahead_t_stop_) +
-                           ", this call gives t_stop = " + std::to_string(t_stop));
-  }
   const auto start = posted ? last_end_ : Clock::now();
   const double service0 = fluid_.stats().service_seconds;
   StepRecord r;

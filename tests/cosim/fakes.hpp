@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "coupling/models.hpp"
+#include "coupling/peer.hpp"
 #include "coupling/serve.hpp"
 
 namespace thinfsi::cosim::testing {
@@ -189,5 +190,12 @@ class StopOnLine : public std::streambuf {
   std::atomic<bool>& stop_;
   std::string needle_, line_;
 };
+
+// Peer deadlines short enough for tests (a hung fake fails the test in seconds, not minutes).
+inline PeerOptions quick() {
+  PeerOptions o;
+  o.hello_timeout = o.call_timeout = o.advance_timeout = std::chrono::milliseconds(2000);
+  return o;
+}
 
 }  // namespace thinfsi::cosim::testing

@@ -22,14 +22,9 @@ namespace {
 
 using testing::FakeFluid;
 using testing::FakeStructure;
+using testing::quick;
 using testing::ServedModel;
 using testing::StopOnLine;
-
-PeerOptions quick() {
-  PeerOptions o;
-  o.hello_timeout = o.call_timeout = o.advance_timeout = std::chrono::milliseconds(2000);
-  return o;
-}
 
 // Fake services and the coordinator's peers and run on them, one set per coordinator under test.
 // `extensions`: whether the run uses the protocol extensions (the pipelined step: the next
@@ -233,7 +228,7 @@ TEST_P(Lookahead, ASignalDuringAStepDoesNotBreakIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(, Lookahead, ::testing::Bool(),
-                         [](const auto& info) { return info.param ? "pipelined" : "basic"; });
+                         [](const auto& p) { return p.param ? "pipelined" : "basic"; });
 
 }  // namespace
 }  // namespace thinfsi::cosim

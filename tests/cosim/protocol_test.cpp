@@ -16,6 +16,7 @@ namespace {
 
 using testing::FakeFluid;
 using testing::FakeStructure;
+using testing::quick;
 using testing::Rendezvous;
 using testing::ServedModel;
 
@@ -25,12 +26,6 @@ class RawPeer : public Peer {
   using Peer::call;
   using Peer::Peer;
 };
-
-PeerOptions quick() {
-  PeerOptions o;
-  o.hello_timeout = o.call_timeout = o.advance_timeout = std::chrono::milliseconds(2000);
-  return o;
-}
 
 class Protocol : public ::testing::Test {
  protected:

@@ -142,6 +142,9 @@ class CoupledRun {
   enum class Ahead { none, held, coupled };
   // After a failure: drop every reply still due from either service, forget the lookahead.
   void abandon() noexcept;
+  // Whether a step of `phase` finds its requests sent by the step before (settling what another
+  // phase sent ahead first); an ADVANCE sent ahead must have been bounded by this t_stop.
+  bool sent_ahead(Ahead phase, double t_stop, const char* caller);
   // The fluid meets the rod and samples its load: SET_INTERFACE with the pressures, or
   // SET_INTERFACE + REQUEST_PRESSURE; finish_interface() takes the replies.
   void post_interface(const InterfaceState& rod, const InterfaceGeometry& geometry);
