@@ -1,0 +1,137 @@
+// What one ZeroMQ message costs on this machine: the floor under the messaging target (issue 5,
+// docs/performance.md "Messaging", "The floor").
+//
+//   bench_zmq_roundtrip [--round-trips N] [--bytes B] [--endpoint tcp://127.0.0.1:*]
+//
+// Two processes, as in a coupled run: a client with a DEALER socket (the coordinator's kind,
+// coupling/src/transport.cpp) and a server with a REP socket (the services' kind), over loopback
+// TCP by default. The client sends a B-byte request, the server answers with B bytes, N times
+// (default 20000, B = 200: about an Advance or an Advanced; a 51-node interface is about 2.5 KB).
+// Printed per round trip: the wall time the client waited, and the CPU time (user + system, all
+// threads of the process, ZeroMQ's I/O thread included) of the client and of the server. No
+// thinfsi code in the loop: this is what the transport costs, whatever the messages say.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <zmq.hpp>
+
+namespace {
+
+struct Args {
+  long round_trips = 20000;
+  long bytes = 200;
+  std::string endpoint = "tcp://127.0.0.1:*";
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--round-trips")
+      a.round_trips = std::stol(value());
+    else if (arg == "--bytes")
+      a.bytes = std::stol(value());
+    else if (arg == "--endpoint")
+      a.endpoint = value();
+    else
+      throw std::invalid_argument("unknown option '" + arg +
+                                  "' (--round-trips N, --bytes B, --endpoint E)");
+  }
+  if (a.round_trips < 1 || a.bytes < 1)
+    throw std::invalid_argument("--round-trips and --bytes must be at least 1");
+  return a;
+}
+
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// The server: binds, tells the client where (through `to_client`), answers round_trips + 1
+// requests (one to warm up), then writes the CPU seconds of the timed ones to `to_client`.
+[[noreturn]] void serve(const Args& a, int to_client) {
+  zmq::context_t context(1);
+  zmq::socket_t socket(context, zmq::socket_type::rep);
+  socket.bind(a.endpoint);
+  const std::string where = socket.get(zmq::sockopt::last_endpoint);
+  (void)!write(to_client, where.c_str(), where.size() + 1);
+  std::string reply(std::size_t(a.bytes), 'r');
+  double start = 0;
+  for (long k = 0; k <= a.round_trips; ++k) {
+    zmq::message_t request;
+    (void)socket.recv(request);
+    if (k == 1) start = cpu_seconds();  // after the warm-up's reply went out
+    socket.send(zmq::buffer(reply));
+  }
+  const double used = cpu_seconds() - start;
+  socket.close();  // lets the I/O thread send the last reply before the process goes
+  context.close();
+  (void)!write(to_client, &used, sizeof used);
+  _exit(0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Args a = parse(argc, argv);
+  int pipe_fd[2];
+  if (pipe(pipe_fd) != 0) throw std::runtime_error("pipe() failed");
+  const pid_t server = fork();
+  if (server < 0) throw std::runtime_error("fork() failed");
+  if (server == 0) {
+    close(pipe_fd[0]);
+    serve(a, pipe_fd[1]);
+  }
+  close(pipe_fd[1]);
+  char where[256] = {};
+  for (std::size_t got = 0; got == 0 || where[got - 1] != '\0';) {
+    const ssize_t n = read(pipe_fd[0], where + got, sizeof where - 1 - got);
+    if (n <= 0) throw std::runtime_error("the server did not say where it listens");
+    got += std::size_t(n);
+  }
+  zmq::context_t context(1);
+  zmq::socket_t socket(context, zmq::socket_type::dealer);
+  socket.connect(where);
+  const std::string request(std::size_t(a.bytes), 'q');
+  auto round_trip = [&] {
+    socket.send(zmq::message_t(), zmq::send_flags::sndmore);  // REP's empty delimiter
+    socket.send(zmq::buffer(request));
+    zmq::message_t delimiter, reply;
+    (void)socket.recv(delimiter);
+    (void)socket.recv(reply);
+    if (reply.size() != std::size_t(a.bytes)) throw std::runtime_error("short reply");
+  };
+  round_trip();  // connects and warms up
+  const double cpu0 = cpu_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < a.round_trips; ++k)
+    round_trip();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double client_cpu = cpu_seconds() - cpu0;
+  double server_cpu = 0;
+  if (read(pipe_fd[0], &server_cpu, sizeof server_cpu) != ssize_t(sizeof server_cpu))
+    throw std::runtime_error("the server did not report its CPU time");
+  int status = 0;
+  waitpid(server, &status, 0);
+  const double us = 1e6 / double(a.round_trips);
+  std::printf("endpoint %s, %ld round trips of %ld bytes each way\n", where, a.round_trips,
+              a.bytes);
+  std::printf("per round trip: wall %.1f us; CPU: client %.1f us, server %.1f us, both %.1f us\n",
+              wall * us, client_cpu * us, server_cpu * us, (client_cpu + server_cpu) * us);
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "bench_zmq_roundtrip: %s\n", e.what());
+  return 2;
+}
