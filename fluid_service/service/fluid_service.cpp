@@ -1,7 +1,8 @@
 // fluid_service: the fluid of a coupled case behind the coupling protocol (docs/protocol.md).
 //
 //   fluid_service --case CASE.textproto [--set key=value]... [--threads N]
-//                 [--endpoint E] [--endpoint-file F] [--idle-timeout S] [--allow-remote] [--io-cpu N]
+//                 [--endpoint E] [--endpoint-file F] [--idle-timeout S] [--allow-remote]
+//                 [--io-cpu N]
 //
 // Reads the fluid part of a thinfsi.CoupledCase, binds E (a free loopback port by default),
 // serves until SHUTDOWN, SIGINT or SIGTERM.

@@ -142,9 +142,11 @@ void residual_rows(const Grid& grid, const Gas& gas, const Field4& W, Field4& R,
         r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
       double out = (fx[nx] - fx[0]) * grid.dy;
       if (j == 0)
-        for (int i = 0; i < nx; ++i) out -= glo[i] * grid.dx;
+        for (int i = 0; i < nx; ++i)
+          out -= glo[i] * grid.dx;
       if (j == W.ext.ny - 1)
-        for (int i = 0; i < nx; ++i) out += ghi[i] * grid.dx;
+        for (int i = 0; i < nx; ++i)
+          out += ghi[i] * grid.dx;
       boundary[4 * std::size_t(j) + std::size_t(k)] = out;
     }
     std::swap(below, here);
@@ -251,7 +253,7 @@ void Solver::compute_residual(Field4& U, Field4& R) {
   if (hook_) hook_->correct_residual(grid_, W_, R);
 }
 
-bool Solver::update(const Field4& U0, const Field4& R, double c_dt, Field4& U) {
+bool Solver::update(const Field4& U0, const Field4& R, double c_dt, Field4& U, Field4* save) {
   const Extent& e = U.ext;
   const double g1 = gas_.gamma - 1;
   int bad = 0;
@@ -259,9 +261,10 @@ bool Solver::update(const Field4& U0, const Field4& R, double c_dt, Field4& U) {
   for (int j = 0; j < e.ny; ++j) {
     const std::size_t n = e.idx(0, j);
     for (int k = 0; k < 4; ++k) {
-      const double* u0 = U0[k] + n;
-      const double* r = R[k] + n;
       double* u = U[k] + n;
+      if (save) std::copy(u, u + e.nx, (*save)[k] + n);  // U^n, while the row is in cache
+      const double* u0 = (save ? *save : U0)[k] + n;
+      const double* r = R[k] + n;
 #pragma omp simd
       for (int i = 0; i < e.nx; ++i)
         u[i] = u0[i] + c_dt * r[i];
@@ -315,10 +318,9 @@ void Solver::step(double dt) {
   if (!(dt > 0) || !std::isfinite(dt))
     throw std::invalid_argument("Solver::step: dt must be positive and finite, got " +
                                 std::to_string(dt));
-  U0_.c = U_.c;
-  // U* = U^n + (dt/2) L(U^n)
+  // U* = U^n + (dt/2) L(U^n); the update keeps U^n in U0_ for the second stage
   compute_residual(U_, R_);
-  bool ok = update(U0_, R_, 0.5 * dt, U_);
+  bool ok = update(U_, R_, 0.5 * dt, U_, &U0_);
   if (hook_) hook_->after_update(grid_, U_);
   if (!ok) check_state(U_, 1);  // finds the cell and throws (unless the hook repaired it)
   // U^{n+1} = U^n + dt L(U*)
@@ -337,23 +339,46 @@ void Solver::step(double dt) {
   if (!ok) check_state(U_, 2);
 }
 
+// The two whole-field sums below go row by row in parallel, then add the rows' sums in row
+// order: the same bits on any thread count.
 Conserved Solver::totals() const {
+  const Extent& e = U_.ext;
+  std::vector<Conserved> rows(std::size_t(e.ny));
+#pragma omp parallel for num_threads(impl_->threads) schedule(static)
+  for (int j = 0; j < e.ny; ++j) {
+    const std::size_t n = e.idx(0, j);
+    const double *r = U_[0] + n, *mu = U_[1] + n, *mv = U_[2] + n, *E = U_[3] + n;
+    Conserved q;  // four independent sums in one pass
+    for (int i = 0; i < e.nx; ++i)
+      q.rho += r[i], q.mu += mu[i], q.mv += mv[i], q.E += E[i];
+    rows[std::size_t(j)] = q;
+  }
   Conserved s;
-  for (int j = 0; j < grid_.ny; ++j)
-    for (int i = 0; i < grid_.nx; ++i)
-      s += U_.cons(i, j);
+  for (const Conserved& r : rows)
+    s += r;
   return grid_.cell_volume() * s;
 }
 
 double Solver::last_relative_change() const {
   if (steps_ == 0) return 0;
-  double change = 0, total = 0;
-  for (int j = 0; j < grid_.ny; ++j) {
-    const std::size_t n = U_.ext.idx(0, j);
+  const Extent& e = U_.ext;
+  std::vector<Conserved> rows(std::size_t(e.ny));  // rho: |change|, mu: total
+#pragma omp parallel for num_threads(impl_->threads) schedule(static)
+  for (int j = 0; j < e.ny; ++j) {
+    const std::size_t n = e.idx(0, j);
     const double *a = U_[0] + n, *b = U0_[0] + n;
-    for (int i = 0; i < grid_.nx; ++i)
-      change += std::abs(a[i] - b[i]), total += b[i];
+    double change[2] = {0, 0}, total[2] = {0, 0};  // even and odd cells: four chains of adds
+    int i = 0;
+    for (; i + 1 < e.nx; i += 2) {
+      change[0] += std::abs(a[i] - b[i]), total[0] += b[i];
+      change[1] += std::abs(a[i + 1] - b[i + 1]), total[1] += b[i + 1];
+    }
+    if (i < e.nx) change[0] += std::abs(a[i] - b[i]), total[0] += b[i];
+    rows[std::size_t(j)] = Conserved{change[0] + change[1], total[0] + total[1], 0, 0};
   }
+  double change = 0, total = 0;
+  for (const Conserved& r : rows)
+    change += r.rho, total += r.mu;
   return change / total;
 }
 

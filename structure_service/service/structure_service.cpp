@@ -1,7 +1,8 @@
 // structure_service: the rod of a coupled case behind the coupling protocol (docs/protocol.md).
 //
 //   structure_service --case CASE.textproto [--set key=value]...
-//                     [--endpoint E] [--endpoint-file F] [--idle-timeout S] [--allow-remote] [--io-cpu N]
+//                     [--endpoint E] [--endpoint-file F] [--idle-timeout S] [--allow-remote]
+//                     [--io-cpu N]
 //
 // Reads the `structure` part of a thinfsi.CoupledCase (the rod's material, section, geometry,
 // supports and Newmark parameters), binds E, serves until SHUTDOWN, SIGINT or SIGTERM.

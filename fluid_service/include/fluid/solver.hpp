@@ -106,7 +106,8 @@ class Solver {
  private:
   void compute_residual(Field4& U, Field4& R);  // fills the halo of U first
   // U = U0 + c_dt R; false if some cell went non-physical (check_state() then names it).
-  bool update(const Field4& U0, const Field4& R, double c_dt, Field4& U);
+  // With `save`, U0 is U itself: each row of U is copied into *save first, then updated.
+  bool update(const Field4& U0, const Field4& R, double c_dt, Field4& U, Field4* save = nullptr);
   void check_state(const Field4& U, int stage) const;
 
   struct Impl;
