@@ -41,6 +41,32 @@ TEST_P(EveryFlux, ConservesMassMomentumEnergyToRoundOffWithPeriodicBoundaries) {
   EXPECT_NEAR(after.E, before.E, 1e-13 * std::abs(before.E));
 }
 
+// totals() and last_relative_change() against the same sums taken cell by cell here.
+TEST(Solver, SumsTheFieldAndItsLastChangeOverTheInteriorCells) {
+  const Grid g = unit_grid(23, 17);
+  Solver s(g, Gas{}, all(BcKind::kPeriodic), {FluxKind::kHllc, 0.5, CflForm::kSum, 2});
+  s.set_initial(lumpy);
+  EXPECT_EQ(s.last_relative_change(), 0);  // no step yet
+  const Field4 before = s.state();
+  s.step(s.stable_dt());
+  Conserved direct;
+  double change = 0, total = 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      direct += s.state().cons(i, j);
+      change += std::abs(s.state().cons(i, j).rho - before.cons(i, j).rho);
+      total += before.cons(i, j).rho;
+    }
+  direct = g.cell_volume() * direct;
+  const Conserved t = s.totals();
+  EXPECT_NEAR(t.rho, direct.rho, 1e-14 * std::abs(direct.rho));
+  EXPECT_NEAR(t.mu, direct.mu, 1e-14 * direct.rho);
+  EXPECT_NEAR(t.mv, direct.mv, 1e-14 * direct.rho);
+  EXPECT_NEAR(t.E, direct.E, 1e-14 * std::abs(direct.E));
+  EXPECT_GT(change, 0);
+  EXPECT_NEAR(s.last_relative_change(), change / total, 1e-12 * change / total);
+}
+
 TEST_P(EveryFlux, KeepsMirrorSymmetryExactly) {
   // Symmetric about x = 1/2: rho(x) = rho(1 - x), u(x) = -u(1 - x). Walls left and right.
   const int n = 48;
@@ -68,17 +94,27 @@ TEST_P(EveryFlux, KeepsMirrorSymmetryExactly) {
     }
 }
 
+// The state, and the whole-field sums (parallel over rows, rows added in order).
 TEST_P(EveryFlux, GivesBitwiseTheSameAnswerOnOneAndTwoThreads) {
   Field4 results[2];
+  Conserved totals[2];
+  double change[2];
   for (int t = 1; t <= 2; ++t) {
     Solver s(unit_grid(37, 29), Gas{}, all(BcKind::kPeriodic), {GetParam(), 0.5, CflForm::kSum, t});
     s.set_initial(lumpy);
     for (int k = 0; k < 10; ++k)
       s.step(s.stable_dt());
     results[t - 1] = s.state();
+    totals[t - 1] = s.totals(), change[t - 1] = s.last_relative_change();
   }
   for (int k = 0; k < 4; ++k)
     EXPECT_EQ(results[0].c[std::size_t(k)], results[1].c[std::size_t(k)]);
+  EXPECT_EQ(totals[0].rho, totals[1].rho);
+  EXPECT_EQ(totals[0].mu, totals[1].mu);
+  EXPECT_EQ(totals[0].mv, totals[1].mv);
+  EXPECT_EQ(totals[0].E, totals[1].E);
+  EXPECT_EQ(change[0], change[1]);
+  EXPECT_GT(change[0], 0);
 }
 
 TEST_P(EveryFlux, TreatsXAndYAlike) {
