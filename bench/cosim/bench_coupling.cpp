@@ -16,11 +16,11 @@
 // steps: only the solvers' work. OpenMP settings (OMP_WAIT_POLICY, ...) come from the environment,
 // as for fluid_service.
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -174,9 +174,12 @@ int run(const Args& a) {
   report(rows, "coupled", a.skip);
   if (!a.history.empty()) {
     std::ofstream out(a.history);
-    out << "phase,step,dt,step_seconds\n" << std::setprecision(17);
-    for (const Row& r : rows)
-      out << r.phase << ',' << r.step << ',' << r.dt << ',' << r.seconds << '\n';
+    out << "phase,step,dt,step_seconds\n";
+    char dt[32];  // as the coordinator's history writes it (std::to_chars: every bit)
+    for (const Row& r : rows) {
+      *std::to_chars(dt, dt + sizeof dt - 1, r.dt).ptr = '\0';
+      out << r.phase << ',' << r.step << ',' << dt << ',' << r.seconds << '\n';
+    }
     if (!out) throw std::runtime_error("cannot write " + a.history);
   }
   return 0;

@@ -4,6 +4,7 @@
 #include "coordinator/checkpoints.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,29 +46,44 @@ class History {
       lines_ = 1;
     }
     if (!out_) throw std::runtime_error("cannot write the history file " + path);
-    out_ << std::setprecision(17);  // every bit: conservation checks need them
   }
   std::int64_t lines() const { return lines_; }
   void flush() {
     if (out_.is_open()) out_.flush();
   }
+  // One row. Numbers as std::to_chars writes them: the shortest text that reads back to the same
+  // double (every bit, which the conservation checks need), several times faster than a stream.
   void add(const char* phase, const StepRecord& r) {
     if (!out_.is_open()) return;
     ++lines_;
-    out_ << phase << ',' << r.step << ',' << r.time << ',' << r.dt << ',' << r.dt_fluid << ','
-         << r.dt_b << ',' << r.dt_structure << ',' << limiter_name(r.limiter) << ',' << r.max_speed
-         << ',' << r.residual << ',' << r.energies.kinetic << ',' << r.energies.strain << ','
-         << r.energies.external_work << ',' << r.step_seconds << ',' << r.messaging_seconds << ','
-         << r.fx << ',' << r.fy << ',' << r.deflection_x << ',' << r.deflection_y << ','
-         << r.iterations << ',' << r.energies.membrane << ',' << r.energies.bending;
+    row_.assign(phase);
+    put(r.step);
+    for (double v : {r.time, r.dt, r.dt_fluid, r.dt_b, r.dt_structure})
+      put(v);
+    row_ += ',', row_ += limiter_name(r.limiter);
+    for (double v :
+         {r.max_speed, r.residual, r.energies.kinetic, r.energies.strain, r.energies.external_work,
+          r.step_seconds, r.messaging_seconds, r.fx, r.fy, r.deflection_x, r.deflection_y})
+      put(v);
+    put(std::int64_t(r.iterations));
+    put(r.energies.membrane), put(r.energies.bending);
     for (const std::vector<double>* v : {&r.totals, &r.boundary_flux})
       for (std::size_t k = 0; k < 4; ++k)
-        out_ << ',' << (k < v->size() ? (*v)[k] : 0.0);
-    out_ << '\n';
+        put(k < v->size() ? (*v)[k] : 0.0);
+    row_ += '\n';
+    out_ << row_;
   }
 
  private:
+  template <class Number>  // double or std::int64_t
+  void put(Number v) {
+    char buf[32];
+    buf[0] = ',';
+    row_.append(buf, std::to_chars(buf + 1, buf + sizeof buf, v).ptr);
+  }
+
   std::ofstream out_;
+  std::string row_;
   std::int64_t lines_ = 0;
 };
 
