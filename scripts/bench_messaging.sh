@@ -53,9 +53,15 @@ mkdir -p "$work"
 # none: libgomp's default wait policy); e.g. OMP_WAIT_POLICY=PASSIVE bash scripts/bench_messaging.sh
 # compares both with sleeping OpenMP threads.
 
+# The baseline's OpenMP threads are bound one per CPU as deploy/launch.sh binds the fluid service's
+# (unless --launch-args has --no-pin): unbound, one thread wanders between the CPUs and the
+# comparison flatters the services (docs/performance.md "Messaging").
+baseline_env=(env)
+[[ " $launch_args " == *" --no-pin "* ]] ||
+  baseline_env=(env "OMP_PROC_BIND=${OMP_PROC_BIND:-close}" "OMP_PLACES=${OMP_PLACES:-threads}")
 steps=(--set "hold.max_steps=$held" "${sets[@]}")
 for r in $(seq "$repeats"); do
-  "$build/bin/bench_coupling" --case "$case_file" "${steps[@]}" --coupled "$coupled" \
+  "${baseline_env[@]}" "$build/bin/bench_coupling" --case "$case_file" "${steps[@]}" --coupled "$coupled" \
     --skip "$skip" ${threads:+--threads "$threads"} --history "$work/inprocess_$r.csv" >/dev/null
   THINFSI_BUILD_DIR=${services_build:-$build} bash "$root/deploy/launch.sh" "$case_file" --quiet --no-plots \
     "${steps[@]}" --max-steps "$coupled" ${threads:+--threads "$threads"} $launch_args \
