@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -362,7 +363,7 @@ Conserved Solver::totals() const {
 double Solver::last_relative_change() const {
   if (steps_ == 0) return 0;
   const Extent& e = U_.ext;
-  std::vector<Conserved> rows(std::size_t(e.ny));  // rho: |change|, mu: total
+  std::vector<std::array<double, 2>> rows(std::size_t(e.ny));  // per row: sum |change|, sum rho
 #pragma omp parallel for num_threads(impl_->threads) schedule(static)
   for (int j = 0; j < e.ny; ++j) {
     const std::size_t n = e.idx(0, j);
@@ -374,11 +375,11 @@ double Solver::last_relative_change() const {
       change[1] += std::abs(a[i + 1] - b[i + 1]), total[1] += b[i + 1];
     }
     if (i < e.nx) change[0] += std::abs(a[i] - b[i]), total[0] += b[i];
-    rows[std::size_t(j)] = Conserved{change[0] + change[1], total[0] + total[1], 0, 0};
+    rows[std::size_t(j)] = {change[0] + change[1], total[0] + total[1]};
   }
   double change = 0, total = 0;
-  for (const Conserved& r : rows)
-    change += r.rho, total += r.mu;
+  for (const auto& [c, t] : rows)
+    change += c, total += t;
   return change / total;
 }
 
