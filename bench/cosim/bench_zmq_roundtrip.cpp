@@ -64,7 +64,11 @@ double cpu_seconds() {
 [[noreturn]] void serve(const Args& a, int to_client) {
   zmq::context_t context(1);
   zmq::socket_t socket(context, zmq::socket_type::rep);
-  socket.bind(a.endpoint);
+  try {
+    socket.bind(a.endpoint);
+  } catch (const zmq::error_t& e) {
+    throw std::runtime_error("the server cannot bind " + a.endpoint + ": " + e.what());
+  }
   const std::string where = socket.get(zmq::sockopt::last_endpoint);
   (void)!write(to_client, where.c_str(), where.size() + 1);
   std::string reply(std::size_t(a.bytes), 'r');
@@ -103,14 +107,15 @@ int main(int argc, char** argv) try {
   }
   zmq::context_t context(1);
   zmq::socket_t socket(context, zmq::socket_type::dealer);
+  socket.set(zmq::sockopt::rcvtimeo, 10000);  // a server that died must not hang the benchmark
   socket.connect(where);
   const std::string request(std::size_t(a.bytes), 'q');
   auto round_trip = [&] {
     socket.send(zmq::message_t(), zmq::send_flags::sndmore);  // REP's empty delimiter
     socket.send(zmq::buffer(request));
     zmq::message_t delimiter, reply;
-    (void)socket.recv(delimiter);
-    (void)socket.recv(reply);
+    if (!socket.recv(delimiter) || !socket.recv(reply))
+      throw std::runtime_error("no reply from the server within 10 s");
     if (reply.size() != std::size_t(a.bytes)) throw std::runtime_error("short reply");
   };
   round_trip();  // connects and warms up
