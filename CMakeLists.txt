@@ -1,6 +1,6 @@
 # thinfsi: thin flexible structures in high-speed compressible flow.
 # Tam, Radovitzky & Samtaney, "An algorithm for modeling the interaction of a flexible rod with a
-# two-dimensional high-speed flow" -- see ../shared/ALGORITHM.md and docs/.
+# two-dimensional high-speed flow" -- see docs/method.md and docs/.
 cmake_minimum_required(VERSION 3.20)
 project(thinfsi VERSION 0.1.0 LANGUAGES C CXX)
 

@@ -1,4 +1,4 @@
-# The coupling layers of issue 5 (docs/protocol.md): ZeroMQ transport -> codec (the only user of
+# The coupling layers (docs/protocol.md): ZeroMQ transport -> codec (the only user of
 # the generated coupling.pb.h) -> protocol state machines (peer.hpp for the coordinator,
 # serve.hpp for services) -> the model interfaces (models.hpp), which see no socket.
 add_library(thinfsi_coupling STATIC

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Analysis of a finished run of the paper's flexible case (cases/flexible.textproto, ALGORITHM.md 4.2).
+"""Analysis of a finished run of the paper's flexible case (cases/flexible.textproto, docs/method.md 4.2).
 
 usage: analyze_flexible.py RUN_DIR [--summary] [--no-frames] [--window x0,x1,y0,y1] [--no-gif]
 
@@ -58,7 +58,7 @@ import h5py  # noqa: E402
 
 PROG = "analyze_flexible"
 THETA_FRONT = 0.1  # rad: the rotation that marks the flexural wave front
-PAPER = {  # ALGORITHM.md 4.2 and the paper's section 5.2, times after the release
+PAPER = {  # docs/method.md 4.2 and the paper's section 5.2, times after the release
     "p_windward": 5.0, "p_leeward": 1.0, "t_meet_ms": 2.80, "t_max_deflection_ms": 3.60,
     "t_compression_at_shock_ms": 8.40, "t_settled_ms": 24.40, "dt_us": 8.0,
     "frames_ms": [1.20, 2.80, 3.60, 5.20, 6.80, 8.40, 24.40],

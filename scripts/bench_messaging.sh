@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# What the messaging costs (issue 5, docs/performance.md "Messaging"): the same steps of a coupled
+# What the messaging costs (docs/performance.md "Messaging"): the same steps of a coupled
 # case in one process (bench/cosim/bench_coupling, the models called directly) and through the
 # services (deploy/launch.sh: fluid_service + structure_service + coordinator over loopback TCP).
 # Overhead = (services' ms per step - in-process ms per step) / in-process ms per step, for the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Validation of the paper's flexible case (ALGORITHM.md 4.2, cases/flexible.textproto) through the
+# Validation of the paper's flexible case (docs/method.md 4.2, cases/flexible.textproto) through the
 # launcher and the real services:
 #   1. the case on its grid, 260 x 480 (h = 2 cm): about a minute;
 #   2. the same on a grid twice as fine, 520 x 960 (h = 1 cm): about 10 minutes on 2 cores;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Validation of the ghost fluid method on the supersonic flat plate (ALGORITHM.md 4.1):
+# Validation of the ghost fluid method on the supersonic flat plate (docs/method.md 4.1):
 #   1. Mach 1.8 at 5, 10, 15, 18 degrees: plateau pressures on 85x50, 170x100 and 340x200 cells
 #      per unit, profiles and fields on 170 x 100 (h = 0.01);
 #   2. the lift convergence study at 18 degrees on 85x50, 170x100, 340x200, 680x400 cells per

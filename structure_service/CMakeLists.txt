@@ -1,4 +1,4 @@
-# The rod solver (issue 3): numerics only (no files, no protobuf, no sockets) in thinfsi_rod; the
+# The rod solver: numerics only (no files, no protobuf, no sockets) in thinfsi_rod; the
 # case file and HDF5 output live in app/ with the structure_run executable.
 file(GLOB ROD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(thinfsi_rod STATIC ${ROD_SOURCES})

@@ -1,6 +1,6 @@
-// The baseline of the messaging target (issue 5): a coupled case's steps in ONE process, calling
+// The baseline of the messaging target: a coupled case's steps in ONE process, calling
 // the same model classes the services wrap (fluid_service::CoupledFluid, structure_service::
-// CoupledRod) in the order of CoupledRun::held_step / CoupledRun::step (ALGORITHM.md section 0,
+// CoupledRod) in the order of CoupledRun::held_step / CoupledRun::step (docs/method.md section 0,
 // the paper's Algorithm 1), with the coordinator's own dt functions. What a run through the
 // services costs on top of this is the messaging (scripts/bench_messaging.sh, docs/performance.md
 // "Messaging").

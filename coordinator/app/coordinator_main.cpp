@@ -1,4 +1,4 @@
-// coordinator: drives a coupled case over the protocol (ALGORITHM.md section 0).
+// coordinator: drives a coupled case over the protocol (docs/method.md section 0).
 //
 //   coordinator --case CASE.textproto --fluid ENDPOINT --structure ENDPOINT
 //               [--set key=value]... [--out DIR] [--max-steps N] [--resume] [--quiet]
@@ -114,7 +114,7 @@ int describe(const thinfsi::CoupledCase& c, const std::string& out) {
   std::cout << "structure_args=" << g.str() << "\n"
             << "mass_per_length=" << st.material().density() * st.section().area() << "\n"
             << "out=" << out << "\n";
-  // A rod held and then released (the paper's flexible case, ALGORITHM.md 4.2): the launcher runs
+  // A rod held and then released (the paper's flexible case, docs/method.md 4.2): the launcher runs
   // scripts/analyze_flexible.py at the end, which adds the case's figures to summary.json.
   if (c.hold().enabled() && solver == "rod") std::cout << "analysis=flexible\n";
   return 0;

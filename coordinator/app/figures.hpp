@@ -1,6 +1,6 @@
 // The figures a run reports in summary.json: the load on the structure from the face pressures
 // at its quadrature points, and for the plate case the exact oblique-shock / Prandtl-Meyer values
-// beside the computed ones (ALGORITHM.md 4.1).
+// beside the computed ones (docs/method.md 4.1).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// The coupled step (ALGORITHM.md section 0, the paper's Algorithm 1).
+// The coupled step (docs/method.md section 0, the paper's Algorithm 1).
 #include "coordinator/coupled_step.hpp"
 
 #include "coupling/errors.hpp"

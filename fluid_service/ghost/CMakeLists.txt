@@ -1,4 +1,4 @@
-# The ghost fluid method for thin open rods (ALGORITHM.md 3): a StageHook of the fluid solver.
+# The ghost fluid method for thin open rods (docs/method.md 3): a StageHook of the fluid solver.
 file(GLOB GHOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(thinfsi_ghost STATIC ${GHOST_SOURCES})
 target_include_directories(thinfsi_ghost PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,4 +1,4 @@
-// Halo filling for the four domain sides (ALGORITHM.md section 1, boundary conditions).
+// Halo filling for the four domain sides (docs/method.md section 1, boundary conditions).
 #include "fluid/boundary.hpp"
 
 #include <stdexcept>

@@ -1,5 +1,5 @@
 // Newmark stepping solved by Newton-Raphson, the static solve, the initial acceleration
-// (ALGORITHM.md section 2, paper eqs. 11-13; see newmark.hpp).
+// (docs/method.md section 2, paper eqs. 11-13; see newmark.hpp).
 #include <algorithm>
 #include <cmath>
 #include <functional>

@@ -1,4 +1,4 @@
-# Tests of issue 5 (co-simulation): the codec, the protocol in one process over inproc://, and
+# Tests of the co-simulation: the codec, the protocol in one process over inproc://, and
 # real service processes over localhost tcp.
 add_executable(cosim_protocol_tests codec_test.cpp protocol_test.cpp lookahead_test.cpp
                                    service_args_test.cpp)

@@ -1,4 +1,4 @@
-// The paper's flexible case (ALGORITHM.md 4.2) in short, through the launcher and the real
+// The paper's flexible case (docs/method.md 4.2) in short, through the launcher and the real
 // services: cases/flexible_short.textproto, 130 x 240 cells, 2 ms held, 2.5 ms after the release.
 // The rod must move downstream in one piece, with finite flow and structure, and its energy must
 // do what the Newmark parameters say: gamma = 1 dissipates (the work done by the flow exceeds the

@@ -1,4 +1,4 @@
-// Exact oblique-shock and Prandtl-Meyer values against the table of ALGORITHM.md 4.1.
+// Exact oblique-shock and Prandtl-Meyer values against the table of docs/method.md 4.1.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The coupled step of ALGORITHM.md section 0 (the paper's Algorithm 1), driven over the
+// The coupled step of docs/method.md section 0 (the paper's Algorithm 1), driven over the
 // protocol: CoupledRun::step() is the whole algorithm, one step from t_n to t_n+1.
 #pragma once
 
@@ -37,7 +37,7 @@ struct Load {
 Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p);
 
 // Where the fluid samples the load: the structure's quadrature points, their normals and the
-// offset h_s / 2 to each face (ALGORITHM.md section 3, last item).
+// offset h_s / 2 to each face (docs/method.md section 3, last item).
 cosim::PressureQuery pressure_query(const InterfaceState& rod);
 
 enum class Limiter { fluid_cfl, boundary, structure, output };

@@ -12,7 +12,7 @@
 
 namespace thinfsi::cosim {
 
-// The fluid (issue 1 + the ghost fluid of issue 4). Calls of one coupled step, in order:
+// The fluid (the Euler solver with the ghost fluid). Calls of one coupled step, in order:
 // set_interface, pressures, stable_dt, advance (docs/protocol.md, "A coupled step").
 class FluidModel {
  public:
@@ -23,7 +23,7 @@ class FluidModel {
 
   // The rod at t_n: build the level set phi = distance - h_s/2 in the band, extrapolate the
   // current flow into the ghost cells of both sides and reconstruct the ghost velocities
-  // (ALGORITHM.md section 3). Called before every advance.
+  // (docs/method.md section 3). Called before every advance.
   virtual void set_interface(const InterfaceGeometry& geometry) = 0;
 
   // The stable step of the current state, dt_CFL [s].
@@ -51,7 +51,7 @@ class FluidModel {
   }
 };
 
-// The structure (the rod of issue 3, a rigid body, ...). Calls of one coupled step, in order:
+// The structure (the rod, a rigid body, ...). Calls of one coupled step, in order:
 // (interface, quadrature), set_pressures, advance.
 class StructureModel {
  public:

@@ -1,4 +1,4 @@
-// plate_run: Mach 1.8 flow past a fixed thin plate (ALGORITHM.md 4.1) with the ghost fluid
+// plate_run: Mach 1.8 flow past a fixed thin plate (docs/method.md 4.1) with the ghost fluid
 // method, run to a steady state; writes the profiles and the face pressures as CSV.
 //
 //   plate_run --alpha 18 --nx 170 --ny 100 --flux roe --tol 1e-3 --out runs/plate_18_170

@@ -1,4 +1,4 @@
-// Narrow band construction and same-side tests (ALGORITHM.md 3, eqs. 24-25).
+// Narrow band construction and same-side tests (docs/method.md 3, eqs. 24-25).
 #include "ghost/band.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The two-sided ghost fluid method (ALGORITHM.md 3). See ghost_fluid.hpp and docs/ghost.md.
+// The two-sided ghost fluid method (docs/method.md 3). See ghost_fluid.hpp and docs/ghost.md.
 #include "ghost/ghost_fluid.hpp"
 
 #include "fluid/muscl.hpp"

@@ -1,4 +1,4 @@
-// Domain boundary conditions, one per side (ALGORITHM.md section 1).
+// Domain boundary conditions, one per side (docs/method.md section 1).
 #pragma once
 
 #include "fluid/gas.hpp"

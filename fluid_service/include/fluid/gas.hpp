@@ -1,4 +1,4 @@
-// Perfect gas and the state vectors of the 2D Euler equations (ALGORITHM.md section 1).
+// Perfect gas and the state vectors of the 2D Euler equations (docs/method.md section 1).
 //
 //   U = (rho, rho u, rho v, rho E),  p = (gamma - 1) rho e,  E = e + (u^2 + v^2) / 2.
 #pragma once

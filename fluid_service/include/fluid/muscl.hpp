@@ -1,4 +1,4 @@
-// MUSCL reconstruction with Van Leer limiting of the characteristic variables (ALGORITHM.md 1).
+// MUSCL reconstruction with Van Leer limiting of the characteristic variables (docs/method.md 1).
 //
 // The slopes of the primitive variables W = (rho, u, v, p) are projected on the characteristic
 // variables of the face-normal direction x, evaluated at the cell (c = sound speed there):

@@ -1,4 +1,4 @@
-// The 2D Euler finite-volume solver (ALGORITHM.md section 1): MUSCL with characteristic Van Leer
+// The 2D Euler finite-volume solver (docs/method.md section 1): MUSCL with characteristic Van Leer
 // limiting, a selectable numerical flux, the paper's midpoint RK2, CFL time step.
 //
 //   dU_ij/dt = L(U)_ij = (F_{i-1/2,j} - F_{i+1/2,j}) / dx + (G_{i,j-1/2} - G_{i,j+1/2}) / dy
@@ -48,7 +48,7 @@ class NonPhysicalState : public std::runtime_error {
   long step_;
 };
 
-// Hook for an immersed thin boundary (the ghost fluid method of ALGORITHM.md section 3). The
+// Hook for an immersed thin boundary (the ghost fluid method of docs/method.md section 3). The
 // solver calls it in every RK stage; without a hook the solver is the plain Euler solver.
 class StageHook {
  public:

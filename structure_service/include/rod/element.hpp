@@ -1,4 +1,4 @@
-// The co-rotational rod element (ALGORITHM.md section 2): energy, internal force, consistent
+// The co-rotational rod element (docs/method.md section 2): energy, internal force, consistent
 // tangent.
 //
 // An element joins nodes a = 1, 2 with dofs q = (x1, y1, theta1, x2, y2, theta2). In its reference

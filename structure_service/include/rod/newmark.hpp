@@ -1,4 +1,4 @@
-// Newmark time integration of M a + F_int(x) = F_ext (ALGORITHM.md section 2, paper eq. 11):
+// Newmark time integration of M a + F_int(x) = F_ext (docs/method.md section 2, paper eq. 11):
 //
 //   x_n+1 = x_n + dt v_n + dt^2 [ (1/2 - beta) a_n + beta a_n+1 ],
 //   v_n+1 = v_n + dt [ (1 - gamma) a_n + gamma a_n+1 ],

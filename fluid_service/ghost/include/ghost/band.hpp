@@ -1,5 +1,5 @@
 // Narrow band around a thin rod: unsigned distance to the centerline, level set
-// phi = distance - h_s / 2, closest point, and the pseudo-sign of eq. (25) (ALGORITHM.md 3).
+// phi = distance - h_s / 2, closest point, and the pseudo-sign of eq. (25) (docs/method.md 3).
 //
 // Construction rasterises each segment's thickened neighbourhood column by column (or row by row
 // for steep segments), so the cells visited are O(band cells + segments): never cells x segments.
@@ -46,7 +46,7 @@ class Band {
   // This version tests every segment; crosses_near() tests those near two closest segments.
   bool crosses(Vec2 a, Vec2 b) const;
   bool crosses_near(Vec2 a, Vec2 b, int seg_a, int seg_b) const;
-  // Same side (ALGORITHM.md 3): the segment between the two cell centres does not cross the
+  // Same side (docs/method.md 3): the segment between the two cell centres does not cross the
   // thickened rod. Cells outside the band are on the same side as every cell within two cells
   // of them (the band is wider than the stencil). See docs/ghost.md on the sign condition.
   bool same_side(int i0, int j0, int i1, int j1) const;

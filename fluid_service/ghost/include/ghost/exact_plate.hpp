@@ -1,4 +1,4 @@
-// Exact supersonic flat-plate solution (ALGORITHM.md 4.1): an attached oblique shock on the
+// Exact supersonic flat-plate solution (docs/method.md 4.1): an attached oblique shock on the
 // windward face, a Prandtl-Meyer expansion on the leeward face, both centred at the leading edge,
 // and the trailing-edge wave pair (shock above, expansion below) that makes pressure and flow
 // direction continuous across the wake's slip line. Also the piston problem (a wall pushed into

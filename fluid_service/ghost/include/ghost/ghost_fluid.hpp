@@ -1,4 +1,4 @@
-// The two-sided ghost fluid method for a thin open rod (ALGORITHM.md 3; the paper's eqs. 22-25)
+// The two-sided ghost fluid method for a thin open rod (docs/method.md 3; the paper's eqs. 22-25)
 // as a fluid::StageHook. Each RK stage:
 //   before_fluxes:    gather the real (rho, u, v, p) of the band cells; extrapolate each side
 //                     across the rod (eq. 22) into a sparse ghost store; reconstruct the ghost

@@ -1,4 +1,4 @@
-// What the rod gives the fluid (ALGORITHM.md 3): its centerline as a polyline from node 0 to
+// What the rod gives the fluid (docs/method.md 3): its centerline as a polyline from node 0 to
 // node N, the velocity of each node, and its thickness h_s. The same data the structure solver
 // reports, so the ghost fluid method runs with a rigid or prescribed-motion rod as well.
 //

@@ -1,5 +1,5 @@
 // Drivers that build a fluid::Solver with the ghost fluid hook directly (no case files): the
-// supersonic flat plate of ALGORITHM.md 4.1 and the piston problem. Used by the tests, the
+// supersonic flat plate of docs/method.md 4.1 and the piston problem. Used by the tests, the
 // benchmark, plate_run and scripts/validate_plate.sh.
 //
 // Units: rho_inf = 1, a_inf = 1, p_inf = 1 / gamma, so pressures scaled by rho a^2 and the
