@@ -1,5 +1,5 @@
-// What one ZeroMQ message costs on this machine: the floor under the messaging target (docs/performance.md
-// "Messaging", "The floor").
+// What one ZeroMQ message costs on the machine it runs on: the floor under the messaging target
+// (docs/performance.md "Messaging", "The floor").
 //
 //   bench_zmq_roundtrip [--round-trips N] [--bytes B] [--endpoint tcp://127.0.0.1:*]
 //
