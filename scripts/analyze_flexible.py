@@ -629,7 +629,7 @@ def print_report(rep):
 
 
 def headline(rep):
-    """The figures the issue asks of a run of this case, for summary.json's "flexible" block."""
+    """The headline figures of a run of this case, for summary.json's "flexible" block."""
     H, W, M, F, C, T = (rep["held"], rep["waves_meet"], rep["max_deflection"], rep["final_shape"],
                         rep["checks"], rep.get("shock_track", {}))
     P = PAPER

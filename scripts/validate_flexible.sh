@@ -4,7 +4,7 @@
 #   1. the case on its grid, 260 x 480 (h = 2 cm): about a minute;
 #   2. the same on a grid twice as fine, 520 x 960 (h = 1 cm): about 10 minutes on 2 cores;
 #   3. scripts/analyze_flexible.py on both, and a table of the event times side by side with their
-#      relative difference (the issue asks for "the same event times within a few percent").
+#      relative difference (the aim: the same event times within a few percent).
 # Not part of the tests (CI): run it by hand; docs/validation.md quotes its output.
 #
 # Usage: scripts/validate_flexible.sh [OUT_DIR]     (default /tmp/thinfsi_flexible)

@@ -55,7 +55,7 @@ TipExact exact_elastica(double alpha) {
 }
 
 // 20 elements, the paper's section (E A L^2 / E I = 4.4e5, so the axial strain P/EA ~ 1e-5 is
-// negligible against the 0.5% tolerance of the issue). Loads rotate the tip by 55 and 75 degrees.
+// negligible against the 0.5 % tolerance). Loads rotate the tip by 55 and 75 degrees.
 TEST(RodElastica, CantileverTipLoadMatchesExactElastica) {
   for (double alpha : {3.0, 10.0}) {
     const TipExact ex = exact_elastica(alpha);
