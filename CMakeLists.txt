@@ -66,6 +66,7 @@ endif()
 if(TARGET thinfsi_coupling AND TARGET thinfsi_rod_app)
   add_subdirectory(structure_service/service)
 endif()
+add_subdirectory(python)  # the Python package (python/README.md)
 
 if(THINFSI_BUILD_TESTS)
   enable_testing()

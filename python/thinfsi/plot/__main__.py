@@ -1,0 +1,8 @@
+import sys
+
+from .. import interpreter
+
+interpreter.require("plot_run", ["numpy", "h5py", "matplotlib"])
+from .cli import main  # noqa: E402
+
+sys.exit(main())
