@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libprotobuf-dev protobuf-compiler libzmq3-dev cppzmq-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf
+  python3-pip python3-setuptools python3-wheel python3-venv
 )
 missing=()
 for p in "${packages[@]}"; do

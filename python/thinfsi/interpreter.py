@@ -53,10 +53,17 @@ def missing_in(python, modules):
     return r.stdout.split() if r.returncode == 0 else list(modules)
 
 
+def _key(path):
+    """Two paths of one interpreter have the same key. Only the folder's links are resolved: a
+    venv's python3 links to the interpreter it was made from but has its own modules."""
+    return os.path.join(os.path.realpath(os.path.dirname(os.path.abspath(path))),
+                        os.path.basename(path))
+
+
 def candidates():
     """Other interpreters to try: $THINFSI_PYTHON, Debian's /usr/bin/python3, then each python3
     on PATH; the running one and duplicates left out."""
-    seen = {os.path.realpath(sys.executable)}
+    seen = {_key(sys.executable)}
     found = []
     names = [os.environ.get("THINFSI_PYTHON", ""), "/usr/bin/python3"]
     for d in os.environ.get("PATH", "").split(os.pathsep):
@@ -65,8 +72,8 @@ def candidates():
         if not n:
             continue
         path = shutil.which(n) if os.sep not in n else (n if os.access(n, os.X_OK) else None)
-        if path and os.path.realpath(path) not in seen:
-            seen.add(os.path.realpath(path))
+        if path and _key(path) not in seen:
+            seen.add(_key(path))
             found.append(path)
     return found
 
@@ -93,7 +100,7 @@ def require(prog, modules):
     if not lack:
         return
     report = [f"{sys.executable} (Python {sys.version.split()[0]}) lacks {', '.join(lack)}"]
-    debian = lack if os.path.realpath(sys.executable) == os.path.realpath("/usr/bin/python3") else None
+    debian = lack if _key(sys.executable) == _key("/usr/bin/python3") else None
     if not os.environ.get(_AGAIN):
         for python in candidates():
             other = missing_in(python, modules)
@@ -107,10 +114,11 @@ def require(prog, modules):
                 cmd = _command(python)
                 os.execve(cmd[0], cmd, env)
             report.append(f"{python} lacks {', '.join(other)}")
-            if os.path.realpath(python) == os.path.realpath("/usr/bin/python3"):
+            if _key(python) == _key("/usr/bin/python3"):
                 debian = other
     print(f"{prog}: error: no Python interpreter here has {', '.join(modules)}: "
-          + "; ".join(report) + f". Debian: {install_hint(debian or lack)} (for /usr/bin/python3), or run "
+          + "; ".join(report) + f". Debian: {install_hint(debian or lack)}"
+          + (" (for /usr/bin/python3)" if debian else "") + ", or run "
           "with an interpreter that has them (THINFSI_PYTHON=/path/to/python3)",
           file=sys.stderr)
     sys.exit(2)
