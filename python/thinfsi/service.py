@@ -20,6 +20,7 @@ import os
 import signal
 import sys
 import time
+import warnings
 
 from . import __version__, protocol
 
@@ -137,8 +138,11 @@ class StructureService:
                                   f"a request must be one frame; this one had {len(frames)}")
             request = pb.Envelope()
             try:
-                request.ParseFromString(frames[0])
-            except Exception:  # DecodeError, or a RuntimeWarning-free failure of the C parser
+                with warnings.catch_warnings():
+                    # a stray end-group tag only warns ("not all data was converted")
+                    warnings.simplefilter("error", RuntimeWarning)
+                    request.ParseFromString(frames[0])
+            except Exception:  # DecodeError, that warning, ...
                 return self.error(pb.ERROR_MALFORMED, f"{len(frames[0])} bytes that do not parse "
                                   "as a thinfsi.coupling.Envelope")
             return self.checked(request)

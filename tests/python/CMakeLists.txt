@@ -10,10 +10,14 @@ add_test(NAME python_run_reader
 add_test(NAME python_structure_service
          COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/test_structure_service.py ${PROJECT_SOURCE_DIR}
                  ${THINFSI_PYTHON_ROOT})
+add_test(NAME python_structure_service_fuzz
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/test_service_fuzz.py ${PROJECT_SOURCE_DIR}
+                 ${THINFSI_PYTHON_ROOT})
 add_test(NAME python_package_install
          COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/test_install.py ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR} ${THINFSI_PYTHON_INSTALL_DIR} $<TARGET_FILE:protobuf::protoc>)
-set_tests_properties(python_run_reader python_structure_service python_package_install
+set_tests_properties(python_run_reader python_structure_service python_structure_service_fuzz
+                     python_package_install
                      PROPERTIES LABELS python TIMEOUT 120)
 
 if(TARGET coordinator AND TARGET fluid_service AND TARGET structure_service)
