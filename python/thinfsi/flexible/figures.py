@@ -2,13 +2,10 @@
 import math
 import os
 
-import matplotlib
-import matplotlib.pyplot as plt
+from ..plot import cli as plot_cli  # first: it selects matplotlib's file-only backend
+import matplotlib.pyplot as plt  # noqa: E402
 
-from ..plot import cli as plot_cli
-from . import PAPER, PROG, THETA_FRONT
-
-matplotlib.use("Agg")
+from . import PAPER, PROG, THETA_FRONT  # noqa: E402
 
 
 def history_png(rep, path):

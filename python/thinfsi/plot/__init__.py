@@ -9,3 +9,10 @@ scripts/plot_run.py.
 
 Built on thinfsi.run; needs numpy, h5py and matplotlib (Pillow for the GIF).
 """
+
+try:  # pictures are written to files: no display needed, whatever the machine's default backend
+    import matplotlib
+
+    matplotlib.use("Agg")
+except ImportError:  # the command line says what is missing (thinfsi.interpreter)
+    pass

@@ -1,12 +1,9 @@
 """What the pictures share: the messages, the run's units and the free-stream reference."""
 import sys
 
-import matplotlib
 import numpy as np
 
-matplotlib.use("Agg")
-
-from ..run import RunError  # noqa: E402
+from ..run import RunError
 
 PROG = "plot_run"
 
