@@ -31,7 +31,8 @@ def find_protoc(protoc=None):
     if not found or not (os.path.isfile(found) or shutil.which(found)):
         raise GenerationError(
             f"protoc not found{' at ' + repr(protoc) if protoc else ''}: the protocol bindings are "
-            "generated with it (Debian: apt-get install protobuf-compiler), or set PROTOC=/path/to/protoc")
+            "generated with it (Debian: apt-get install protobuf-compiler), or set "
+            "PROTOC=/path/to/protoc")
     return found
 
 

@@ -123,9 +123,10 @@ class StructureService:
     def violation(self, request, expected, accepted):
         kind = request.WhichOneof("body")
         received = self.pb.Envelope.DESCRIPTOR.fields_by_name[kind].number
+        name = enum_name(self.pb.MessageKind, received, "KIND_")
         return self.error(self.pb.ERROR_PROTOCOL_VIOLATION,
-                          f"{self.origin()} cannot take {enum_name(self.pb.MessageKind, received, 'KIND_')} "
-                          f"now; it accepts {accepted}", request, expected, received)
+                          f"{self.origin()} cannot take {name} now; it accepts {accepted}",
+                          request, expected, received)
 
     # ---------------------------------------------------------------------------- the request
     def handle(self, frames):

@@ -15,7 +15,8 @@ add_test(NAME python_structure_service_fuzz
                  ${THINFSI_PYTHON_ROOT})
 add_test(NAME python_package_install
          COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/test_install.py ${PROJECT_SOURCE_DIR}
-                 ${PROJECT_BINARY_DIR} ${THINFSI_PYTHON_INSTALL_DIR} $<TARGET_FILE:protobuf::protoc>)
+                 ${PROJECT_BINARY_DIR} ${THINFSI_PYTHON_INSTALL_DIR} $<TARGET_FILE:protobuf::protoc>
+                 ${CMAKE_COMMAND})
 set_tests_properties(python_run_reader python_structure_service python_structure_service_fuzz
                      python_package_install
                      PROPERTIES LABELS python TIMEOUT 120)

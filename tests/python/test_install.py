@@ -2,7 +2,7 @@
 """The package installed two ways and imported from a folder outside the repository, with its
 protocol bindings found inside the installed package; and the scripts' choice of interpreter.
 
-    test_install.py SOURCE_DIR BUILD_DIR SITE_DIR PROTOC
+    test_install.py SOURCE_DIR BUILD_DIR SITE_DIR PROTOC CMAKE
       SITE_DIR: where `cmake --install` puts the package, relative to the prefix
 
 1. `cmake --install BUILD_DIR --component python --prefix TMP/prefix`;
@@ -19,7 +19,7 @@ import subprocess
 import sys
 import tempfile
 
-source, build, site, protoc = sys.argv[1:5]
+source, build, site, protoc, cmake = sys.argv[1:6]
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fake_run  # noqa: E402
 
@@ -32,7 +32,8 @@ from thinfsi.flexible import cli as flexible_cli
 root = sys.argv[1]
 assert os.path.realpath(thinfsi.__file__).startswith(os.path.realpath(root)), thinfsi.__file__
 pb = p.load()
-assert os.path.realpath(p.location()) == os.path.realpath(os.path.join(root, "thinfsi", "_proto")), p.location()
+bindings = os.path.realpath(os.path.join(root, "thinfsi", "_proto"))
+assert os.path.realpath(p.location()) == bindings, p.location()
 from thinfsi._proto import coupled_case_pb2
 env = pb.Envelope(protocol_version=pb.PROTOCOL_VERSION_CURRENT, sequence=3)
 env.advance.dt = 0.5
@@ -77,7 +78,7 @@ def main():
         os.makedirs(elsewhere)
 
         prefix = os.path.join(tmp, "prefix")
-        run(["cmake", "--install", build, "--component", "python", "--prefix", prefix])
+        run([cmake, "--install", build, "--component", "python", "--prefix", prefix])
         check_installed(os.path.join(prefix, site), elsewhere, "cmake --install")
 
         copy = os.path.join(tmp, "src")
@@ -102,7 +103,8 @@ def main():
         assert os.path.isfile(os.path.join(folder, "plots", "history.png"))
         r = run([python, script, folder], env=dict(clean_env(None), THINFSI_PYTHON_AGAIN="1"),
                 cwd=elsewhere, code=2)
-        assert f"{python} (Python" in r.stderr and "lacks numpy, h5py, matplotlib" in r.stderr, r.stderr
+        assert f"{python} (Python" in r.stderr, r.stderr
+        assert "lacks numpy, h5py, matplotlib" in r.stderr, r.stderr
         assert "apt-get install python3-numpy python3-h5py python3-matplotlib" in r.stderr, r.stderr
         print("a Python without numpy: plot_run.py ran itself again with one that has it; told "
               "not to, it named what it lacks")

@@ -71,7 +71,8 @@ def main():
         assert m.time == 0.5 and m.step == 20 and list(m["w"]) == [0.5, 0.25]
         with open(run.file("out_00003.structure.csv"), "w") as fh:
             fh.write("# time 0.5 step 20\nx,y\n1,2\n1,oops\n")
-        refused(lambda: run.structure_output(3), "out_00003.structure.csv", "line 4", "not a number")
+        refused(lambda: run.structure_output(3), "out_00003.structure.csv", "line 4",
+                "not a number")
         with open(run.file("out_00004.structure.csv"), "w") as fh:
             fh.write("# time 0.5 step 20\nnx,ny\n1,0\n")
         assert run.structure_output(4).points is None  # nothing to draw

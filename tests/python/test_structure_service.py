@@ -118,7 +118,8 @@ def bad_requests(sock, tmp):
     r = request(sock, envelope(ack=pb.Ack()))  # a reply kind as a request
     refused(r, pb.ERROR_PROTOCOL_VIOLATION, "cannot take ACK", expected=pb.KIND_SET_PRESSURES,
             received=pb.KIND_ACK)
-    r = request(sock, envelope(set_pressures=pb.SetPressures(p_plus=[1.0] * 10, p_minus=[0.0] * 10)))
+    ten = pb.SetPressures(p_plus=[1.0] * 10, p_minus=[0.0] * 10)
+    r = request(sock, envelope(set_pressures=ten))
     refused(r, pb.ERROR_INVALID_ARGUMENT, "send GET_INTERFACE first")
     r = request(sock, envelope(advance=pb.Advance(dt=1e-3)))
     refused(r, pb.ERROR_PROTOCOL_VIOLATION, "SET_PRESSURES first", expected=pb.KIND_SET_PRESSURES,
@@ -135,7 +136,8 @@ def bad_requests(sock, tmp):
     refused(r, pb.ERROR_INVALID_ARGUMENT, "finite dt > 0; got -1.0")
     r = request(sock, envelope(restore=pb.Restore(path=os.path.join(tmp, "absent"))))
     refused(r, pb.ERROR_MODEL_FAILURE, "No such file", "absent")
-    for text, words in (("{oops", "is not JSON"), (json.dumps({"time": 0}), "not a membrane's state"),
+    for text, words in (("{oops", "is not JSON"),
+                        (json.dumps({"time": 0}), "not a membrane's state"),
                         (json.dumps({"time": 0, "step": 0, "work": 0, "w": [0] * 3, "v": [0] * 3}),
                          "for 3 nodes, this membrane has 11")):
         path = os.path.join(tmp, "broken.json")

@@ -123,7 +123,8 @@ def plot(argv):
         ref = p_inf if a.field == "p" else (free_stream(snaps[0], dataset) if normalised else 1.0)
         units = Units(p_inf, max(s.time for s in snaps))
     else:
-        tmax = np.nanmax(history["time"]) + t_hold if history and history.rows and "time" in history else 1.0
+        steps = history is not None and history.rows > 0 and "time" in history
+        tmax = np.nanmax(history["time"]) + t_hold if steps else 1.0
         # no snapshot to take p_inf from: --p-inf, or guess SI from a short clock
         units = Units(a.p_inf if a.p_inf else (1e5 if tmax < 0.1 else 1.0), tmax)
 

@@ -16,6 +16,7 @@ FIELDS = {  # option -> (dataset, file prefix, label, normalised by the free str
 
 
 def time_name(t, taken):
+    """The time as a file name part: five decimals, more where a name is taken already."""
     for digits in (5, 7, 9, 12):
         name = f"{t:.{digits}f}"
         if name not in taken:
@@ -24,6 +25,7 @@ def time_name(t, taken):
 
 
 def figure_size(xlim, ylim):
+    """Inches for a picture of the window at equal aspect, with room for the colour bar."""
     lx, ly = xlim[1] - xlim[0], ylim[1] - ylim[0]
     longest = 6.0
     w, h = (longest, longest * ly / lx) if lx >= ly else (longest * lx / ly, longest)
@@ -118,6 +120,7 @@ class FieldPlotter:
 
 
 def nearest(snaps, times):
+    """The snapshot nearest each time (each once), saying which it took."""
     chosen = []
     for t in times:
         s = min(snaps, key=lambda s: abs(s.time - t))
