@@ -3,6 +3,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -30,7 +31,7 @@ inline std::string slurp(const fs::path& p) {
 }
 
 inline fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("thinfsi_coupled_" + name);
+  const fs::path d = fs::temp_directory_path() / ("thinfsi_coupled_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
