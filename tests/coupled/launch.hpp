@@ -31,7 +31,8 @@ inline std::string slurp(const fs::path& p) {
 }
 
 inline fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("thinfsi_coupled_" + std::to_string(::getpid()) + "_" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("thinfsi_coupled_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
