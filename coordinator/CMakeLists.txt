@@ -6,8 +6,13 @@ target_link_libraries(thinfsi_coordinator_lib PUBLIC thinfsi_coupling PRIVATE th
 
 # The coordinator executable (case file -> a run over the protocol).
 if(TARGET thinfsi_ghost)
+  # The whole coupled case checked by the services' own readers (fluid_app, rod_app).
+  add_library(thinfsi_case_check STATIC app/case_check.cpp)
+  target_include_directories(thinfsi_case_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
+  target_link_libraries(thinfsi_case_check PUBLIC thinfsi_fluid_app thinfsi_rod_app thinfsi_common
+                                                  thinfsi_proto PRIVATE thinfsi_warnings)
   add_executable(coordinator app/coordinator_main.cpp app/figures.cpp app/history_h5.cpp)
   target_include_directories(coordinator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
-  target_link_libraries(coordinator PRIVATE thinfsi_coordinator_lib thinfsi_common thinfsi_proto
-                                            thinfsi_ghost thinfsi_warnings)
+  target_link_libraries(coordinator PRIVATE thinfsi_coordinator_lib thinfsi_case_check thinfsi_common
+                                            thinfsi_proto thinfsi_ghost thinfsi_warnings)
 endif()

@@ -6,6 +6,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -84,12 +85,22 @@ void parse_text_proto(const std::string& text, const std::string& origin, pb::Me
 }
 
 void load_text_proto(const std::string& path, pb::Message& msg) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw CaseError(path + ": is a folder, not a case file; give a .textproto file, e.g. " +
+                    "cases/plate_18.textproto");
   std::ifstream in(path);
   if (!in)
     throw CaseError(path + ": cannot open the case file (does it exist and is it readable?)");
   std::stringstream buf;
   buf << in.rdbuf();
+  if (in.bad()) throw CaseError(path + ": cannot read the case file");
   parse_text_proto(buf.str(), path, msg);
+  // No case of any schema is complete with every key at its default: an empty file (or one of
+  // comments only) would otherwise be refused for the first key some check happens to look at.
+  if (msg.ByteSizeLong() == 0)
+    throw CaseError(path + ": the case file sets no keys (it is empty or holds only comments); " +
+                    "see cases/*.textproto for complete cases");
 }
 
 void apply_override(pb::Message& msg, const std::string& assignment) {

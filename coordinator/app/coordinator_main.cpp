@@ -18,6 +18,7 @@
 #include <limits>
 #include <sstream>
 
+#include "case_check.hpp"
 #include "common/case_file.hpp"
 #include "coordinator/run.hpp"
 #include "coupled_case.pb.h"
@@ -120,23 +121,6 @@ int describe(const thinfsi::CoupledCase& c, const std::string& out) {
   return 0;
 }
 
-std::string check_case(const thinfsi::CoupledCase& c) {
-  std::string problems;
-  auto require = [&](bool ok, const std::string& key, const std::string& what) {
-    if (!ok) problems += "\n  " + key + ": " + what;
-  };
-  require(c.end_time() > 0 || c.max_steps() > 0, "end_time",
-          "the coupled phase needs an end: set end_time (or max_steps)");
-  require(c.end_time() >= 0, "end_time", "must be >= 0");
-  require(c.output().interval() >= 0, "output.interval", "must be >= 0");
-  require(c.crossing_fraction() >= 0 && c.crossing_fraction() <= 1, "crossing_fraction",
-          "must be in (0, 1] (0 means 1)");
-  if (c.hold().enabled())
-    require(c.hold().max_time() > 0 || c.hold().max_steps() > 0 || c.hold().tolerance() > 0, "hold",
-            "the held phase needs an end: max_time, max_steps or tolerance");
-  return problems;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,12 +130,9 @@ int main(int argc, char** argv) {
     common::load_text_proto(args.case_path, c);
     for (const auto& o : args.overrides)
       common::apply_override(c, o);
+    coord::check_coupled_case(c, args.case_path);
   } catch (const std::exception& e) {
     std::cerr << "coordinator: " << e.what() << "\n";
-    return 2;
-  }
-  if (const std::string p = check_case(c); !p.empty()) {
-    std::cerr << "coordinator: " << args.case_path << ": invalid case:" << p << "\n";
     return 2;
   }
   const std::string name = c.name().empty() ? "coupled" : c.name();
@@ -159,8 +140,16 @@ int main(int argc, char** argv) {
       !args.out.empty()
           ? args.out
           : (c.output().directory().empty() ? "runs/" + name : c.output().directory());
+  if (const std::string p = coord::output_folder_problem(out); !p.empty()) {
+    std::cerr << "coordinator: " << p << "\n";
+    return 2;
+  }
   if (args.describe) return describe(c, out);
-  std::filesystem::create_directories(out);
+  if (std::error_code ec; !std::filesystem::create_directories(out, ec) && ec) {
+    std::cerr << "coordinator: --out " << out << ": cannot create the folder (" << ec.message()
+              << ")\n";
+    return 2;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 

@@ -55,8 +55,10 @@ std::optional<CheckpointRecord> read_record(const std::string& dir) {
     r.history_lines = std::stoll(field("history_lines"));
     r.middle0_x = std::stod(field("middle0_x"));
     r.middle0_y = std::stod(field("middle0_y"));
-  } catch (const std::invalid_argument&) {
-    throw std::runtime_error(path.string() + ": a value of the checkpoint record is not a number");
+  } catch (const std::logic_error&) {  // std::stoll and friends: invalid_argument, out_of_range
+    throw std::runtime_error(path.string() +
+                             ": a value of the checkpoint record is not a number or out of range; "
+                             "it is damaged (delete it to start over)");
   }
   return r;
 }

@@ -159,7 +159,11 @@ void await_replies(std::span<Connection* const> connections, Duration timeout, b
 ServerSocket::ServerSocket(zmq::context_t& context, const std::string& endpoint)
     : socket_(context, zmq::socket_type::rep) {
   socket_.set(zmq::sockopt::linger, 0);
-  socket_.bind(endpoint);
+  // ZeroMQ binds to an address or an interface name and takes "localhost" for the latter (and
+  // fails with "No such device"); a connect resolves it. Bind what it means: the IPv4 loopback.
+  const std::string host = "tcp://localhost:";
+  socket_.bind(endpoint.rfind(host, 0) == 0 ? "tcp://127.0.0.1:" + endpoint.substr(host.size())
+                                            : endpoint);
 }
 
 std::string ServerSocket::endpoint() const {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/case_checks.hpp"
 #include "common/case_file.hpp"
 #include "coupled_case.pb.h"
 #include "fluid_case.pb.h"
@@ -23,6 +24,7 @@ class Checker {
   void finish() const {
     if (!problems_.empty()) throw CaseError(origin_ + ": invalid case:" + problems_);
   }
+  const std::string& origin() const { return origin_; }
 
  private:
   std::string origin_, problems_;
@@ -93,6 +95,9 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
   ck.require(g.ny() >= 1, "grid.ny", "must be at least 1 (got " + std::to_string(g.ny()) + ")");
   ck.require(g.lx() > 0, "grid.lx", "the domain length must be positive (got " + num(g.lx()) + ")");
   ck.require(g.ly() > 0, "grid.ly", "the domain height must be positive (got " + num(g.ly()) + ")");
+  if (g.nx() >= 1 && g.ny() >= 1)
+    common::require_memory({fluid_memory(g.nx(), g.ny())}, common::available_memory_bytes(),
+                           ck.origin());
   s.grid = {g.nx(),
             g.ny(),
             g.origin().x(),
@@ -186,7 +191,16 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
 
 }  // namespace
 
+common::MemoryPart fluid_memory(int nx, int ny) {
+  const double cells = double(nx + 2 * fluid::kHalo) * double(ny + 2 * fluid::kHalo);
+  return {"fluid: " + std::to_string(kFluidBytesPerCell) + " bytes per cell x " +
+              std::to_string(nx + 2 * fluid::kHalo) + " x " +
+              std::to_string(ny + 2 * fluid::kHalo) + " cells (halo included)",
+          double(kFluidBytesPerCell) * cells};
+}
+
 FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& origin) {
+  common::require_finite(c, origin);  // first: the range checks below would misread nan and inf
   Checker ck(origin);
   FluidSetup s;
   s.name = c.name().empty() ? "fluid" : c.name();
@@ -236,6 +250,7 @@ FluidSetup load_fluid_case(const std::string& path, const std::vector<std::strin
 }
 
 FluidSetup fluid_setup_from(const thinfsi::CoupledCase& c, const std::string& origin) {
+  common::require_finite(c, origin);
   Checker ck(origin);
   FluidSetup s;
   s.name = c.name().empty() ? "coupled" : c.name();

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/case_checks.hpp"
 #include "fluid/solver.hpp"
 
 namespace thinfsi {
@@ -59,6 +60,13 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
 
 // The fluid part of a coupled case (no body, no stop rule: the coordinator owns those).
 FluidSetup fluid_setup_from(const thinfsi::CoupledCase& c, const std::string& origin);
+
+// The memory a fluid of nx x ny cells takes in a run (docs/reliability.md, "Bad inputs"): the
+// solver's four fields of four doubles per cell (state, stage start, primitives, residual), the
+// ghost fluid's dense cell index, and the snapshot buffers, all per cell with the halo; measured
+// 192 bytes per cell.
+inline constexpr int kFluidBytesPerCell = 250;
+common::MemoryPart fluid_memory(int nx, int ny);
 
 // The case a run used, in text format, for the run's folder.
 std::string fluid_case_text(const std::string& path, const std::vector<std::string>& overrides);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/case_file.hpp"
+#include "coupled_case.pb.h"
 #include "rod_case.pb.h"
 
 namespace rod_app {
@@ -27,17 +28,19 @@ std::string pair(double x, double y) {
 
 class Checker {
  public:
-  explicit Checker(std::string origin) : origin_(std::move(origin)) {}
+  // `prefix` goes before every key: "structure." for the rod of a coupled case.
+  Checker(std::string origin, std::string prefix)
+      : origin_(std::move(origin)), prefix_(std::move(prefix)) {}
   void require(bool ok, const std::string& key, const std::string& value,
                const std::string& fix) const {
-    if (!ok) throw CaseError(origin_ + ": " + key + " = " + value + ": " + fix);
+    if (!ok) throw CaseError(origin_ + ": " + prefix_ + key + " = " + value + ": " + fix);
   }
   void positive(double v, const std::string& key, const std::string& fix) const {
     require(std::isfinite(v) && v > 0, key, num(v), "must be > 0 (" + fix + ")");
   }
 
  private:
-  std::string origin_;
+  std::string origin_, prefix_;
 };
 
 rod::Vec2 point(const thinfsi::RodCase::Point& p) {
@@ -45,10 +48,11 @@ rod::Vec2 point(const thinfsi::RodCase::Point& p) {
 }
 
 RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
-                 const std::vector<std::string>& overrides) {
+                 const std::vector<std::string>& overrides, const std::string& prefix = "") {
   for (const std::string& o : overrides)
     common::apply_override(c, o);
-  const Checker check(origin);
+  common::require_finite(c, origin, prefix);
+  const Checker check(origin, prefix);
   RodSetup s;
   s.name = c.name();
   s.case_text = common::to_text(c);
@@ -64,6 +68,15 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
   s.params.material = {c.material().youngs_modulus(), c.material().density()};
   s.params.section = {c.section().area(), c.section().inertia(), c.section().thickness()};
 
+  // The memory before the nodes are made: the rod and, in a standalone run, its records.
+  const auto& nw = c.newmark();
+  auto memory = [&](long nodes) {
+    std::vector<common::MemoryPart> parts{rod_memory(nodes)};
+    if (c.output().interval() >= 1 && nw.dt() > 0 && nw.end_time() >= nw.dt() && prefix.empty())
+      parts.push_back(rod_records_memory(
+          nodes, std::ceil(nw.end_time() / nw.dt() / c.output().interval()) + 2));
+    common::require_memory(parts, common::available_memory_bytes(), origin);
+  };
   const auto& g = c.geometry();
   if (g.has_straight()) {
     const auto& st = g.straight();
@@ -72,6 +85,7 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
     const rod::Vec2 a = point(st.start()), b = point(st.end());
     check.require(std::hypot(b.x - a.x, b.y - a.y) > 0, "geometry.straight.end", pair(b.x, b.y),
                   "must differ from geometry.straight.start");
+    memory(st.n_elements() + 1L);
     s.params.nodes = rod::straight_nodes(a, b, st.n_elements());
   } else if (g.has_polyline()) {
     const auto& pl = g.polyline();
@@ -93,6 +107,7 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
                   "geometry { polyline { points {...} points {...} } }");
   }
 
+  if (g.has_polyline()) memory(long(s.params.nodes.size()));
   const int n_nodes = static_cast<int>(s.params.nodes.size());
   for (int i = 0; i < c.supports_size(); ++i) {
     const auto& sp = c.supports(i);
@@ -106,7 +121,6 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
     s.params.supports.push_back({node, sp.x(), sp.y(), sp.theta()});
   }
 
-  const auto& nw = c.newmark();
   check.require(nw.beta() > 0 && nw.beta() <= 0.5, "newmark.beta", num(nw.beta()),
                 "must lie in (0, 0.5]: 0.25 (trapezoidal, conserves energy) or 0.5 (the paper's, "
                 "with gamma = 1, dissipative)");
@@ -160,6 +174,35 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
 }
 
 }  // namespace
+
+common::MemoryPart rod_memory(long nodes) {
+  return {"rod: " + std::to_string(kRodBytesPerNode) + " bytes per node x " +
+              std::to_string(nodes) + " nodes",
+          double(kRodBytesPerNode) * double(nodes)};
+}
+
+common::MemoryPart rod_records_memory(long nodes, double records) {
+  std::ostringstream what;
+  what << "records: 48 bytes per node x " << nodes << " nodes x " << records << " records";
+  return {what.str(), 48.0 * double(nodes) * records};
+}
+
+RodSetup rod_setup_from(const thinfsi::CoupledCase& c, const std::string& origin) {
+  const auto& st = c.structure();
+  thinfsi::RodCase r;
+  r.set_name(c.name());
+  *r.mutable_material() = st.material();
+  *r.mutable_section() = st.section();
+  *r.mutable_geometry() = st.geometry();
+  *r.mutable_supports() = st.supports();
+  *r.mutable_newmark() = st.newmark();
+  r.mutable_newmark()->set_dt(1.0);  // not used: the coordinator sets each step's dt
+  r.mutable_newmark()->set_end_time(1.0);
+  r.set_quadrature_points_per_element(st.quadrature_points_per_element());
+  r.mutable_output()->set_path("unused.h5");
+  r.mutable_output()->set_interval(1);
+  return convert(r, origin, {}, "structure.");
+}
 
 RodSetup load_rod_case(const std::string& path, const std::vector<std::string>& overrides) {
   thinfsi::RodCase c;

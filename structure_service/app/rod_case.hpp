@@ -7,7 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "common/case_checks.hpp"
 #include "rod/rod.hpp"
+
+namespace thinfsi {
+class CoupledCase;
+}
 
 namespace rod_app {
 
@@ -35,5 +40,19 @@ RodSetup load_rod_case(const std::string& path, const std::vector<std::string>& 
 // The same from text (named `origin` in errors); for tests.
 RodSetup parse_rod_case(const std::string& text, const std::string& origin,
                         const std::vector<std::string>& overrides = {});
+
+// The rod of a coupled case (its `structure` part), checked by the same code with the same
+// messages, its keys named from the coupled case ("structure.material.density"). Its dt and
+// end_time are placeholders: the coordinator sets each step.
+RodSetup rod_setup_from(const thinfsi::CoupledCase& c, const std::string& origin);
+
+// The memory a rod of `nodes` nodes takes in a run (docs/reliability.md, "Bad inputs"): its
+// state, the work vectors of the Newton solve and the banded tangent with its factors, all
+// proportional to the number of dofs (3 per node); measured 1.4 kB per node.
+inline constexpr long kRodBytesPerNode = 2000;
+common::MemoryPart rod_memory(long nodes);
+// A standalone run keeps every record (positions and velocities, 6 doubles per node) until the
+// end.
+common::MemoryPart rod_records_memory(long nodes, double records);
 
 }  // namespace rod_app

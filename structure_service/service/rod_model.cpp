@@ -15,20 +15,7 @@ namespace structure_service {
 namespace cosim = thinfsi::cosim;
 
 rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin) {
-  const auto& s = c.structure();
-  thinfsi::RodCase r;
-  r.set_name(c.name());
-  *r.mutable_material() = s.material();
-  *r.mutable_section() = s.section();
-  *r.mutable_geometry() = s.geometry();
-  *r.mutable_supports() = s.supports();
-  *r.mutable_newmark() = s.newmark();
-  r.mutable_newmark()->set_dt(1.0);  // not used: the coordinator sets each step's dt
-  r.mutable_newmark()->set_end_time(1.0);
-  r.set_quadrature_points_per_element(s.quadrature_points_per_element());
-  r.mutable_output()->set_path("unused.h5");
-  r.mutable_output()->set_interval(1);
-  return rod_app::parse_rod_case(common::to_text(r), origin).params;
+  return rod_app::rod_setup_from(c, origin).params;
 }
 
 CoupledRod::CoupledRod(rod::RodParams params)

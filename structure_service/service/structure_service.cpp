@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     for (const auto& o : overrides)
       common::apply_override(c, o);
     model = std::make_unique<structure_service::CoupledRod>(
-        structure_service::rod_params_of(c, case_path + " (structure)"));
+        structure_service::rod_params_of(c, case_path));
   } catch (const std::exception& e) {
     std::cerr << "structure_service: " << e.what() << "\n";
     return 2;

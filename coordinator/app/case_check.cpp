@@ -1,0 +1,180 @@
+#include "case_check.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include "case_setup.hpp"
+#include "common/case_checks.hpp"
+#include "common/case_file.hpp"
+#include "coupled_case.pb.h"
+#include "rod_case.hpp"
+
+namespace thinfsi::coordinator {
+namespace {
+
+namespace fs = std::filesystem;
+using common::CaseError;
+
+// The rod's interface as the coordinator and the fluid hold it (messages, the polyline, the
+// quadrature); measured 1.5 kB per node for both together.
+constexpr long kInterfaceBytesPerNode = 2000;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Problems of one case, one line each ("\n  key: problem").
+class Problems {
+ public:
+  explicit Problems(std::string origin) : origin_(std::move(origin)) {}
+  void require(bool ok, const std::string& key, const std::string& problem) {
+    if (!ok) text_ += "\n  " + key + ": " + problem;
+  }
+  // Runs one part's own check and keeps its problems, without the origin it repeats.
+  template <class F>
+  void part(F&& check) {
+    try {
+      check();
+    } catch (const CaseError& e) {
+      std::string m = e.what();
+      for (const std::string& head : {origin_ + ": invalid case:", origin_ + ":"}) {
+        if (m.rfind(head, 0) == 0) {
+          m = m.substr(head.size());
+          break;
+        }
+      }
+      if (m.rfind("\n", 0) != 0) m = "\n  " + m.substr(m.find_first_not_of(' '));
+      text_ += m;
+    }
+  }
+  bool any() const { return !text_.empty(); }
+  void finish() const {
+    if (any()) throw CaseError(origin_ + ": invalid case:" + text_);
+  }
+
+ private:
+  std::string origin_, text_;
+};
+
+void check_own_keys(Problems& p, const thinfsi::CoupledCase& c) {
+  for (char ch : c.name())
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.')) {
+      p.require(false, "name",
+                "'" + c.name() +
+                    "': use letters, digits, '_', '-', '.' only (it names the output folder)");
+      break;
+    }
+  p.require(c.end_time() >= 0, "end_time", num(c.end_time()) + ": must be >= 0 (s)");
+  p.require(c.max_steps() >= 0, "max_steps",
+            std::to_string(c.max_steps()) + ": must be >= 0 (0: no limit)");
+  p.require(c.end_time() > 0 || c.max_steps() > 0, "end_time",
+            "the coupled phase needs an end: set end_time (or max_steps)");
+  p.require(c.crossing_fraction() >= 0 && c.crossing_fraction() <= 1, "crossing_fraction",
+            num(c.crossing_fraction()) + ": must be in (0, 1] (0 means 1)");
+  const auto& h = c.hold();
+  p.require(h.max_time() >= 0, "hold.max_time", num(h.max_time()) + ": must be >= 0 (s)");
+  p.require(h.max_steps() >= 0, "hold.max_steps", std::to_string(h.max_steps()) + ": must be >= 0");
+  p.require(h.tolerance() >= 0, "hold.tolerance", num(h.tolerance()) + ": must be >= 0");
+  if (h.enabled())
+    p.require(h.max_time() > 0 || h.max_steps() > 0 || h.tolerance() > 0, "hold",
+              "the held phase needs an end: max_time, max_steps or tolerance");
+  const auto& o = c.output();
+  p.require(o.interval() >= 0, "output.interval",
+            num(o.interval()) + ": must be >= 0 (s; 0: first and last only)");
+  p.require(o.checkpoint_interval() >= 0, "output.checkpoint_interval",
+            num(o.checkpoint_interval()) + ": must be >= 0 (s; 0: at the end only)");
+}
+
+// The rigid and Python structures take only the geometry and the thickness.
+void check_geometry(Problems& p, const thinfsi::CoupledCase::Structure& st) {
+  const auto& g = st.geometry();
+  if (g.has_straight()) {
+    const auto& s = g.straight();
+    p.require(s.start().x() != s.end().x() || s.start().y() != s.end().y(),
+              "structure.geometry.straight.end",
+              "must differ from structure.geometry.straight.start");
+  } else if (g.has_polyline()) {
+    p.require(g.polyline().points_size() >= 2, "structure.geometry.polyline.points",
+              std::to_string(g.polyline().points_size()) + " points: give at least 2");
+  } else {
+    p.require(false, "structure.geometry", "missing; give straight { ... } or polyline { ... }");
+  }
+  p.require(st.section().thickness() >= 0, "structure.section.thickness",
+            num(st.section().thickness()) + ": must be >= 0 (m)");
+}
+
+}  // namespace
+
+void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin,
+                        std::optional<double> available_memory) {
+  // First every number finite: the range checks would misread nan and inf.
+  common::require_finite(c, origin);
+  if (!available_memory) available_memory = common::available_memory_bytes();
+
+  Problems p(origin);
+  check_own_keys(p, c);
+  const std::string solver = c.structure().solver().empty() ? "rod" : c.structure().solver();
+  const bool rod = solver == "rod";
+
+  // The memory of fluid and rod together, before the parts' checks build anything (the rod's
+  // builds a probe rod).
+  const auto& g = c.structure().geometry();
+  const long rod_nodes =
+      g.has_straight() ? g.straight().n_elements() + 1L : long(g.polyline().points_size());
+  if (c.grid().nx() >= 1 && c.grid().ny() >= 1) {
+    std::vector<common::MemoryPart> parts{fluid_app::fluid_memory(c.grid().nx(), c.grid().ny())};
+    if (rod && rod_nodes >= 2) {
+      parts.push_back(rod_app::rod_memory(rod_nodes));
+      parts.push_back({"the interface's copies in the coordinator and the fluid: " +
+                           std::to_string(kInterfaceBytesPerNode) + " bytes per node x " +
+                           std::to_string(rod_nodes) + " nodes",
+                       double(kInterfaceBytesPerNode) * double(rod_nodes)});
+    }
+    bool fits = true;
+    p.part([&] {
+      fits = false;
+      common::require_memory(parts, available_memory, origin);
+      fits = true;
+    });
+    if (!fits) p.finish();
+  }
+
+  p.part([&] { fluid_app::fluid_setup_from(c, origin); });
+  if (rod)
+    p.part([&] { rod_app::rod_setup_from(c, origin); });
+  else if (solver == "rigid" || solver == "python")
+    check_geometry(p, c.structure());
+  else
+    p.require(false, "structure.solver", "'" + solver + "' is not one of: rod, rigid, python");
+  p.finish();
+}
+
+std::string output_folder_problem(const std::string& out) {
+  std::error_code ec;
+  fs::path dir = out;
+  while (!dir.empty() && !fs::exists(dir, ec))
+    dir = dir.parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir, ec))
+    return "--out " + out + ": " + dir.string() +
+           " is a file, not a folder; choose an output folder elsewhere";
+  // Only a file actually created tells (permissions, a read-only file system, root or not).
+  std::string probe = (dir / ".thinfsi-write-test.XXXXXX").string();
+  const int fd = mkstemp(probe.data());
+  if (fd < 0) {
+    const std::string why = std::strerror(errno);
+    return "--out " + out + ": cannot write in " + dir.string() + " (" + why +
+           "); choose another output folder or make this one writable";
+  }
+  close(fd);
+  unlink(probe.c_str());
+  return "";
+}
+
+}  // namespace thinfsi::coordinator

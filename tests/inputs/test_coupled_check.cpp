@@ -1,0 +1,164 @@
+// The whole coupled case checked before anything starts (coordinator/app/case_check.hpp): every
+// bad value named with its key, its value and the rule, with the services' own rules.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "case_check.hpp"
+#include "common/case_file.hpp"
+#include "coupled_case.pb.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kRoot = THINFSI_ROOT;
+const std::string kFlexible = kRoot + "/cases/flexible.textproto";
+constexpr double kMemory = 16e9;  // what the checks are told there is
+
+std::string error_of(const thinfsi::CoupledCase& c) {
+  try {
+    thinfsi::coordinator::check_coupled_case(c, "flexible.textproto", kMemory);
+  } catch (const common::CaseError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+thinfsi::CoupledCase flexible(const std::vector<std::string>& overrides) {
+  thinfsi::CoupledCase c;
+  common::load_text_proto(kFlexible, c);
+  for (const std::string& o : overrides)
+    common::apply_override(c, o);
+  return c;
+}
+
+TEST(CoupledCheck, EveryCoupledCaseShippedPasses) {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(kRoot + "/cases")) {
+    thinfsi::CoupledCase c;
+    std::ifstream in(entry.path());
+    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    if (text.find("\nstructure {") == std::string::npos) continue;
+    common::load_text_proto(entry.path().string(), c);
+    EXPECT_NO_THROW(thinfsi::coordinator::check_coupled_case(c, entry.path().string(), kMemory))
+        << entry.path();
+    ++n;
+  }
+  EXPECT_GE(n, 6);
+}
+
+struct Bad {
+  std::vector<std::string> overrides;
+  std::string expected;  // a line of the message
+};
+
+class CoupledCheckRefuses : public testing::TestWithParam<Bad> {};
+
+TEST_P(CoupledCheckRefuses, NamingTheKeyTheValueAndTheRule) {
+  const std::string e = error_of(flexible(GetParam().overrides));
+  EXPECT_EQ(e.rfind("flexible.textproto: ", 0), 0u) << e;
+  EXPECT_NE(e.find(GetParam().expected), std::string::npos) << e;
+}
+
+const std::string kFinite = ": must be a finite number (inf and nan are not values)";
+
+INSTANTIATE_TEST_SUITE_P(
+    Values, CoupledCheckRefuses,
+    testing::Values(
+        Bad{{"end_time=inf"}, "\n  end_time = inf" + kFinite},
+        Bad{{"grid.lx=inf"}, "\n  grid.lx = inf" + kFinite},
+        Bad{{"grid.origin.x=nan"}, "\n  grid.origin.x = nan" + kFinite},
+        Bad{{"structure.material.youngs_modulus=nan"},
+            "\n  structure.material.youngs_modulus = nan" + kFinite},
+        Bad{{"structure.newmark.beta=nan"}, "\n  structure.newmark.beta = nan" + kFinite},
+        Bad{{"gas.gamma=-1.4"}, "\n  gas.gamma: must be greater than 1 (got -1.4)"},
+        Bad{{"numerics.cfl=5"}, "\n  numerics.cfl: must be in (0, 1] (got 5)"},
+        Bad{{"grid.nx=0"}, "\n  grid.nx: must be at least 1 (got 0)"},
+        Bad{{"structure.material.density=-1"},
+            "\n  structure.material.density = -1: must be > 0 (density in kg/m^3, e.g. 1000)"},
+        Bad{{"structure.newmark.beta=0.7"},
+            "\n  structure.newmark.beta = 0.7: must lie in (0, 0.5]"},
+        Bad{{"structure.quadrature_points_per_element=7"},
+            "\n  structure.quadrature_points_per_element = 7: must lie in 1 .. 4 (0 means 2)"},
+        Bad{{"structure.solver=fem"},
+            "\n  structure.solver: 'fem' is not one of: rod, rigid, python"},
+        Bad{{"end_time=0"}, "\n  end_time: the coupled phase needs an end"},
+        Bad{{"end_time=-1"}, "\n  end_time: -1: must be >= 0 (s)"},
+        Bad{{"max_steps=-5"}, "\n  max_steps: -5: must be >= 0 (0: no limit)"},
+        Bad{{"crossing_fraction=2"}, "\n  crossing_fraction: 2: must be in (0, 1] (0 means 1)"},
+        Bad{{"hold.tolerance=-1"}, "\n  hold.tolerance: -1: must be >= 0"},
+        Bad{{"hold.max_time=0", "hold.tolerance=0"},
+            "\n  hold: the held phase needs an end: max_time, max_steps or tolerance"},
+        Bad{{"output.interval=-1"}, "\n  output.interval: -1: must be >= 0"},
+        Bad{{"output.checkpoint_interval=-1"}, "\n  output.checkpoint_interval: -1: must be >= 0"},
+        // The memory: 10^12 cells are more than any machine has; a rod of 10^7 elements is more
+        // than the 16 GB the check is told there is.
+        Bad{{"grid.nx=1000000", "grid.ny=1000000"}, "the case needs about 250 TB of memory"},
+        Bad{{"structure.geometry.straight.n_elements=10000000"},
+            "the case needs about 40 GB of memory and there is 16 GB available"}));
+
+TEST(CoupledCheck, InfinityIsBlamedOnItsKeyAlone) {
+  const std::string e = error_of(flexible({"gas.gamma=inf"}));
+  EXPECT_EQ(e, "flexible.textproto: invalid case:\n  gas.gamma = inf" + kFinite);
+}
+
+TEST(CoupledCheck, EveryProblemAtOnce) {
+  const std::string e = error_of(flexible({"gas.gamma=-1.4", "numerics.cfl=5", "max_steps=-1"}));
+  EXPECT_NE(e.find("\n  max_steps: -1"), std::string::npos) << e;
+  EXPECT_NE(e.find("\n  gas.gamma: must be greater than 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("\n  numerics.cfl: must be in (0, 1]"), std::string::npos) << e;
+}
+
+TEST(CoupledCheck, ANameThatCannotNameAFolder) {
+  for (const std::string name : {"a\"b", "a\\b", "a/b", "a b"}) {
+    thinfsi::CoupledCase c = flexible({});
+    c.set_name(name);
+    const std::string e = error_of(c);
+    EXPECT_NE(e.find("\n  name: '" + name + "': use letters, digits, '_', '-', '.' only"),
+              std::string::npos)
+        << e;
+  }
+}
+
+TEST(CoupledCheck, ARigidStructureNeedsItsGeometry) {
+  thinfsi::CoupledCase c;
+  common::load_text_proto(kRoot + "/cases/plate_18.textproto", c);
+  c.mutable_structure()->clear_geometry();
+  EXPECT_NE(error_of(c).find("\n  structure.geometry: missing"), std::string::npos) << error_of(c);
+}
+
+TEST(CoupledCheck, FluidAndRodTogetherMustFit) {
+  // Each part fits in 16 GB alone; together they do not.
+  const std::string e = error_of(
+      flexible({"grid.nx=7000", "grid.ny=7000", "structure.geometry.straight.n_elements=1000000"}));
+  EXPECT_NE(e.find("the case needs about 16.3 GB of memory and there is 16 GB available"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("\n  fluid: "), std::string::npos) << e;
+  EXPECT_NE(e.find("\n  rod: "), std::string::npos) << e;
+}
+
+TEST(OutputFolder, ANewFolderUnderAWritableOneIsFine) {
+  const fs::path d = fs::temp_directory_path() / "thinfsi_inputs_out";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  EXPECT_EQ(thinfsi::coordinator::output_folder_problem((d / "a/b").string()), "");
+  EXPECT_FALSE(fs::exists(d / "a"));  // nothing made
+  EXPECT_TRUE(fs::is_empty(d));
+}
+
+TEST(OutputFolder, UnderAFileOrInAReadOnlyFolderIsRefused) {
+  const fs::path d = fs::temp_directory_path() / "thinfsi_inputs_out_file";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ofstream(d / "f") << "x";
+  EXPECT_EQ(thinfsi::coordinator::output_folder_problem((d / "f/run").string()),
+            "--out " + (d / "f/run").string() + ": " + (d / "f").string() +
+                " is a file, not a folder; choose an output folder elsewhere");
+  // /proc/self takes no new file, not even from root.
+  const std::string e = thinfsi::coordinator::output_folder_problem("/proc/self");
+  EXPECT_EQ(e.rfind("--out /proc/self: cannot write in /proc/self (", 0), 0u) << e;
+}
+
+}  // namespace
