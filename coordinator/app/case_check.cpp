@@ -6,6 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "case_setup.hpp"
 #include "common/case_checks.hpp"
@@ -109,6 +111,30 @@ void check_geometry(Problems& p, const thinfsi::CoupledCase::Structure& st) {
             num(st.section().thickness()) + ": must be >= 0 (m)");
 }
 
+// The structure starts inside the fluid's domain: the ghost fluid method only sees what lies on
+// the grid.
+void check_inside(Problems& p, const thinfsi::CoupledCase& c) {
+  const auto& g = c.grid();
+  const double x0 = g.origin().x(), y0 = g.origin().y(), x1 = x0 + g.lx(), y1 = y0 + g.ly();
+  std::vector<std::pair<std::string, const thinfsi::RodCase::Point*>> points;
+  const auto& geo = c.structure().geometry();
+  if (geo.has_straight()) {
+    points.push_back({"structure.geometry.straight.start", &geo.straight().start()});
+    points.push_back({"structure.geometry.straight.end", &geo.straight().end()});
+  }
+  for (int k = 0; k < geo.polyline().points_size(); ++k)
+    points.push_back({"structure.geometry.polyline.points[" + std::to_string(k) + "]",
+                      &geo.polyline().points(k)});
+  for (const auto& [key, pt] : points) {
+    if (pt->x() >= x0 && pt->x() <= x1 && pt->y() >= y0 && pt->y() <= y1) continue;
+    std::ostringstream m;
+    m << '(' << pt->x() << ", " << pt->y() << ") lies outside the fluid's domain [" << x0 << ", "
+      << x1 << "] x [" << y0 << ", " << y1
+      << "]; move the structure or enlarge the grid (grid.origin, grid.lx, grid.ly)";
+    p.require(false, key, m.str());
+  }
+}
+
 }  // namespace
 
 void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin,
@@ -146,6 +172,7 @@ void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin
   }
 
   p.part([&] { fluid_app::fluid_setup_from(c, origin); });
+  if (c.grid().lx() > 0 && c.grid().ly() > 0) check_inside(p, c);
   if (rod)
     p.part([&] { rod_app::rod_setup_from(c, origin); });
   else if (solver == "rigid" || solver == "python")

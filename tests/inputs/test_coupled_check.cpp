@@ -81,6 +81,10 @@ INSTANTIATE_TEST_SUITE_P(
             "\n  structure.newmark.beta = 0.7: must lie in (0, 0.5]"},
         Bad{{"structure.quadrature_points_per_element=7"},
             "\n  structure.quadrature_points_per_element = 7: must lie in 1 .. 4 (0 means 2)"},
+        Bad{{"structure.geometry.straight.end.y=10"},
+            "\n  structure.geometry.straight.end: (2, 10) lies outside the fluid's domain [0, 5.2] "
+            "x "
+            "[0, 9.6]; move the structure or enlarge the grid"},
         Bad{{"structure.solver=fem"},
             "\n  structure.solver: 'fem' is not one of: rod, rigid, python"},
         Bad{{"end_time=0"}, "\n  end_time: the coupled phase needs an end"},
