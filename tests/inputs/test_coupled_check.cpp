@@ -68,6 +68,7 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         Bad{{"end_time=inf"}, "\n  end_time = inf" + kFinite},
         Bad{{"grid.lx=inf"}, "\n  grid.lx = inf" + kFinite},
+        Bad{{"end_time=1e400"}, "\n  end_time = inf" + kFinite},  // the parser's overflow
         Bad{{"grid.origin.x=nan"}, "\n  grid.origin.x = nan" + kFinite},
         Bad{{"structure.material.youngs_modulus=nan"},
             "\n  structure.material.youngs_modulus = nan" + kFinite},
