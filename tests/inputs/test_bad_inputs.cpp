@@ -3,6 +3,7 @@
 // is written (docs/reliability.md, "Bad inputs").
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -25,7 +26,8 @@ struct Result {
 };
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("thinfsi_bad_inputs_" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("thinfsi_bad_inputs_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

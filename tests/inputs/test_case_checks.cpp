@@ -1,6 +1,7 @@
 // The checks every case shares (common/case_checks.hpp), the case file's own refusals, a damaged
 // checkpoint record, and a loopback endpoint by name.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <zmq.hpp>
 
@@ -21,7 +22,8 @@ const double kInf = std::numeric_limits<double>::infinity();
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("thinfsi_inputs_" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("thinfsi_inputs_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,6 +1,7 @@
 // The whole coupled case checked before anything starts (coordinator/app/case_check.hpp): every
 // bad value named with its key, its value and the rule, with the services' own rules.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -145,7 +146,8 @@ TEST(CoupledCheck, FluidAndRodTogetherMustFit) {
 }
 
 TEST(OutputFolder, ANewFolderUnderAWritableOneIsFine) {
-  const fs::path d = fs::temp_directory_path() / "thinfsi_inputs_out";
+  const fs::path d =
+      fs::temp_directory_path() / ("thinfsi_inputs_out_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   EXPECT_EQ(thinfsi::coordinator::output_folder_problem((d / "a/b").string()), "");
@@ -154,7 +156,8 @@ TEST(OutputFolder, ANewFolderUnderAWritableOneIsFine) {
 }
 
 TEST(OutputFolder, UnderAFileOrInAReadOnlyFolderIsRefused) {
-  const fs::path d = fs::temp_directory_path() / "thinfsi_inputs_out_file";
+  const fs::path d =
+      fs::temp_directory_path() / ("thinfsi_inputs_file_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   std::ofstream(d / "f") << "x";
