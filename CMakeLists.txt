@@ -25,6 +25,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(cppzmq REQUIRED)
+find_package(CLI11 REQUIRED CONFIG)             # command lines (libcli11-dev)
+find_package(nlohmann_json 3 REQUIRED CONFIG)   # JSON files (nlohmann-json3-dev)
 
 # Warnings for project code (targets opt in through thinfsi_warnings).
 add_library(thinfsi_warnings INTERFACE)

@@ -2,7 +2,7 @@
 # (thinfsi_coordinator_lib). Its executable (case file -> run) comes with the integration.
 add_library(thinfsi_coordinator_lib STATIC src/checkpoints.cpp src/coupled_step.cpp src/run.cpp)
 target_include_directories(thinfsi_coordinator_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(thinfsi_coordinator_lib PUBLIC thinfsi_coupling PRIVATE thinfsi_warnings)
+target_link_libraries(thinfsi_coordinator_lib PUBLIC thinfsi_coupling PRIVATE thinfsi_json thinfsi_warnings)
 
 # The coordinator executable (case file -> a run over the protocol).
 if(TARGET thinfsi_ghost)
@@ -14,5 +14,6 @@ if(TARGET thinfsi_ghost)
   add_executable(coordinator app/coordinator_main.cpp app/figures.cpp app/history_h5.cpp)
   target_include_directories(coordinator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
   target_link_libraries(coordinator PRIVATE thinfsi_coordinator_lib thinfsi_case_check thinfsi_common
-                                            thinfsi_proto thinfsi_ghost thinfsi_warnings)
+                                            thinfsi_proto thinfsi_ghost thinfsi_cli thinfsi_json
+                                            thinfsi_warnings)
 endif()

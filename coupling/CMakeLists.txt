@@ -10,7 +10,7 @@ add_library(thinfsi_coupling STATIC
   src/service_main.cpp)
 target_include_directories(thinfsi_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(thinfsi_coupling PUBLIC cppzmq Threads::Threads thinfsi_flags
-                                       PRIVATE thinfsi_proto thinfsi_warnings)
+                                       PRIVATE thinfsi_proto thinfsi_cli thinfsi_warnings)
 
 # A prescribed-motion (rigid) structure: the model as a library (tests use it in process) and
 # its service executable.
@@ -19,7 +19,8 @@ target_include_directories(thinfsi_rigid_structure PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(thinfsi_rigid_structure PUBLIC thinfsi_coupling PRIVATE thinfsi_warnings)
 
 add_executable(rigid_structure_service apps/rigid_structure_service.cpp)
-target_link_libraries(rigid_structure_service PRIVATE thinfsi_rigid_structure thinfsi_warnings)
+target_link_libraries(rigid_structure_service PRIVATE thinfsi_rigid_structure thinfsi_cli
+                                                      thinfsi_warnings)
 
 # Python bindings of the protocol for python/structure_solver.py, generated at build time into
 # the build tree (never committed): <build>/python/coupling_pb2.py.

@@ -2,9 +2,13 @@
 # Installs the Debian packages the build, the tests and the plots need (as root, or with sudo).
 # Does nothing when they are all there already.
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/cli.sh"
+cli_standard "deploy/install-deps.sh" "$@"
+[[ $# -eq 0 ]] || cli_unknown install-deps "$1"
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libprotobuf-dev protobuf-compiler libzmq3-dev cppzmq-dev libhdf5-dev
+  libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf
   python3-pip python3-setuptools python3-wheel python3-venv

@@ -22,9 +22,12 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${THINFSI_BUILD_DIR:-$root/build}/bin
 python=${THINFSI_PYTHON:-/usr/bin/python3}
+source "$root/deploy/cli.sh"
+cli_standard "deploy/launch.sh CASE.textproto [options]" "$@"
 
 die() { echo "launch: $*" >&2; exit 2; }
-[[ $# -ge 1 ]] || die "usage: deploy/launch.sh CASE.textproto [--structure rod|rigid|python] [--out DIR] [--set key=value]..."
+[[ $# -ge 1 ]] || die "usage: deploy/launch.sh CASE.textproto [--structure rod|rigid|python] [--out DIR] [--set key=value]... (--help: every option)"
+[[ $1 == -* ]] && cli_unknown launch "$1"
 case_file=$1; shift
 [[ -r $case_file ]] || die "cannot read the case file '$case_file'"
 structure="" out="" fluid_ep="" structure_ep="" threads="" max_steps="" quiet="" resume=""
@@ -44,7 +47,7 @@ while [[ $# -gt 0 ]]; do
     --no-plots) no_plots=1; shift ;;
     --basic-protocol) basic=--basic-protocol; shift ;;
     --no-pin) pin=""; shift ;;
-    *) die "unknown option '$1'" ;;
+    *) cli_unknown launch "$1" ;;
   esac
 done
 for exe in coordinator fluid_service; do

@@ -5,6 +5,8 @@
 #   deploy/run.sh [CASE.textproto] [deploy/launch.sh options...]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$root/deploy/cli.sh"
+cli_standard "deploy/run.sh [CASE.textproto] [deploy/launch.sh options...]" "$@"
 bash "$root/deploy/build.sh"
 case_file=${1:-$root/cases/plate_18.textproto}
 shift || true

@@ -3,6 +3,8 @@
 #   deploy/test.sh [ctest arguments...]     e.g. -L fluid, -R Vortex
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$root/deploy/cli.sh"
+cli_standard "deploy/test.sh [ctest arguments...]" "$@"
 bash "$root/deploy/build.sh"
 build=${THINFSI_BUILD_DIR:-$root/build}
 cd "$build"

@@ -21,6 +21,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${THINFSI_BUILD_DIR:-$root/build}
+source "$root/deploy/cli.sh"
+cli_standard "scripts/bench_messaging.sh [options]" "$@"
 case_file=$root/cases/flexible.textproto
 held=200 coupled=200 repeats=3 skip=10 threads="" do_build=1 keep="" services_build="" launch_args=""
 sets=()
@@ -37,7 +39,7 @@ while [[ $# -gt 0 ]]; do
     --services-build) services_build=${2:?}; shift 2 ;;
     --launch-args) launch_args=${2?}; shift 2 ;;
     --set) sets+=(--set "${2:?}"); shift 2 ;;
-    *) echo "bench_messaging: unknown option '$1'" >&2; exit 2 ;;
+    *) cli_unknown bench_messaging "$1" ;;
   esac
 done
 

@@ -11,8 +11,13 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${THINFSI_BUILD_DIR:-$root/build}/bin
-out=${1:-/tmp/thinfsi_profile}
-[[ $# -gt 0 ]] && shift
+source "$root/deploy/cli.sh"
+cli_standard "scripts/profile_flexible.sh [OUT_DIR] [--set key=value ...]" "$@"
+out=/tmp/thinfsi_profile
+if [[ $# -gt 0 && $1 != -* ]]; then out=$1; shift; fi
+for ((k = 1; k <= $#; k += 2)); do  # only --set key=value pairs pass on to the services
+  [[ ${!k} == --set && $k -lt $# ]] || cli_unknown profile_flexible "${!k}"
+done
 command -v perf >/dev/null || { echo "profile_flexible: perf is missing (apt-get install linux-perf)" >&2; exit 2; }
 case_file=$root/cases/flexible.textproto
 rm -rf "$out"

@@ -13,6 +13,10 @@
 #        "--set structure.section.area=1e-3" for the paper's printed area)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+source "$root/deploy/cli.sh"
+cli_standard "scripts/validate_flexible.sh [OUT_DIR]" "$@"
+[[ ${1:-} == -* ]] && cli_unknown validate_flexible "$1"
+[[ $# -le 1 ]] || cli_unknown validate_flexible "$2"
 out=${1:-/tmp/thinfsi_flexible}
 fine=${FINE:-1}
 read -r -a extra <<<"${EXTRA_SET:-}"

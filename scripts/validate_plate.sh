@@ -15,6 +15,10 @@
 # Writes runs into OUT_DIR (default BUILD_DIR/plate_runs), PNGs into docs/img/, prints tables.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+source "$root/deploy/cli.sh"
+cli_standard "scripts/validate_plate.sh [BUILD_DIR] [OUT_DIR]" "$@"
+for arg in "$@"; do [[ $arg == -* ]] && cli_unknown validate_plate "$arg"; done
+[[ $# -le 2 ]] || cli_unknown validate_plate "$3"
 build=${1:-$root/build}
 out=${2:-$build/plate_runs}
 tol=${TOL:-2e-4}

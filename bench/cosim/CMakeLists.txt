@@ -4,10 +4,10 @@ if(TARGET thinfsi_fluid_model AND TARGET thinfsi_rod_model)
   add_executable(bench_coupling bench_coupling.cpp)
   target_link_libraries(bench_coupling PRIVATE thinfsi_fluid_model thinfsi_rod_model
                                                thinfsi_coordinator_lib thinfsi_proto
-                                               thinfsi_warnings)
+                                               thinfsi_cli thinfsi_warnings)
 endif()
 
 # What one ZeroMQ round trip costs on the machine it runs on, with no thinfsi code in the loop:
 # the floor under the messaging overhead (docs/performance.md "Messaging").
 add_executable(bench_zmq_roundtrip bench_zmq_roundtrip.cpp)
-target_link_libraries(bench_zmq_roundtrip PRIVATE cppzmq thinfsi_warnings)
+target_link_libraries(bench_zmq_roundtrip PRIVATE cppzmq thinfsi_cli thinfsi_warnings)

@@ -15,6 +15,7 @@
 // check that the service run took the same steps). No outputs, checkpoints or history during the
 // steps: only the solvers' work. OpenMP settings (OMP_WAIT_POLICY, ...) come from the environment,
 // as for fluid_service.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -27,6 +28,7 @@
 
 #include "case_setup.hpp"
 #include "common/case_file.hpp"
+#include "common/cli.hpp"
 #include "coordinator/coupled_step.hpp"
 #include "coupled_case.pb.h"
 #include "fluid_model.hpp"
@@ -48,30 +50,32 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--case")
-      a.case_path = value();
-    else if (arg == "--set")
-      a.overrides.push_back(value());
-    else if (arg == "--held")
-      a.held = std::stol(value());
-    else if (arg == "--coupled")
-      a.coupled = std::stol(value());
-    else if (arg == "--skip")
-      a.skip = std::stol(value());
-    else if (arg == "--threads")
-      a.threads = std::stoi(value());
-    else if (arg == "--history")
-      a.history = value();
-    else
-      throw std::invalid_argument("unknown option '" + arg + "'");
-  }
-  if (a.case_path.empty()) throw std::invalid_argument("--case CASE.textproto is required");
+  CLI::App app{
+      "A coupled case's steps in one process, through the models the services wrap: the "
+      "baseline of the messaging overhead (docs/performance.md \"Messaging\").",
+      "bench_coupling"};
+  common::cli::standard(app);
+  app.add_option("--case", a.case_path, "The coupled case")
+      ->required()
+      ->type_name("CASE.textproto");
+  app.add_option("--set", a.overrides, "Override a case key (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  app.add_option("--held", a.held, "Held steps (default: the case's hold.max_steps, else 200)")
+      ->type_name("N")
+      ->check(common::cli::at_least(0));
+  app.add_option("--coupled", a.coupled, "Coupled steps (default: the case's max_steps, else 200)")
+      ->type_name("M")
+      ->check(common::cli::at_least(0));
+  app.add_option("--skip", a.skip, "Leave out the first K steps of each phase (default 10)")
+      ->type_name("K")
+      ->check(common::cli::at_least(0));
+  app.add_option("--threads", a.threads, "Fluid threads (0: all cores; default: the case's)")
+      ->type_name("T")
+      ->check(common::cli::at_least(0));
+  app.add_option("--history", a.history, "Write phase, step, dt, step_seconds per step here")
+      ->type_name("FILE");
+  common::cli::parse(app, argc, argv);
   return a;
 }
 
@@ -190,10 +194,11 @@ int run(const Args& a) {
 int main(int argc, char** argv) {
   try {
     return run(parse(argc, argv));
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "bench_coupling: " << e.what()
-              << "\nusage: bench_coupling --case CASE.textproto [--held N] [--coupled M] "
-                 "[--skip K] [--threads T] [--set key=value]... [--history FILE]\n";
+  } catch (const common::CaseError& e) {  // a case file that does not parse
+    std::cerr << "bench_coupling: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {  // a case the models refuse
+    std::cerr << "bench_coupling: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "bench_coupling: " << e.what() << "\n";

@@ -14,12 +14,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 #include <zmq.hpp>
+
+#include "common/cli.hpp"
 
 namespace {
 
@@ -31,24 +34,20 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--round-trips")
-      a.round_trips = std::stol(value());
-    else if (arg == "--bytes")
-      a.bytes = std::stol(value());
-    else if (arg == "--endpoint")
-      a.endpoint = value();
-    else
-      throw std::invalid_argument("unknown option '" + arg +
-                                  "' (--round-trips N, --bytes B, --endpoint E)");
-  }
-  if (a.round_trips < 1 || a.bytes < 1)
-    throw std::invalid_argument("--round-trips and --bytes must be at least 1");
+  CLI::App app{
+      "What one ZeroMQ round trip costs: a DEALER client and a REP server in two "
+      "processes, no thinfsi code in the loop (docs/performance.md \"Messaging\").",
+      "bench_zmq_roundtrip"};
+  common::cli::standard(app);
+  app.option_defaults()->always_capture_default();
+  app.add_option("--round-trips", a.round_trips, "How many round trips to time")
+      ->type_name("N")
+      ->check(common::cli::at_least(1));
+  app.add_option("--bytes", a.bytes, "Bytes of each request and each reply")
+      ->type_name("B")
+      ->check(common::cli::at_least(1));
+  app.add_option("--endpoint", a.endpoint, "Where the server binds")->type_name("E");
+  common::cli::parse(app, argc, argv);
   return a;
 }
 

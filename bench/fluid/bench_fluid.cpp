@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include "bench_main.hpp"
 #include "fluid/solver.hpp"
 
 namespace {
@@ -55,4 +56,4 @@ BENCHMARK_CAPTURE(run, hllc, FluxKind::kHllc)->Apply(args);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+THINFSI_BENCHMARK_MAIN("bench_fluid")

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <memory>
 
+#include "bench_main.hpp"
 #include "fluid/solver.hpp"
 #include "ghost/ghost_fluid.hpp"
 #include "ghost/plate.hpp"
@@ -112,4 +113,4 @@ BENCHMARK(BM_GhostFluxes)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+THINFSI_BENCHMARK_MAIN("bench_ghost")

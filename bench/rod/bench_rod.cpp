@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bench_main.hpp"
 #include "rod/banded.hpp"
 #include "rod/rod.hpp"
 
@@ -95,4 +96,4 @@ BENCHMARK(BM_BlockTridiagonalFactorSolve153)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+THINFSI_BENCHMARK_MAIN("bench_rod")

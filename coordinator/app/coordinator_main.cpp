@@ -10,6 +10,8 @@
 // status: 0 done, 2 bad input, 3 a service failed or went away, 130 interrupted.
 #include <zmq.hpp>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -20,6 +22,8 @@
 
 #include "case_check.hpp"
 #include "common/case_file.hpp"
+#include "common/cli.hpp"
+#include "common/json_file.hpp"
 #include "coordinator/run.hpp"
 #include "coupled_case.pb.h"
 #include "figures.hpp"
@@ -45,50 +49,40 @@ struct Args {
   bool basic_protocol = false;
 };
 
-[[noreturn]] void usage(const std::string& problem) {
-  std::cerr << "coordinator: " << problem << "\n"
-            << "usage: coordinator --case CASE.textproto --fluid ENDPOINT --structure ENDPOINT "
-               "[--set key=value]... [--out DIR] [--max-steps N] [--resume] [--quiet] "
-               "[--basic-protocol]\n"
-            << "  --basic-protocol: none of the protocol extensions (docs/protocol.md section 5)\n";
-  std::exit(2);
-}
-
 Args parse(int argc, char** argv) {
   Args a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string s = argv[k];
-    auto value = [&]() -> std::string {
-      if (k + 1 >= argc) usage(s + " needs a value");
-      return argv[++k];
-    };
-    if (s == "--case")
-      a.case_path = value();
-    else if (s == "--fluid")
-      a.fluid = value();
-    else if (s == "--structure")
-      a.structure = value();
-    else if (s == "--set")
-      a.overrides.push_back(value());
-    else if (s == "--out")
-      a.out = value();
-    else if (s == "--max-steps")
-      a.max_steps = std::stol(value());
-    else if (s == "--quiet")
-      a.quiet = true;
-    else if (s == "--describe")
-      a.describe = true;
-    else if (s == "--resume")
-      a.resume = true;
-    else if (s == "--basic-protocol")
-      a.basic_protocol = true;
-    else
-      usage("unknown option '" + s + "'");
-  }
-  if (a.case_path.empty()) usage("--case is required");
-  if (a.describe) return a;
-  if (a.fluid.empty() || a.structure.empty())
-    usage("--fluid and --structure endpoints are required");
+  CLI::App app{
+      "Drives a coupled case over the coupling protocol: the fluid and structure services "
+      "must already serve their endpoints (deploy/launch.sh starts everything).",
+      "coordinator"};
+  common::cli::standard(app);
+  app.add_option("--case", a.case_path, "The coupled case (thinfsi.CoupledCase, text format)")
+      ->required()
+      ->type_name("CASE.textproto");
+  app.add_option("--fluid", a.fluid, "The fluid service's endpoint")->type_name("ENDPOINT");
+  app.add_option("--structure", a.structure, "The structure service's endpoint")
+      ->type_name("ENDPOINT");
+  app.add_option("--set", a.overrides, "Override a case key (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  app.add_option("--out", a.out, "Output folder (default: the case's, or runs/<name>)")
+      ->type_name("DIR");
+  app.add_option("--max-steps", a.max_steps, "Stop the coupled phase after N steps")
+      ->type_name("N")
+      ->check(common::cli::at_least(0));
+  app.add_flag("--resume", a.resume, "Continue from the last checkpoint in the output folder");
+  app.add_flag("--quiet", a.quiet, "No progress lines");
+  app.add_flag("--basic-protocol", a.basic_protocol,
+               "None of the protocol extensions (docs/protocol.md section 5)");
+  app.add_flag("--describe", a.describe,
+               "Print what the launcher needs to know of the case (key=value lines) and exit");
+  app.footer(
+      "Writes DIR/history.csv, DIR/history.h5 and DIR/summary.json; the services write the fields "
+      "and checkpoints.\nExit status: 0 done, 2 bad input, 3 a service failed or went away, 130 "
+      "interrupted.");
+  common::cli::parse(app, argc, argv);
+  if (!a.describe && (a.fluid.empty() || a.structure.empty()))
+    common::cli::fail(app, "--fluid and --structure endpoints are required (or --describe)");
   return a;
 }
 
@@ -187,29 +181,33 @@ int main(int argc, char** argv) {
     const coord::Load load = coord::integrate_load(rod.quadrature, p);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    std::ostringstream js;
-    js.precision(17);  // every bit of each double
-    js << "{\n  \"case\": \"" << name << "\",\n  \"case_file\": \"" << args.case_path
-       << "\",\n  \"fluid\": \"" << fluid.info().name << "\",\n  \"structure\": \""
-       << structure.info().name << "\",\n  \"ended_by\": \""
-       << (s.stopped ? "interrupted"
-                     : (o.max_steps > 0 && s.steps >= o.max_steps ? "max_steps" : "end_time"))
-       << "\",\n  \"held_steps\": " << s.held_steps << ",\n  \"steps\": " << s.steps
-       << ",\n  \"time\": " << s.time << ",\n  \"wall_seconds\": " << wall
-       << ",\n  \"messaging_fraction\": " << s.messaging_fraction()
-       << ",\n  \"step_seconds\": " << s.step_seconds << ",\n  \"outputs\": " << s.outputs
-       << ",\n  \"output_seconds\": " << s.output_seconds
-       << ",\n  \"history_seconds\": " << s.history_seconds
-       << ",\n  \"fluid_service_seconds\": " << fluid.stats().service_seconds
-       << ",\n  \"structure_service_seconds\": " << structure.stats().service_seconds
-       << ",\n  \"force\": {\"fx\": " << load.fx << ", \"fy\": " << load.fy << "}";
+    common::Json js;
+    js["case"] = name;
+    js["case_file"] = args.case_path;
+    js["fluid"] = fluid.info().name;
+    js["structure"] = structure.info().name;
+    js["ended_by"] = s.stopped
+                         ? "interrupted"
+                         : (o.max_steps > 0 && s.steps >= o.max_steps ? "max_steps" : "end_time");
+    js["held_steps"] = s.held_steps;
+    js["steps"] = s.steps;
+    js["time"] = s.time;
+    js["wall_seconds"] = wall;
+    js["messaging_fraction"] = s.messaging_fraction();
+    js["step_seconds"] = s.step_seconds;
+    js["outputs"] = s.outputs;
+    js["output_seconds"] = s.output_seconds;
+    js["history_seconds"] = s.history_seconds;
+    js["fluid_service_seconds"] = fluid.stats().service_seconds;
+    js["structure_service_seconds"] = structure.stats().service_seconds;
+    js["force"] = {{"fx", load.fx}, {"fy", load.fy}};
     if (c.boundaries().left().kind() == thinfsi::BoundarySpec::INFLOW &&
         c.structure().solver() == "rigid") {
       const auto& inf = c.boundaries().left().state();
       const double gamma = c.gas().gamma() == 0 ? 1.4 : c.gas().gamma();
       const coord::PlateFigures f =
           coord::plate_figures(rod, p, inf.rho(), inf.u(), inf.p(), gamma);
-      js << ",\n  \"plate\": " << coord::plate_figures_json(f, "  ");
+      js["plate"] = coord::plate_figures_json(f);
       if (!args.quiet)
         std::printf(
             "plate at %.2f deg, Mach %.3g: lift %.5f (exact %.5f, error %+.2f %%); "
@@ -217,12 +215,7 @@ int main(int argc, char** argv) {
             f.alpha_deg, f.mach, f.lift, f.lift_exact, f.lift_error_percent, f.p_windward,
             f.p_windward_exact, f.p_leeward, f.p_leeward_exact);
     }
-    js << "\n}\n";
-    {
-      const std::string tmp = out + "/summary.json.partial";
-      std::ofstream(tmp) << js.str();
-      std::filesystem::rename(tmp, out + "/summary.json");
-    }
+    common::write_json_file(out + "/summary.json", js);
     fluid.shutdown("run complete");
     structure.shutdown("run complete");
     if (!args.quiet)

@@ -1,7 +1,6 @@
 #include "figures.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "ghost/exact_plate.hpp"
 
@@ -39,21 +38,18 @@ PlateFigures plate_figures(const cosim::InterfaceState& plate, const cosim::Pres
   return f;
 }
 
-std::string plate_figures_json(const PlateFigures& f, const std::string& in) {
-  std::ostringstream s;
-  s.precision(10);
-  s << "{\n"
-    << in << "  \"alpha_deg\": " << f.alpha_deg << ",\n"
-    << in << "  \"mach\": " << f.mach << ",\n"
-    << in << "  \"lift\": " << f.lift << ",\n"
-    << in << "  \"lift_exact\": " << f.lift_exact << ",\n"
-    << in << "  \"lift_error_percent\": " << f.lift_error_percent << ",\n"
-    << in << "  \"p_windward_over_p_inf\": " << f.p_windward << ",\n"
-    << in << "  \"p_windward_exact\": " << f.p_windward_exact << ",\n"
-    << in << "  \"p_leeward_over_p_inf\": " << f.p_leeward << ",\n"
-    << in << "  \"p_leeward_exact\": " << f.p_leeward_exact << "\n"
-    << in << "}";
-  return s.str();
+common::Json plate_figures_json(const PlateFigures& f) {
+  common::Json j;
+  j["alpha_deg"] = f.alpha_deg;
+  j["mach"] = f.mach;
+  j["lift"] = f.lift;
+  j["lift_exact"] = f.lift_exact;
+  j["lift_error_percent"] = f.lift_error_percent;
+  j["p_windward_over_p_inf"] = f.p_windward;
+  j["p_windward_exact"] = f.p_windward_exact;
+  j["p_leeward_over_p_inf"] = f.p_leeward;
+  j["p_leeward_exact"] = f.p_leeward_exact;
+  return j;
 }
 
 }  // namespace thinfsi::coordinator

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "common/json_file.hpp"
 #include "coordinator/coupled_step.hpp"
 #include "coupling/messages.hpp"
 
@@ -23,6 +24,8 @@ struct PlateFigures {
 PlateFigures plate_figures(const cosim::InterfaceState& plate, const cosim::Pressures& p,
                            double rho_inf, double u_inf, double p_inf, double gamma);
 
-std::string plate_figures_json(const PlateFigures& f, const std::string& indent);
+// The figures as summary.json's "plate" object (a NaN, e.g. no face point in the middle half,
+// is written as null).
+common::Json plate_figures_json(const PlateFigures& f);
 
 }  // namespace thinfsi::coordinator

@@ -1,66 +1,50 @@
 #include "coordinator/checkpoints.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <regex>
-#include <sstream>
 #include <stdexcept>
+
+#include "common/json_file.hpp"
 
 namespace thinfsi::coordinator {
 namespace fs = std::filesystem;
 
 void write_record(const std::string& dir, const CheckpointRecord& r) {
-  const fs::path path = fs::path(dir) / "checkpoint.json";
-  const fs::path tmp = fs::path(dir) / "checkpoint.json.partial";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out.precision(17);
-    out << "{\n  \"prefix\": \"" << r.prefix << "\",\n  \"phase\": \"" << r.phase
-        << "\",\n  \"held_steps\": " << r.held_steps << ",\n  \"held_time\": " << r.held_time
-        << ",\n  \"steps\": " << r.steps << ",\n  \"time\": " << r.time
-        << ",\n  \"output_index\": " << r.output_index
-        << ",\n  \"history_lines\": " << r.history_lines << ",\n  \"middle0_x\": " << r.middle0_x
-        << ",\n  \"middle0_y\": " << r.middle0_y << "\n}\n";
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write the checkpoint record");
-  }
-  fs::rename(tmp, path);
+  common::Json j;
+  j["prefix"] = r.prefix;
+  j["phase"] = r.phase;
+  j["held_steps"] = r.held_steps;
+  j["held_time"] = r.held_time;
+  j["steps"] = r.steps;
+  j["time"] = r.time;
+  j["output_index"] = r.output_index;
+  j["history_lines"] = r.history_lines;
+  j["middle0_x"] = r.middle0_x;
+  j["middle0_y"] = r.middle0_y;
+  common::write_json_file((fs::path(dir) / "checkpoint.json").string(), j);
 }
 
 std::optional<CheckpointRecord> read_record(const std::string& dir) {
   const fs::path path = fs::path(dir) / "checkpoint.json";
   if (!fs::exists(path)) return std::nullopt;
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
-  auto field = [&](const std::string& key) {
-    const std::regex re("\"" + key + "\": \"?([^\",\\n]*)\"?");
-    std::smatch m;
-    if (!std::regex_search(s, m, re))
-      throw std::runtime_error(
-          path.string() + ": no '" + key +
-          "' in the checkpoint record; it is damaged (delete it to start over)");
-    return m[1].str();
-  };
-  CheckpointRecord r;
+  const std::string name = path.string();
   try {
-    r.prefix = field("prefix");
-    r.phase = field("phase");
-    r.held_steps = std::stoll(field("held_steps"));
-    r.held_time = std::stod(field("held_time"));
-    r.steps = std::stoll(field("steps"));
-    r.time = std::stod(field("time"));
-    r.output_index = std::stoi(field("output_index"));
-    r.history_lines = std::stoll(field("history_lines"));
-    r.middle0_x = std::stod(field("middle0_x"));
-    r.middle0_y = std::stod(field("middle0_y"));
-  } catch (const std::logic_error&) {  // std::stoll and friends: invalid_argument, out_of_range
-    throw std::runtime_error(path.string() +
-                             ": a value of the checkpoint record is not a number or out of range; "
-                             "it is damaged (delete it to start over)");
+    const common::Json j = common::read_json_file(name);
+    CheckpointRecord r;
+    r.prefix = common::json_member<std::string>(j, "prefix", name);
+    r.phase = common::json_member<std::string>(j, "phase", name);
+    r.held_steps = common::json_member<std::int64_t>(j, "held_steps", name);
+    r.held_time = common::json_member<double>(j, "held_time", name);
+    r.steps = common::json_member<std::int64_t>(j, "steps", name);
+    r.time = common::json_member<double>(j, "time", name);
+    r.output_index = common::json_member<int>(j, "output_index", name);
+    r.history_lines = common::json_member<std::int64_t>(j, "history_lines", name);
+    r.middle0_x = common::json_member<double>(j, "middle0_x", name);
+    r.middle0_y = common::json_member<double>(j, "middle0_y", name);
+    return r;
+  } catch (const common::JsonFileError& e) {
+    throw std::invalid_argument(std::string(e.what()) +
+                                "; the checkpoint record is damaged (delete it to start over)");
   }
-  return r;
 }
 
 void prune_checkpoints(const std::string& dir, const std::string& keep,

@@ -3,79 +3,63 @@
 //   rigid_structure_service --points x0,y0,x1,y1[,...] | --line x0,y0,x1,y1 --nodes N
 //                           [--velocity vx,vy] [--thickness h] [--mass-per-length m]
 //                           [--name NAME] [--advance-delay S] [common service options, see
-//                           service_main.hpp]
+//                           service_main.hpp; --help lists them all]
+#include <CLI/CLI.hpp>
 #include <iostream>
-#include <sstream>
 #include <stdexcept>
 
+#include "common/cli.hpp"
 #include "coupling/service_main.hpp"
 #include "rigid_structure.hpp"
 
-namespace {
-
-std::vector<double> numbers(const std::string& text, const std::string& option) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      out.push_back(std::stod(item));
-    } catch (const std::exception&) {
-      throw std::invalid_argument(option + ": '" + item + "' is not a number (use a,b,c,...)");
-    }
-  }
-  return out;
-}
-
-thinfsi::cosim::RigidStructureSpec parse(const std::vector<std::string>& args) {
-  thinfsi::cosim::RigidStructureSpec spec;
-  std::vector<double> line;
-  int nodes = 2;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (i + 1 >= args.size()) throw std::invalid_argument("unknown option or missing value: " + a);
-    const std::string v = args[++i];
-    if (a == "--points") {
-      spec.points = numbers(v, a);
-    } else if (a == "--line") {
-      line = numbers(v, a);
-      if (line.size() != 4) throw std::invalid_argument("--line needs x0,y0,x1,y1");
-    } else if (a == "--nodes") {
-      nodes = std::stoi(v);
-    } else if (a == "--velocity") {
-      const auto vel = numbers(v, a);
-      if (vel.size() != 2) throw std::invalid_argument("--velocity needs vx,vy");
-      spec.velocity = {vel[0], vel[1]};
-    } else if (a == "--thickness") {
-      spec.thickness = std::stod(v);
-    } else if (a == "--mass-per-length") {
-      spec.mass_per_length = std::stod(v);
-    } else if (a == "--advance-delay") {
-      spec.advance_delay = std::stod(v);
-    } else if (a == "--name") {
-      spec.name = v;
-    } else {
-      throw std::invalid_argument("unknown option " + a);
-    }
-  }
-  if (!line.empty()) {
-    spec.points = thinfsi::cosim::straight_line(line[0], line[1], line[2], line[3], nodes);
-  }
-  if (spec.points.empty()) {
-    throw std::invalid_argument(
-        "give the structure with --points x0,y0,x1,y1,... or --line "
-        "x0,y0,x1,y1 --nodes N");
-  }
-  return spec;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
+  namespace cosim = thinfsi::cosim;
+  CLI::App app{
+      "A rigid polyline with a prescribed constant velocity behind the coupling protocol "
+      "(docs/protocol.md).",
+      "rigid_structure_service"};
+  common::cli::standard(app);
+  cosim::RigidStructureSpec spec;
+  std::vector<double> line, velocity;
+  int nodes = 2;
+  app.add_option("--points", spec.points, "The polyline's nodes [m]")
+      ->type_name("x0,y0,x1,y1,...")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  auto* line_option = app.add_option("--line", line, "A straight line from (x0, y0) to (x1, y1)")
+                          ->type_name("x0,y0,x1,y1")
+                          ->delimiter(',')
+                          ->expected(4)
+                          ->allow_extra_args(false)
+                          ->excludes("--points");
+  app.add_option("--nodes", nodes, "Nodes on the --line")
+      ->needs(line_option)
+      ->check(common::cli::at_least(2));
+  app.add_option("--velocity", velocity, "Constant velocity [m/s]")
+      ->type_name("vx,vy")
+      ->delimiter(',')
+      ->expected(2)
+      ->allow_extra_args(false);
+  app.add_option("--thickness", spec.thickness, "h_s [m]")->check(common::cli::at_least(0));
+  app.add_option("--mass-per-length", spec.mass_per_length, "For the kinetic energy [kg/m]")
+      ->check(common::cli::at_least(0));
+  app.add_option("--name", spec.name, "The name the service gives in its HELLO");
+  app.add_option("--advance-delay", spec.advance_delay, "Seconds of sleep per advance (tests)")
+      ->check(common::cli::at_least(0));
+  app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
+  const cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
+  if (!line.empty()) spec.points = cosim::straight_line(line[0], line[1], line[2], line[3], nodes);
+  if (spec.points.empty())
+    common::cli::fail(app,
+                      "give the structure with --points x0,y0,x1,y1,... or --line "
+                      "x0,y0,x1,y1 --nodes N");
+  if (spec.points.size() < 4 || spec.points.size() % 2 != 0)
+    common::cli::fail(app, "--points needs pairs x,y of at least two nodes; got " +
+                               std::to_string(spec.points.size()) + " numbers");
+  if (!velocity.empty()) spec.velocity = {velocity[0], velocity[1]};
   try {
-    const auto args = thinfsi::cosim::parse_service_args(argc, argv);
-    thinfsi::cosim::RigidStructure model(parse(args.rest));
-    return thinfsi::cosim::run_service(model, args);
+    cosim::RigidStructure model(spec);
+    return cosim::run_service(model, args);
   } catch (const std::exception& e) {
     std::cerr << "rigid_structure_service: " << e.what() << std::endl;
     return 2;

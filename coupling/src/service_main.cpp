@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/cli.hpp"
 #include "coupling/serve.hpp"
 #include "coupling/transport.hpp"
 
@@ -74,44 +75,55 @@ int run(Model& model, const ServiceCommandLine& args) {
 
 }  // namespace
 
-ServiceCommandLine parse_service_args(int argc, char** argv) {
-  ServiceCommandLine out;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--endpoint") {
-      out.endpoint = value();
-    } else if (arg == "--endpoint-file") {
-      out.endpoint_file = value();
-    } else if (arg == "--idle-timeout") {
-      out.idle_timeout_s = std::stod(value());
-    } else if (arg == "--allow-remote") {
-      out.allow_remote = true;
-    } else if (arg == "--io-cpu") {
-      const std::string v = value();
-      std::size_t used = 0;
-      int cpu = -1;
-      try {
-        cpu = std::stoi(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != v.size() || cpu < 0)
-        throw std::invalid_argument("--io-cpu needs a CPU number >= 0; got '" + v + "'");
-      out.io_cpu = cpu;
-    } else {
-      out.rest.push_back(arg);
-    }
-  }
-  if (!out.allow_remote && !is_local(out.endpoint)) {
-    throw std::invalid_argument("--endpoint " + out.endpoint +
-                                " is not a loopback address; use tcp://127.0.0.1:PORT (or "
-                                "tcp://127.0.0.1:* for a free port), or pass --allow-remote");
-  }
-  return out;
+void add_service_options(CLI::App& app, ServiceCommandLine& args) {
+  auto* group = app.add_option_group("Service", "What every service has");
+  group->add_option("--endpoint", args.endpoint, "Bind here (default: a free loopback port)")
+      ->type_name("E");
+  group
+      ->add_option("--endpoint-file", args.endpoint_file,
+                   "Write the bound endpoint to F once listening")
+      ->type_name("F");
+  group
+      ->add_option("--idle-timeout", args.idle_timeout_s,
+                   "Exit after S seconds without a request (0: never)")
+      ->type_name("S")
+      ->check(common::cli::at_least(0));
+  group->add_flag("--allow-remote", args.allow_remote, "Permit a non-loopback tcp endpoint");
+  group
+      ->add_option("--io-cpu", args.io_cpu,
+                   "Run ZeroMQ's I/O thread on CPU N only (default: anywhere)")
+      ->type_name("N")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            std::size_t used = 0;
+            int cpu = -1;
+            try {
+              cpu = std::stoi(v, &used);
+            } catch (const std::exception&) {
+              used = 0;
+            }
+            if (used == 0 || used != v.size() || cpu < 0)
+              return "needs a CPU number >= 0; got '" + v + "'";
+            return "";
+          },
+          "CPU"));
+}
+
+std::string service_args_problem(const ServiceCommandLine& args) {
+  if (!args.allow_remote && !is_local(args.endpoint))
+    return "--endpoint " + args.endpoint +
+           " is not a loopback address; use tcp://127.0.0.1:PORT (or tcp://127.0.0.1:* for a "
+           "free port), or pass --allow-remote";
+  return "";
+}
+
+ServiceCommandLine parse_service_command_line(CLI::App& app, int argc, char** argv) {
+  ServiceCommandLine args;
+  add_service_options(app, args);
+  common::cli::parse(app, argc, argv);
+  if (const std::string problem = service_args_problem(args); !problem.empty())
+    common::cli::fail(app, problem);
+  return args;
 }
 
 const std::atomic<bool>& install_stop_signals() {

@@ -6,4 +6,4 @@ target_link_libraries(thinfsi_fluid_app PUBLIC thinfsi_fluid thinfsi_ghost thinf
                                         PRIVATE thinfsi_warnings)
 
 add_executable(fluid_run fluid_run.cpp)
-target_link_libraries(fluid_run PRIVATE thinfsi_fluid_app thinfsi_warnings)
+target_link_libraries(fluid_run PRIVATE thinfsi_fluid_app thinfsi_cli thinfsi_json thinfsi_warnings)

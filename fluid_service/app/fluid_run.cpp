@@ -5,15 +5,18 @@
 // Writes DIR/fields_NNNNNN.h5 + DIR/fields.xmf (open fields.xmf in ParaView), DIR/case.textproto
 // (the case as run, overrides applied) and DIR/summary.json. Exit status: 0 done, 2 bad input,
 // 3 the flow went non-physical, 130 interrupted (the last state is still written).
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "case_setup.hpp"
 #include "common/case_file.hpp"
+#include "common/cli.hpp"
+#include "common/json_file.hpp"
+#include "coupled_case.pb.h"
 #include "fluid/exact_riemann.hpp"
 #include "snapshot.hpp"
 
@@ -31,44 +34,39 @@ struct Args {
   bool quiet = false;
 };
 
-[[noreturn]] void usage(const std::string& problem) {
-  std::cerr << "fluid_run: " << problem << "\n"
-            << "usage: fluid_run CASE.textproto [--set key=value]... [--out DIR] [--threads N] "
-               "[--quiet]\n";
-  std::exit(2);
-}
-
 Args parse(int argc, char** argv) {
   Args a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string s = argv[k];
-    auto value = [&](const char* flag) -> std::string {
-      if (k + 1 >= argc) usage(std::string(flag) + " needs a value");
-      return argv[++k];
-    };
-    if (s == "--set")
-      a.overrides.push_back(value("--set"));
-    else if (s == "--out")
-      a.out = value("--out");
-    else if (s == "--threads") {
-      try {
-        a.threads = std::stoi(value("--threads"));
-      } catch (const std::exception&) {
-        usage("--threads needs a whole number");
-      }
-    } else if (s == "--quiet")
-      a.quiet = true;
-    else if (s == "-h" || s == "--help")
-      usage("help");
-    else if (!s.empty() && s[0] == '-')
-      usage("unknown option '" + s + "'");
-    else if (a.case_path.empty())
-      a.case_path = s;
-    else
-      usage("more than one case file given ('" + a.case_path + "' and '" + s + "')");
-  }
-  if (a.case_path.empty()) usage("no case file given");
+  CLI::App app{
+      "A standalone fluid run from a case file (thinfsi.FluidCase, text format). A coupled "
+      "case (thinfsi.CoupledCase) runs with deploy/launch.sh.",
+      "fluid_run"};
+  common::cli::standard(app);
+  app.add_option("case", a.case_path, "The case file")->required()->type_name("CASE.textproto");
+  app.add_option("--set", a.overrides, "Override a case key (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  app.add_option("--out", a.out, "Output folder (default: the case's output.directory)")
+      ->type_name("DIR");
+  app.add_option("--threads", a.threads, "OpenMP threads (0: all cores; default: the case's)")
+      ->type_name("N")
+      ->check(common::cli::at_least(0));
+  app.add_flag("--quiet", a.quiet, "No progress lines");
+  app.footer(
+      "Writes DIR/fields_NNNNNN.h5 + DIR/fields.xmf, DIR/case.textproto and DIR/summary.json.\n"
+      "Exit status: 0 done, 2 bad input, 3 the flow went non-physical, 130 interrupted.");
+  common::cli::parse(app, argc, argv);
   return a;
+}
+
+// Whether `path` holds a coupled case (which this program does not run).
+bool is_coupled_case(const std::string& path) {
+  thinfsi::CoupledCase c;
+  try {
+    common::load_text_proto(path, c);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
 }
 
 // L1 norm of the density error against the exact solution of the case's Riemann problem,
@@ -87,13 +85,6 @@ double riemann_l1_error(const fluid_app::RiemannProblem& r, const fluid::Solver&
   return sum / (double(g.nx) * g.ny);
 }
 
-std::string json_number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return std::isfinite(v) ? s.str() : "null";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,6 +93,12 @@ int main(int argc, char** argv) {
   try {
     setup = fluid_app::load_fluid_case(args.case_path, args.overrides);
   } catch (const std::exception& e) {
+    if (is_coupled_case(args.case_path)) {
+      std::cerr << "fluid_run: " << args.case_path
+                << " is a coupled case (thinfsi.CoupledCase): run it with deploy/launch.sh "
+                << args.case_path << "\n";
+      return 2;
+    }
     std::cerr << "fluid_run: " << e.what() << "\n";
     return 2;
   }
@@ -160,22 +157,24 @@ int main(int argc, char** argv) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const fluid::Conserved total = solver.totals();
-    std::ostringstream js;
-    js << "{\n  \"case\": \"" << setup.name << "\",\n  \"case_file\": \"" << args.case_path
-       << "\",\n  \"ended_by\": \"" << ended << "\",\n  \"steps\": " << solver.steps()
-       << ",\n  \"time\": " << json_number(solver.time())
-       << ",\n  \"wall_seconds\": " << json_number(wall)
-       << ",\n  \"cells\": " << long(setup.grid.nx) * setup.grid.ny << ",\n  \"flux\": \""
-       << fluid::flux_name(setup.options.flux) << "\",\n  \"snapshots\": " << snapshots.count()
-       << ",\n  \"mass_change\": " << json_number(total.rho - total0.rho)
-       << ",\n  \"energy_change\": " << json_number(total.E - total0.E);
+    common::Json js;
+    js["case"] = setup.name;
+    js["case_file"] = args.case_path;
+    js["ended_by"] = ended;
+    js["steps"] = solver.steps();
+    js["time"] = solver.time();
+    js["wall_seconds"] = wall;
+    js["cells"] = long(setup.grid.nx) * setup.grid.ny;
+    js["flux"] = std::string(fluid::flux_name(setup.options.flux));
+    js["snapshots"] = snapshots.count();
+    js["mass_change"] = total.rho - total0.rho;
+    js["energy_change"] = total.E - total0.E;
     double l1 = NAN;
     if (setup.riemann && solver.time() > 0) {
       l1 = riemann_l1_error(*setup.riemann, solver);
-      js << ",\n  \"riemann_l1_density_error\": " << json_number(l1);
+      js["riemann_l1_density_error"] = l1;
     }
-    js << "\n}\n";
-    fluid_app::write_file_atomic(setup.output_directory + "/summary.json", js.str());
+    common::write_json_file(setup.output_directory + "/summary.json", js);
     if (!args.quiet)
       std::printf("done: %ld steps to t = %.6g in %.2f s (%.3g cell-updates/s); results in %s\n",
                   solver.steps(), solver.time(), wall,

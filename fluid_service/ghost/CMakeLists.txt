@@ -5,4 +5,4 @@ target_include_directories(thinfsi_ghost PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(thinfsi_ghost PUBLIC thinfsi_fluid thinfsi_flags PRIVATE thinfsi_warnings)
 
 add_executable(plate_run ${CMAKE_CURRENT_SOURCE_DIR}/app/plate_run.cpp)
-target_link_libraries(plate_run PRIVATE thinfsi_ghost thinfsi_warnings)
+target_link_libraries(plate_run PRIVATE thinfsi_ghost thinfsi_cli thinfsi_warnings)

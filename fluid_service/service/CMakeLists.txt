@@ -4,4 +4,4 @@ target_include_directories(thinfsi_fluid_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(thinfsi_fluid_model PUBLIC thinfsi_fluid_app thinfsi_ghost thinfsi_coupling
                                           PRIVATE thinfsi_warnings)
 add_executable(fluid_service fluid_service.cpp)
-target_link_libraries(fluid_service PRIVATE thinfsi_fluid_model thinfsi_warnings)
+target_link_libraries(fluid_service PRIVATE thinfsi_fluid_model thinfsi_cli thinfsi_warnings)

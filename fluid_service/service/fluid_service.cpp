@@ -6,10 +6,12 @@
 //
 // Reads the fluid part of a thinfsi.CoupledCase, binds E (a free loopback port by default),
 // serves until SHUTDOWN, SIGINT or SIGTERM.
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <iostream>
 
 #include "common/case_file.hpp"
+#include "common/cli.hpp"
 #include "coupled_case.pb.h"
 #include "coupling/service_main.hpp"
 #include "fluid_model.hpp"
@@ -18,34 +20,23 @@ int main(int argc, char** argv) {
   // OpenMP settings (OMP_WAIT_POLICY, OMP_NUM_THREADS, ...) come from the environment: libgomp
   // reads it before main(), so setting them here would change nothing.
   namespace cosim = thinfsi::cosim;
-  cosim::ServiceCommandLine args;
+  CLI::App app{
+      "The fluid of a coupled case (thinfsi.CoupledCase) behind the coupling protocol "
+      "(docs/protocol.md): binds the endpoint, serves until SHUTDOWN, SIGINT or SIGTERM.",
+      "fluid_service"};
+  common::cli::standard(app);
   std::string case_path;
   std::vector<std::string> overrides;
   int threads = -1;
-  try {
-    args = cosim::parse_service_args(argc, argv);
-    for (std::size_t k = 0; k < args.rest.size(); ++k) {
-      const std::string& a = args.rest[k];
-      auto value = [&]() -> std::string {
-        if (k + 1 >= args.rest.size()) throw std::invalid_argument(a + " needs a value");
-        return args.rest[++k];
-      };
-      if (a == "--case")
-        case_path = value();
-      else if (a == "--set")
-        overrides.push_back(value());
-      else if (a == "--threads")
-        threads = std::stoi(value());
-      else
-        throw std::invalid_argument("unknown option '" + a + "'");
-    }
-    if (case_path.empty()) throw std::invalid_argument("--case CASE.textproto is required");
-  } catch (const std::exception& e) {
-    std::cerr << "fluid_service: " << e.what()
-              << "\nusage: fluid_service --case CASE.textproto [--set key=value]... [--threads N] "
-                 "[--endpoint E] [--endpoint-file F] [--idle-timeout S] [--io-cpu N]\n";
-    return 2;
-  }
+  app.add_option("--case", case_path, "The coupled case")->required()->type_name("CASE.textproto");
+  app.add_option("--set", overrides, "Override a case key (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  app.add_option("--threads", threads, "OpenMP threads (0: all cores; default: the case's)")
+      ->type_name("N")
+      ->check(common::cli::at_least(0));
+  app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
+  const cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
   std::unique_ptr<fluid_service::CoupledFluid> model;
   try {
     thinfsi::CoupledCase c;

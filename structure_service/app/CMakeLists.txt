@@ -6,4 +6,4 @@ target_link_libraries(thinfsi_rod_app PUBLIC thinfsi_rod thinfsi_common thinfsi_
                                       PRIVATE thinfsi_warnings)
 
 add_executable(structure_run structure_run.cpp)
-target_link_libraries(structure_run PRIVATE thinfsi_rod_app thinfsi_warnings)
+target_link_libraries(structure_run PRIVATE thinfsi_rod_app thinfsi_cli thinfsi_warnings)

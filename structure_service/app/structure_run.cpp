@@ -5,6 +5,7 @@
 //
 // Exit status: 0 done, 2 bad input, 3 Newton-Raphson failed (the file then holds the steps so far
 // and the attribute status = "failed: ...").
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "common/case_file.hpp"
+#include "common/cli.hpp"
 #include "common/h5.hpp"
 #include "rod_case.hpp"
 
@@ -22,12 +24,24 @@ struct Args {
   std::vector<std::string> overrides;
 };
 
-int usage(const char* why) {
-  std::fprintf(stderr,
-               "structure_run: %s\nusage: structure_run CASE.textproto [--set key=value]... "
-               "[--output PATH]\n",
-               why);
-  return 2;
+Args parse(int argc, char** argv) {
+  Args a;
+  CLI::App app{
+      "The standalone rod: runs a case (thinfsi.RodCase, text format) with its prescribed "
+      "load and writes HDF5 (docs/rod.md, \"Standalone run\").",
+      "structure_run"};
+  common::cli::standard(app);
+  app.add_option("case", a.case_path, "The case file")->required()->type_name("CASE.textproto");
+  app.add_option("--set", a.overrides, "Override a case key (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  app.add_option("--output", a.output, "The HDF5 file (default: the case's output.path)")
+      ->type_name("PATH");
+  app.footer(
+      "Exit status: 0 done, 2 bad input, 3 Newton-Raphson failed (the file then holds the steps so "
+      "far and the attribute status = \"failed: ...\").");
+  common::cli::parse(app, argc, argv);
+  return a;
 }
 
 struct Record {
@@ -69,20 +83,13 @@ void write(const rod_app::RodSetup& s, const rod::Rod& rod, const Record& r,
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    if (arg == "--set" || arg == "--output") {
-      if (k + 1 >= argc) return usage(("missing value after " + arg).c_str());
-      (arg == "--set" ? a.overrides.emplace_back() : a.output) = argv[++k];
-    } else if (a.case_path.empty()) {
-      a.case_path = arg;
-    } else {
-      return usage(("unexpected argument " + arg).c_str());
-    }
+  Args a = parse(argc, argv);
+  if (!a.output.empty()) {  // as a text-format string: a quote or a backslash escaped
+    std::string quoted;
+    for (const char ch : a.output)
+      quoted += (ch == '"' || ch == '\\') ? std::string{'\\', ch} : std::string{ch};
+    a.overrides.push_back("output.path=\"" + quoted + "\"");
   }
-  if (a.case_path.empty()) return usage("no case file given");
-  if (!a.output.empty()) a.overrides.push_back("output.path=\"" + a.output + "\"");
 
   rod_app::RodSetup s;
   try {

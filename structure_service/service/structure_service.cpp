@@ -6,37 +6,30 @@
 //
 // Reads the `structure` part of a thinfsi.CoupledCase (the rod's material, section, geometry,
 // supports and Newmark parameters), binds E, serves until SHUTDOWN, SIGINT or SIGTERM.
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "common/case_file.hpp"
+#include "common/cli.hpp"
 #include "coupled_case.pb.h"
 #include "coupling/service_main.hpp"
 #include "rod_model.hpp"
 
 int main(int argc, char** argv) {
   namespace cosim = thinfsi::cosim;
-  cosim::ServiceCommandLine args;
+  CLI::App app{
+      "The rod of a coupled case (thinfsi.CoupledCase) behind the coupling protocol "
+      "(docs/protocol.md): binds the endpoint, serves until SHUTDOWN, SIGINT or SIGTERM.",
+      "structure_service"};
+  common::cli::standard(app);
   std::string case_path;
   std::vector<std::string> overrides;
-  try {
-    args = cosim::parse_service_args(argc, argv);
-    for (std::size_t k = 0; k < args.rest.size(); ++k) {
-      const std::string& a = args.rest[k];
-      if (k + 1 >= args.rest.size()) throw std::invalid_argument(a + ": unknown or missing value");
-      if (a == "--case")
-        case_path = args.rest[++k];
-      else if (a == "--set")
-        overrides.push_back(args.rest[++k]);
-      else
-        throw std::invalid_argument("unknown option '" + a + "'");
-    }
-    if (case_path.empty()) throw std::invalid_argument("--case CASE.textproto is required");
-  } catch (const std::exception& e) {
-    std::cerr << "structure_service: " << e.what()
-              << "\nusage: structure_service --case CASE.textproto [--set key=value]... "
-                 "[--endpoint E] [--endpoint-file F] [--idle-timeout S] [--io-cpu N]\n";
-    return 2;
-  }
+  app.add_option("--case", case_path, "The coupled case")->required()->type_name("CASE.textproto");
+  app.add_option("--set", overrides, "Override a case key (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
+  const cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
   std::unique_ptr<structure_service::CoupledRod> model;
   try {
     thinfsi::CoupledCase c;

@@ -2,8 +2,8 @@
 # real service processes over localhost tcp.
 add_executable(cosim_protocol_tests codec_test.cpp protocol_test.cpp lookahead_test.cpp
                                    service_args_test.cpp)
-target_link_libraries(cosim_protocol_tests PRIVATE thinfsi_coordinator_lib GTest::gtest_main
-                                                   thinfsi_warnings)
+target_link_libraries(cosim_protocol_tests PRIVATE thinfsi_coordinator_lib thinfsi_cli
+                                                   GTest::gtest_main thinfsi_warnings)
 gtest_discover_tests(cosim_protocol_tests PROPERTIES TIMEOUT 30 LABELS cosim)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/process_test.cpp)

@@ -4,7 +4,7 @@ if(TARGET fluid_service AND TARGET structure_service AND TARGET coordinator)
   add_executable(coupled_tests test_coupled.cpp test_flexible.cpp)
   target_link_libraries(coupled_tests PRIVATE thinfsi_fluid_model thinfsi_rigid_structure
                                               thinfsi_coordinator_lib thinfsi_common thinfsi_proto
-                                              GTest::gtest_main thinfsi_warnings)
+                                              thinfsi_json GTest::gtest_main thinfsi_warnings)
   target_include_directories(coupled_tests PRIVATE ${PROJECT_SOURCE_DIR}/coordinator/app)
   target_sources(coupled_tests PRIVATE ${PROJECT_SOURCE_DIR}/coordinator/app/figures.cpp)
   target_compile_definitions(coupled_tests PRIVATE

@@ -8,9 +8,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
+
+#include "common/json_file.hpp"
 
 namespace thinfsi::testing {
 
@@ -46,11 +47,11 @@ inline Result launch(const std::string& args, const fs::path& dir) {
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(log)};
 }
 
-// A number from summary.json, as printed (17 significant digits: the bits of the double).
+// A top-level value of summary.json's text as JSON text (a number as written, a string quoted);
+// empty when the text is not JSON or has no such key.
 inline std::string json_value(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": ([^,}\\n]+)");
-  std::smatch m;
-  return std::regex_search(json, m, re) ? m[1].str() : "";
+  const common::Json j = common::Json::parse(json, nullptr, false);
+  return j.is_object() && j.contains(key) ? j[key].dump() : "";
 }
 
 }  // namespace thinfsi::testing

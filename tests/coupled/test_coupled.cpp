@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -61,13 +60,11 @@ TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOnePr
   fluid.set_interface(rod.geometry);
   const cosim::Pressures p = fluid.pressures(thinfsi::coordinator::pressure_query(rod));
   const thinfsi::coordinator::Load load = thinfsi::coordinator::integrate_load(rod.quadrature, p);
-  std::ostringstream fy;
-  fy.precision(17);
-  fy << load.fy;
-  const std::regex force("\"fy\": ([^}\\s]+)");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(summary, m, force)) << summary;
-  EXPECT_EQ(m[1].str(), fy.str()) << "service run and in-process run differ";
+  // summary.json holds every bit of the double: the two must be equal, not close.
+  const auto fy = [](const std::string& text) {
+    return common::parse_json(text, "summary.json")["force"]["fy"].get<double>();
+  };
+  EXPECT_EQ(fy(summary), load.fy) << "service run and in-process run differ";
 
   // The same through the basic messages and with every process left where the kernel puts it.
   const fs::path basic = scratch("plate_basic");
@@ -77,8 +74,7 @@ TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOnePr
                            basic);
   ASSERT_EQ(rb.status, 0) << rb.output;
   const std::string basic_summary = slurp(basic / "summary.json");
-  ASSERT_TRUE(std::regex_search(basic_summary, m, force)) << basic_summary;
-  EXPECT_EQ(m[1].str(), fy.str()) << "the basic messages give another lift";
+  EXPECT_EQ(fy(basic_summary), load.fy) << "the basic messages give another lift";
 
   // What the run leaves for ParaView: snapshots with the level set and the rod as the fluid saw
   // it, one XDMF time series holding both.
@@ -199,11 +195,9 @@ TEST(Coupled, ARunStoppedAndResumedPastAnInterruptedCheckpointEndsBitwiseIdentic
   }
   EXPECT_EQ(slurp(straight / "out_00002.structure.csv"),
             slurp(resumed / "out_00002.structure.csv"));
-  const std::regex force("\"force\": \\{[^}]*\\}");
-  std::smatch fa, fb;
-  const std::string sa = slurp(straight / "summary.json"), sb = slurp(resumed / "summary.json");
-  ASSERT_TRUE(std::regex_search(sa, fa, force) && std::regex_search(sb, fb, force));
-  EXPECT_EQ(fa.str(), fb.str());
+  const common::Json sa = common::read_json_file((straight / "summary.json").string());
+  const common::Json sb = common::read_json_file((resumed / "summary.json").string());
+  EXPECT_EQ(sa["force"], sb["force"]);
 }
 
 TEST(Coupled, ResumingWithoutACheckpointIsABadInputError) {

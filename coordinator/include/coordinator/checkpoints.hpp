@@ -24,8 +24,8 @@ struct CheckpointRecord {
 
 // Writes dir/checkpoint.json atomically.
 void write_record(const std::string& dir, const CheckpointRecord& record);
-// Reads dir/checkpoint.json; nothing if there is none. Throws std::runtime_error naming the file
-// if it exists but cannot be read.
+// Reads dir/checkpoint.json; nothing if there is none. Throws std::invalid_argument naming the
+// file and what is wrong if it exists but cannot be read, is not JSON or lacks a field.
 std::optional<CheckpointRecord> read_record(const std::string& dir);
 // Removes the checkpoint files of `dir` other than those of `keep` and `previous`.
 void prune_checkpoints(const std::string& dir, const std::string& keep,

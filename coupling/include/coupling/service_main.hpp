@@ -1,6 +1,6 @@
 // What every service executable shares: the common command-line options, SIGINT/SIGTERM
-// handling and the serve loop on a bound socket. A service main parses its own options from
-// ServiceCommandLine::rest, builds its model and calls run_service().
+// handling and the serve loop on a bound socket. A service main adds its own options to a CLI11
+// app, calls parse_service_command_line(), builds its model and calls run_service().
 //
 // Common options:
 //   --endpoint E       bind here (default tcp://127.0.0.1:*, a free loopback port)
@@ -13,9 +13,12 @@
 
 #include <atomic>
 #include <string>
-#include <vector>
 
 #include "coupling/models.hpp"
+
+namespace CLI {
+class App;
+}
 
 namespace thinfsi::cosim {
 
@@ -24,12 +27,17 @@ struct ServiceCommandLine {
   std::string endpoint_file;
   double idle_timeout_s = 0.0;
   bool allow_remote = false;
-  int io_cpu = -1;                // >= 0: ZMQ_THREAD_AFFINITY_CPU_ADD for the I/O thread
-  std::vector<std::string> rest;  // the options the common parser does not know
+  int io_cpu = -1;  // >= 0: ZMQ_THREAD_AFFINITY_CPU_ADD for the I/O thread
 };
 
-// Throws std::invalid_argument with a message saying what is wrong and how to fix it.
-ServiceCommandLine parse_service_args(int argc, char** argv);
+// Adds the common options to `app`, to be stored into `args` when it parses.
+void add_service_options(CLI::App& app, ServiceCommandLine& args);
+// What is wrong with parsed options that no single option shows (a remote endpoint without
+// --allow-remote), with the fix; empty when nothing is.
+std::string service_args_problem(const ServiceCommandLine& args);
+// add_service_options, then common::cli::parse (exit 0 after --help or --version, 2 on a bad
+// value), then service_args_problem (exit 2 when there is one).
+ServiceCommandLine parse_service_command_line(CLI::App& app, int argc, char** argv);
 
 // SIGINT and SIGTERM set the returned flag (serve() then returns within its poll interval).
 const std::atomic<bool>& install_stop_signals();

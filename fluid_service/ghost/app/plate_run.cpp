@@ -2,10 +2,11 @@
 // method, run to a steady state; writes the profiles and the face pressures as CSV.
 //
 //   plate_run --alpha 18 --nx 170 --ny 100 --flux roe --tol 1e-3 --out runs/plate_18_170
-//   (also --thickness CELLS, --max-time T, --threads N, --cfl C)
+//   (plate_run --help lists every option; with no option at all it prints the usage, exit 2)
 //
 // Files in --out: summary.csv (one row), profile_<name>.csv (x, p, p_exact, covered),
 // faces.csv (s, p_windward, p_leeward, exact values), history.csv (t, lift).
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,17 +14,72 @@
 #include <iostream>
 #include <string>
 
+#include "common/cli.hpp"
 #include "ghost/plate.hpp"
 
 namespace {
 
-[[noreturn]] void usage(const std::string& what) {
-  std::cerr << "plate_run: " << what
-            << "\nusage: plate_run [--alpha DEG] [--nx N] [--ny N] [--flux efm|godunov|roe|hllc]"
-               " [--tol T] [--thickness CELLS] [--max-time T] [--threads N] [--cfl C] [--start "
-               "exact|uniform] [--extra-below ROWS] [--shift-y CELLS]"
-               " [--out DIR]\n";
-  std::exit(2);
+// The plate's options into `s` and `out`. With no argument at all it prints the usage and exits 2
+// rather than starting a run of minutes that nobody asked for.
+void parse(int argc, char** argv, ghost::PlateSetup& s, std::string& out) {
+  CLI::App app{
+      "Mach 1.8 flow past a fixed thin plate with the ghost fluid method, run to a steady "
+      "state; prints the lift and plateau pressures against the exact values and, with "
+      "--out, writes the profiles and face pressures as CSV.",
+      "plate_run"};
+  common::cli::standard(app);
+  app.option_defaults()->always_capture_default();
+  app.add_option("--alpha", s.alpha_deg, "Angle of attack in degrees")->type_name("DEG");
+  app.add_option("--nx", s.nx, "Cells along x on [0, 1.7]")->check(common::cli::at_least(1));
+  app.add_option("--ny", s.ny, "Cells along y on [0, 1]")->check(common::cli::at_least(1));
+  std::string flux(fluid::flux_name(s.flux));
+  app.add_option("--flux", flux, "Numerical flux: efm, godunov, roe or hllc")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            try {
+              (void)fluid::parse_flux_kind(v);
+            } catch (const std::invalid_argument& e) {
+              return e.what();
+            }
+            return "";
+          },
+          "efm|godunov|roe|hllc"));
+  app.add_option("--tol", s.tol, "Steady when the lift's relative change per unit time is below")
+      ->check(common::cli::at_least(0));
+  app.add_option("--thickness", s.thickness_cells, "Plate thickness in cells")
+      ->type_name("CELLS")
+      ->check(common::cli::at_least(0));
+  app.add_option("--max-time", s.max_time, "Stop at this time if not steady")
+      ->type_name("T")
+      ->check(common::cli::at_least(0));
+  app.add_option("--threads", s.threads, "OpenMP threads (0: all cores)")
+      ->check(common::cli::at_least(0));
+  app.add_option("--cfl", s.cfl, "CFL number")->check(common::cli::at_least(0));
+  std::string start = s.exact_start ? "exact" : "uniform";
+  app.add_option("--start", start,
+                 "Initial state: the exact leading-edge waves, or the free stream everywhere")
+      ->check(CLI::IsMember({"exact", "uniform"}));
+  app.add_option("--extra-below", s.extra_below, "Extra rows below y = 0 (docs/validation.md)")
+      ->type_name("ROWS")
+      ->check(common::cli::at_least(0));
+  app.add_option("--shift-y", s.shift_y, "Move the plate up by this many cells")
+      ->type_name("CELLS");
+  app.add_option("--out", out,
+                 "Write summary.csv, profile_*.csv, faces.csv, field.csv and "
+                 "history.csv here (default: print the summary line only)")
+      ->type_name("DIR");
+  app.footer(
+      "Example: plate_run --alpha 18 --nx 170 --ny 100 --flux roe --tol 1e-3 --out "
+      "runs/plate_18_170\nExit status: 0 done, 2 bad input.");
+  if (argc <= 1) {
+    std::cerr << app.help() << "\n";
+    common::cli::fail(app,
+                      "no options given: a run takes minutes, say which one (every option "
+                      "has a default, e.g. plate_run --alpha 18 --out runs/plate_18)");
+  }
+  common::cli::parse(app, argc, argv);
+  s.flux = fluid::parse_flux_kind(flux);
+  s.exact_start = start == "exact";
 }
 
 }  // namespace
@@ -31,43 +87,7 @@ namespace {
 int main(int argc, char** argv) {
   ghost::PlateSetup s;
   std::string out;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (k + 1 >= argc) usage("option " + a + " needs a value");
-    const std::string v = argv[++k];
-    try {
-      if (a == "--alpha")
-        s.alpha_deg = std::stod(v);
-      else if (a == "--nx")
-        s.nx = std::stoi(v);
-      else if (a == "--ny")
-        s.ny = std::stoi(v);
-      else if (a == "--flux")
-        s.flux = fluid::parse_flux_kind(v);
-      else if (a == "--tol")
-        s.tol = std::stod(v);
-      else if (a == "--thickness")
-        s.thickness_cells = std::stod(v);
-      else if (a == "--max-time")
-        s.max_time = std::stod(v);
-      else if (a == "--threads")
-        s.threads = std::stoi(v);
-      else if (a == "--cfl")
-        s.cfl = std::stod(v);
-      else if (a == "--out")
-        out = v;
-      else if (a == "--extra-below")
-        s.extra_below = std::stoi(v);
-      else if (a == "--shift-y")
-        s.shift_y = std::stod(v);
-      else if (a == "--start")
-        s.exact_start = (v == "exact");
-      else
-        usage("unknown option " + a);
-    } catch (const std::exception& e) {
-      usage("bad value '" + v + "' for " + a + ": " + e.what());
-    }
-  }
+  parse(argc, argv, s, out);
   const ghost::PlateResult r = ghost::run_plate(s);
   std::printf(
       "alpha %.1f grid %dx%d flux %s: lift %.5f (exact %.5f, error %.3f %%), p_w %.4f (exact "

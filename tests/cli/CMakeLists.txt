@@ -1,0 +1,126 @@
+# The command lines of every executable and script (common/cli.hpp): --help and --version exit 0,
+# an unknown option or a bad value exits 2 naming it; and the JSON files the programs write and
+# read (common/json_file.hpp).
+# (A pattern may not hold a semicolon: CMake would split it; "." stands for one.)
+set(_expect ${CMAKE_CURRENT_SOURCE_DIR}/expect.sh)
+set(_version "thinfsi ${PROJECT_VERSION}")
+function(cli_test name status pattern)
+  add_test(NAME cli_${name} COMMAND bash ${_expect} ${status} ${pattern} ${ARGN})
+  set_tests_properties(cli_${name} PROPERTIES LABELS cli TIMEOUT 60)
+endfunction()
+
+# Every executable: --help (usage, exit 0), --version ("NAME thinfsi X.Y.Z", exit 0), an unknown
+# option (exit 2, named, pointing at --help).
+# (The benchmarks are added after the tests: their targets are named, not looked up.)
+set(_executables coordinator fluid_service structure_service rigid_structure_service fluid_run
+                 structure_run plate_run)
+if(THINFSI_BUILD_BENCHMARKS)
+  list(APPEND _executables bench_zmq_roundtrip)
+  if(TARGET thinfsi_fluid_model AND TARGET thinfsi_rod_model)
+    list(APPEND _executables bench_coupling)
+  endif()
+  # The Google Benchmark programs: benchmark's own --help, the project's --version.
+  foreach(exe bench_fluid bench_rod bench_ghost)
+    cli_test(${exe}_help 0 "--benchmark_filter" $<TARGET_FILE:${exe}> --help)
+    cli_test(${exe}_version 0 "^${exe} ${_version}$" $<TARGET_FILE:${exe}> --version)
+    cli_test(${exe}_unknown_option 2 "unrecognized command-line flag: --bogus"
+             $<TARGET_FILE:${exe}> --bogus)
+  endforeach()
+endif()
+foreach(exe ${_executables})
+  if(TARGET ${exe} OR exe MATCHES "^bench_")
+    cli_test(${exe}_help 0 "^Usage: [^ ]*${exe} " $<TARGET_FILE:${exe}> --help)
+    cli_test(${exe}_version 0 "^${exe} ${_version}$" $<TARGET_FILE:${exe}> --version)
+    cli_test(${exe}_unknown_option 2 "^${exe}: .*--bogus.*. run with --help"
+             $<TARGET_FILE:${exe}> --bogus)
+  endif()
+endforeach()
+
+# Bad values name the option and the value.
+set(_case ${PROJECT_SOURCE_DIR}/cases/plate_18.textproto)
+if(TARGET coordinator)
+  cli_test(coordinator_bad_max_steps 2 "^coordinator: --max-steps: .*'abc'. run with --help"
+           $<TARGET_FILE:coordinator> --case ${_case} --fluid tcp://127.0.0.1:1
+           --structure tcp://127.0.0.1:2 --max-steps abc)
+  cli_test(coordinator_missing_value 2 "^coordinator: --out: .*missing"
+           $<TARGET_FILE:coordinator> --case ${_case} --out)
+  cli_test(coordinator_needs_endpoints 2 "--fluid and --structure endpoints are required"
+           $<TARGET_FILE:coordinator> --case ${_case})
+endif()
+if(TARGET fluid_service)
+  cli_test(fluid_service_bad_io_cpu 2 "--io-cpu: needs a CPU number >= 0. got 'one'"
+           $<TARGET_FILE:fluid_service> --case ${_case} --io-cpu one)
+  cli_test(fluid_service_remote_endpoint 2 "not a loopback address.*--allow-remote"
+           $<TARGET_FILE:fluid_service> --case ${_case} --endpoint tcp://10.0.0.1:5555)
+endif()
+if(TARGET rigid_structure_service)
+  cli_test(rigid_structure_service_bad_point 2 "--points.*1,x"
+           $<TARGET_FILE:rigid_structure_service> --points 0,0,1,x)
+  cli_test(rigid_structure_service_odd_points 2 "--points needs pairs x,y.*got 3 numbers"
+           $<TARGET_FILE:rigid_structure_service> --points 0,0,1)
+  cli_test(rigid_structure_service_no_geometry 2 "give the structure with --points"
+           $<TARGET_FILE:rigid_structure_service>)
+endif()
+if(TARGET plate_run)
+  # No option at all: the usage and exit 2, not a run of minutes.
+  cli_test(plate_run_no_arguments 2 "plate_run: no options given" $<TARGET_FILE:plate_run>)
+  cli_test(plate_run_bad_flux 2 "--flux: unknown numerical flux 'upwind'"
+           $<TARGET_FILE:plate_run> --flux upwind)
+  cli_test(plate_run_bad_start 2 "--start: .*exact" $<TARGET_FILE:plate_run> --start cold)
+  cli_test(plate_run_bad_nx 2 "--nx: must be a number >= 1. got '0'" $<TARGET_FILE:plate_run>
+           --nx 0)
+endif()
+if(TARGET fluid_run)
+  cli_test(fluid_run_no_case 2 "^fluid_run: case is required" $<TARGET_FILE:fluid_run>)
+  cli_test(fluid_run_bad_threads 2 "--threads: must be a number >= 0. got 'many'"
+           $<TARGET_FILE:fluid_run> ${PROJECT_SOURCE_DIR}/cases/sod_x.textproto --threads many)
+  # A coupled case: fluid_run says which program runs it.
+  cli_test(fluid_run_coupled_case 2 "is a coupled case .*: run it with deploy/launch.sh"
+           $<TARGET_FILE:fluid_run> ${_case})
+endif()
+if(TARGET structure_run)
+  cli_test(structure_run_two_cases 2 "^structure_run: .*b.textproto"
+           $<TARGET_FILE:structure_run> a.textproto b.textproto)
+endif()
+
+# The shell scripts: --help prints the usage (and builds nothing), --version the project's,
+# an unknown option exits 2.
+foreach(script deploy/launch.sh deploy/run.sh deploy/build.sh deploy/test.sh
+               deploy/install-deps.sh scripts/bench_messaging.sh scripts/profile_flexible.sh
+               scripts/validate_flexible.sh scripts/validate_plate.sh)
+  string(REGEX REPLACE "[/.]" "_" _name ${script})
+  cli_test(${_name}_help 0 "^Usage: ${script}" ${PROJECT_SOURCE_DIR}/${script} --help)
+  cli_test(${_name}_version 0 "${_version}$" ${PROJECT_SOURCE_DIR}/${script} --version)
+endforeach()
+foreach(script deploy/launch.sh scripts/bench_messaging.sh scripts/profile_flexible.sh
+               scripts/validate_flexible.sh scripts/validate_plate.sh)
+  string(REGEX REPLACE "[/.]" "_" _name ${script})
+  cli_test(${_name}_unknown_option 2 "unknown option '--bogus'" ${PROJECT_SOURCE_DIR}/${script}
+           --bogus)
+endforeach()
+
+# summary.json of a run whose case path holds quotes and backslashes: valid JSON that reads back
+# the same path (fluid_run's, and the coordinator's through the launcher).
+find_program(THINFSI_CLI_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TARGET fluid_run AND THINFSI_CLI_PYTHON)
+  add_test(NAME cli_fluid_run_summary_json_quotes
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/summary_quotes.sh fluid $<TARGET_FILE:fluid_run>
+                   ${PROJECT_SOURCE_DIR}/cases/sod_x.textproto ${CMAKE_CURRENT_BINARY_DIR}
+                   ${THINFSI_CLI_PYTHON})
+  set_tests_properties(cli_fluid_run_summary_json_quotes PROPERTIES LABELS cli TIMEOUT 120)
+endif()
+if(TARGET coordinator AND TARGET fluid_service AND TARGET rigid_structure_service AND
+   THINFSI_CLI_PYTHON)
+  add_test(NAME cli_coordinator_summary_json_quotes
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/summary_quotes.sh coupled ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR}/cases/plate_18.textproto ${CMAKE_CURRENT_BINARY_DIR}
+                   ${THINFSI_CLI_PYTHON})
+  set_tests_properties(cli_coordinator_summary_json_quotes PROPERTIES LABELS "cli;coupled"
+                       TIMEOUT 120)
+endif()
+
+# The JSON library's use: NaN as null, escaping, a damaged file refused naming it.
+add_executable(cli_json_tests json_test.cpp)
+target_link_libraries(cli_json_tests PRIVATE thinfsi_json thinfsi_coordinator_lib GTest::gtest_main
+                                             thinfsi_warnings)
+gtest_discover_tests(cli_json_tests PROPERTIES LABELS cli TIMEOUT 30)
