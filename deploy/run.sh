@@ -8,7 +8,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$root/deploy/cli.sh"
 cli_standard "deploy/run.sh [CASE.textproto] [deploy/launch.sh options...]" "$@"
 bash "$root/deploy/build.sh"
-case_file=${1:-$root/cases/plate_18.textproto}
-shift || true
+case_file=$root/cases/plate_18.textproto  # unless the first argument is a case, not an option
+if [[ $# -gt 0 && $1 != -* ]]; then case_file=$1; shift; fi
 cd "$root"
 exec bash "$root/deploy/launch.sh" "$case_file" "$@"

@@ -2,12 +2,13 @@
 //
 //   coordinator --case CASE.textproto --fluid ENDPOINT --structure ENDPOINT
 //               [--set key=value]... [--out DIR] [--max-steps N] [--resume] [--quiet]
+//               (coordinator --help lists every option)
 //
 // The services must already be serving their endpoints (deploy/launch.sh starts everything).
 // Writes DIR/history.csv, DIR/summary.json, asks the services for their outputs and for
 // checkpoints (every output.checkpoint_interval and at every clean stop; --resume continues from
-// the last one). Exit
-// status: 0 done, 2 bad input, 3 a service failed or went away, 130 interrupted.
+// the last one). Exit status: 0 done, 2 bad input, 3 a service failed or went away, 130
+// interrupted.
 #include <zmq.hpp>
 
 #include <CLI/CLI.hpp>
