@@ -22,9 +22,11 @@
 #include <sstream>
 
 #include "case_check.hpp"
+#include "common/case_digest.hpp"
 #include "common/case_file.hpp"
 #include "common/cli.hpp"
 #include "common/json_file.hpp"
+#include "coordinator/explicit_staggered.hpp"
 #include "coordinator/run.hpp"
 #include "coupled_case.pb.h"
 #include "figures.hpp"
@@ -116,6 +118,18 @@ int describe(const thinfsi::CoupledCase& c, const std::string& out) {
   return 0;
 }
 
+// The merged case (every --set applied) into the run folder, so that the folder reproduces itself:
+// `deploy/launch.sh DIR/case.textproto` runs the same case, with the same digest.
+void write_case(const thinfsi::CoupledCase& c, const Args& args, const std::string& path) {
+  std::ofstream file(path);
+  file << "# The case as run: " << args.case_path;
+  for (const auto& o : args.overrides)
+    file << " --set " << o;
+  file << "\n# digest " << common::case_digest(c) << " (docs/protocol.md, \"The case digest\")\n"
+       << common::to_text(c);
+  if (!file) throw std::runtime_error("cannot write the case as run to " + path);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -145,15 +159,24 @@ int main(int argc, char** argv) {
               << ")\n";
     return 2;
   }
+  const std::string digest = common::case_digest(c);
+  try {
+    write_case(c, args, out + "/case.textproto");
+  } catch (const std::exception& e) {
+    std::cerr << "coordinator: " << e.what() << " (check that --out names a writable folder)\n";
+    return 2;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
   const auto wall0 = std::chrono::steady_clock::now();
   zmq::context_t context;
-  cosim::FluidPeer fluid(context, args.fluid);
-  cosim::StructurePeer structure(context, args.structure);
+  cosim::PeerOptions peer_options;
+  peer_options.case_digest = digest;  // a service that parsed another case refuses it
+  cosim::FluidPeer fluid(context, args.fluid, peer_options);
+  cosim::StructurePeer structure(context, args.structure, peer_options);
   try {
-    coord::CoupledRun coupled(fluid, structure);
+    coord::ExplicitStaggered coupled(fluid, structure);
     coupled.use_protocol_extensions(!args.basic_protocol);
     coupled.start();
     if (!args.quiet)
@@ -185,6 +208,7 @@ int main(int argc, char** argv) {
     common::Json js;
     js["case"] = name;
     js["case_file"] = args.case_path;
+    js["case_digest"] = digest;  // of the merged case, case.textproto in this folder
     js["fluid"] = fluid.info().name;
     js["structure"] = structure.info().name;
     js["ended_by"] = s.stopped
@@ -227,6 +251,7 @@ int main(int argc, char** argv) {
     return s.stopped ? 130 : 0;
   } catch (const cosim::CouplingError& e) {
     std::cerr << "coordinator: " << e.what() << "\n";
+    if (e.code() == cosim::ErrorCode::case_mismatch) return 2;  // bad input: the case differs
     for (cosim::Peer* peer :
          {static_cast<cosim::Peer*>(&fluid), static_cast<cosim::Peer*>(&structure)}) {
       try {

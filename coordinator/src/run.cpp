@@ -133,7 +133,7 @@ bool stop_requested(const RunOptions& o) {
 
 }  // namespace
 
-RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& progress) {
+RunSummary run(CouplingScheme& coupled, const RunOptions& options, std::ostream& progress) {
   RunSummary summary;
   const auto every = std::max<std::int64_t>(1, options.progress_every);
   const bool checkpoints = !options.checkpoint_dir.empty();
@@ -258,7 +258,8 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
                : options.t_end;
   };
   // What the loop does after a step that ends at t (aiming at t_stop); a step may send the next
-  // one's boundary conditions ahead only when none of it happens (CoupledRun::step, lookahead).
+  // one's boundary conditions ahead only when none of it happens (ExplicitStaggered::step,
+  // lookahead).
   auto output_due = [&](double t, double aim) {
     return t == aim && options.output_interval > 0.0 && t < options.t_end - eps;
   };

@@ -19,6 +19,7 @@ static_assert(kProtocolVersion == pb::PROTOCOL_VERSION_CURRENT);
 static_assert(static_cast<int>(Kind::advance) == PbEnvelope::kAdvance);
 static_assert(static_cast<int>(Kind::shutdown) == PbEnvelope::kShutdown);
 static_assert(static_cast<int>(ErrorCode::peer_gone) == pb::ERROR_PEER_GONE);
+static_assert(static_cast<int>(ErrorCode::case_mismatch) == pb::ERROR_CASE_MISMATCH);
 
 template <class Field>
 void put(Field* field, const std::vector<double>& values) {
@@ -62,6 +63,7 @@ void to_pb(const SolverInfo& info, pb::HelloReply* out) {
   out->set_role(static_cast<pb::Role>(info.role));
   out->set_solver_name(info.name);
   out->set_solver_version(info.version);
+  out->set_case_digest(info.case_digest);
   for (const auto& c : info.capabilities)
     out->add_capabilities(c);
   if (info.fluid) {
@@ -96,6 +98,7 @@ struct Encoder {
     h->set_expected_role(static_cast<pb::Role>(m.expected_role));
     h->set_client_name(m.client_name);
     h->set_client_version(m.client_version);
+    h->set_case_digest(m.case_digest);
   }
   void operator()(const HelloReply& m) { to_pb(m.info, env.mutable_hello_reply()); }
   void operator()(const Ack&) { env.mutable_ack(); }
@@ -213,6 +216,7 @@ SolverInfo from_pb(const pb::HelloReply& r) {
   info.role = static_cast<Role>(r.role());
   info.name = r.solver_name();
   info.version = r.solver_version();
+  info.case_digest = r.case_digest();
   info.capabilities.assign(r.capabilities().begin(), r.capabilities().end());
   if (r.has_fluid()) {
     const auto& f = r.fluid();
@@ -228,7 +232,7 @@ Body body_from_pb(const PbEnvelope& env) {
   switch (env.body_case()) {
     case PbEnvelope::kHello:
       return Hello{static_cast<Role>(env.hello().expected_role()), env.hello().client_name(),
-                   env.hello().client_version()};
+                   env.hello().client_version(), env.hello().case_digest()};
     case PbEnvelope::kHelloReply:
       return HelloReply{from_pb(env.hello_reply())};
     case PbEnvelope::kAck:

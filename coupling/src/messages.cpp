@@ -87,6 +87,8 @@ std::string_view code_name(ErrorCode c) {
       return "TIMEOUT";
     case ErrorCode::peer_gone:
       return "PEER_GONE";
+    case ErrorCode::case_mismatch:
+      return "CASE_MISMATCH";
   }
   return "UNKNOWN";
 }
@@ -109,6 +111,15 @@ CouplingError::CouplingError(ErrorInfo info)
 
 ModelError::ModelError(ErrorCode code, const std::string& message)
     : CouplingError(ErrorInfo{code, message, "", Kind::unspecified, Kind::unspecified, 0, 0}) {}
+
+std::string case_mismatch_message(const std::string& coordinator_digest, const std::string& service,
+                                  const std::string& service_digest) {
+  return "the coordinator runs the case with digest " + coordinator_digest + " but " + service +
+         " parsed a case with digest " + service_digest +
+         ": they read different case files or different --set options; start every process with "
+         "the same case file and the same --set options (deploy/launch.sh does), or start the "
+         "service from the run folder's case.textproto";
+}
 
 void throw_error(ErrorInfo info) {
   switch (info.code) {

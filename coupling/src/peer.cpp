@@ -2,7 +2,6 @@
 #include "coupling/peer.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <stdexcept>
 #include <utility>
 
@@ -10,10 +9,6 @@
 
 namespace thinfsi::cosim {
 namespace {
-
-double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 std::string default_name(Role role, const std::string& endpoint) {
   return std::string(role_name(role)) + " service at " + endpoint;
@@ -33,8 +28,9 @@ std::string Peer::name() const {
 }
 
 const SolverInfo& Peer::hello() {
-  Message reply = call(Hello{role_, options_.client_name, options_.client_version},
-                       Kind::hello_reply, options_.hello_timeout);
+  Message reply =
+      call(Hello{role_, options_.client_name, options_.client_version, options_.case_digest},
+           Kind::hello_reply, options_.hello_timeout);
   SolverInfo info = std::get<HelloReply>(std::move(reply.body)).info;
   if (info.role != role_) {
     throw VersionMismatch(ErrorInfo{
@@ -42,6 +38,15 @@ const SolverInfo& Peer::hello() {
         .message = "'" + options_.client_name + "' expected a " + std::string(role_name(role_)) +
                    " service at " + connection_.endpoint() + " but '" + info.name +
                    "' says it is a " + std::string(role_name(info.role)),
+        .origin = name()});
+  }
+  if (!info.case_digest.empty() && !options_.case_digest.empty() &&
+      info.case_digest != options_.case_digest) {
+    throw CouplingError(ErrorInfo{
+        .code = ErrorCode::case_mismatch,
+        .message = case_mismatch_message(options_.case_digest,
+                                         std::string(role_name(role_)) + " '" + info.name + "'",
+                                         info.case_digest),
         .origin = name()});
   }
   if (role_ == Role::fluid && !info.fluid) {
@@ -89,7 +94,7 @@ void Peer::post(Body request, Kind reply_kind, std::size_t points) {
   Message m{
       .version = options_.protocol_version, .sequence = ++sequence_, .body = std::move(request)};
   connection_.send(encode(m));
-  expected_.push_back({m.sequence, m.kind(), reply_kind, now_seconds(), points});
+  expected_.push_back({m.sequence, m.kind(), reply_kind, points});
 }
 
 Message Peer::collect(Kind reply_kind, Duration timeout) {
@@ -137,7 +142,6 @@ Message Peer::check(const std::string& bytes, const Expected& expected) {
     info.origin = name();
     throw_error(std::move(info));
   }
-  stats_.round_trip_seconds += now_seconds() - expected.posted_at;
   stats_.service_seconds += reply.service_seconds;
   stats_.last_service_seconds = reply.service_seconds;
   ++stats_.calls;

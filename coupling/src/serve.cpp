@@ -83,6 +83,13 @@ Message handle_common(const Incoming& in, const SolverInfo& info, bool& greeted,
                       std::string(role_name(h->expected_role)) + " service but " + origin_of(info) +
                       " is a " + std::string(role_name(info.role)) + "; check the endpoints"});
     }
+    if (!h->case_digest.empty() && !info.case_digest.empty() &&
+        h->case_digest != info.case_digest) {
+      return error_reply(
+          &request, info,
+          {.code = ErrorCode::case_mismatch,
+           .message = case_mismatch_message(h->case_digest, origin_of(info), info.case_digest)});
+    }
     greeted = true;
     return Message{.sequence = request.sequence, .body = HelloReply{info}};
   }
@@ -155,8 +162,10 @@ constexpr const char* kStructureAccepts =
 
 // ---- fluid ----
 
-FluidSession::FluidSession(FluidModel& model) : model_(model), info_(model.info()) {
+FluidSession::FluidSession(FluidModel& model, std::string case_digest)
+    : model_(model), info_(model.info()) {
   info_.role = Role::fluid;
+  info_.case_digest = std::move(case_digest);
   info_.capabilities.push_back(kPipelinedStep);  // the session implements it for any model
 }
 
@@ -238,8 +247,10 @@ Message FluidSession::advance(const Advance& r) {
 
 // ---- structure ----
 
-StructureSession::StructureSession(StructureModel& model) : model_(model), info_(model.info()) {
+StructureSession::StructureSession(StructureModel& model, std::string case_digest)
+    : model_(model), info_(model.info()) {
   info_.role = Role::structure;
+  info_.case_digest = std::move(case_digest);
   info_.capabilities.push_back(kAdvanceWithPressures);
 }
 
@@ -304,12 +315,12 @@ void StructureSession::set_pressures(const Pressures& p, const char* what) {
 }
 
 ServeResult serve(FluidModel& model, ServerSocket& socket, const ServeOptions& options) {
-  FluidSession session(model);
+  FluidSession session(model, options.case_digest);
   return serve_loop(session, socket, options);
 }
 
 ServeResult serve(StructureModel& model, ServerSocket& socket, const ServeOptions& options) {
-  StructureSession session(model);
+  StructureSession session(model, options.case_digest);
   return serve_loop(session, socket, options);
 }
 

@@ -59,6 +59,7 @@ int run(Model& model, const ServiceCommandLine& args) {
     std::cerr << name << ": listening on " << bound << std::endl;
     ServeOptions options;
     options.stop = &stop;
+    options.case_digest = args.case_digest;
     options.idle_timeout = Duration{static_cast<long>(args.idle_timeout_s * 1000.0)};
     const ServeResult result = serve(model, socket, options);
     std::cerr << name << ": "

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "common/case_digest.hpp"
 #include "common/case_file.hpp"
 #include "common/cli.hpp"
 #include "coupled_case.pb.h"
@@ -36,13 +37,14 @@ int main(int argc, char** argv) {
       ->type_name("N")
       ->check(common::cli::at_least(0));
   app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
-  const cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
+  cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
   std::unique_ptr<fluid_service::CoupledFluid> model;
   try {
     thinfsi::CoupledCase c;
     common::load_text_proto(case_path, c);
     for (const auto& o : overrides)
       common::apply_override(c, o);
+    args.case_digest = common::case_digest(c);  // compared in the handshake
     fluid_app::FluidSetup setup = fluid_app::fluid_setup_from(c, case_path);
     if (threads >= 0) setup.options.threads = threads;
     model = std::make_unique<fluid_service::CoupledFluid>(setup);

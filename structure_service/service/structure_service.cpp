@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "common/case_digest.hpp"
 #include "common/case_file.hpp"
 #include "common/cli.hpp"
 #include "coupled_case.pb.h"
@@ -29,13 +30,14 @@ int main(int argc, char** argv) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
-  const cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
+  cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
   std::unique_ptr<structure_service::CoupledRod> model;
   try {
     thinfsi::CoupledCase c;
     common::load_text_proto(case_path, c);
     for (const auto& o : overrides)
       common::apply_override(c, o);
+    args.case_digest = common::case_digest(c);  // compared in the handshake
     model = std::make_unique<structure_service::CoupledRod>(
         structure_service::rod_params_of(c, case_path));
   } catch (const std::exception& e) {

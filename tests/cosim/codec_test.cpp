@@ -27,17 +27,21 @@ InterfaceState rod() {
 }
 
 TEST(Codec, HandshakeRoundTrip) {
-  const auto h = std::get<Hello>(round_trip(Hello{Role::fluid, "coord", "1.2"}).body);
+  const auto h = std::get<Hello>(
+      round_trip(Hello{Role::fluid, "coord", "1.2", "fnv1a64:0123456789abcdef"}).body);
   EXPECT_EQ(h.expected_role, Role::fluid);
   EXPECT_EQ(h.client_name, "coord");
+  EXPECT_EQ(h.case_digest, "fnv1a64:0123456789abcdef");
   SolverInfo info{Role::fluid,
                   "euler",
                   "0.3",
                   {"output", "checkpoint"},
                   FluidGridInfo{0.02, 0.02, 260, 480, -1.0, 2.0},
-                  std::nullopt};
+                  std::nullopt,
+                  "fnv1a64:fedcba9876543210"};
   const auto r = std::get<HelloReply>(round_trip(HelloReply{info}).body).info;
   EXPECT_EQ(r.name, "euler");
+  EXPECT_EQ(r.case_digest, "fnv1a64:fedcba9876543210");
   EXPECT_EQ(r.capabilities.size(), 2u);
   ASSERT_TRUE(r.fluid);
   EXPECT_EQ(r.fluid->nx, 260);

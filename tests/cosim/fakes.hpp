@@ -144,12 +144,15 @@ class FakeStructure : public StructureModel {
 // client connects.
 class ServedModel {
  public:
+  // `case_digest`: the digest of the case the service parsed (ServeOptions::case_digest).
   template <class Model>
-  ServedModel(zmq::context_t& context, Model& model, const std::string& endpoint)
+  ServedModel(zmq::context_t& context, Model& model, const std::string& endpoint,
+              std::string case_digest = {})
       : socket_(context, endpoint), endpoint_(socket_.endpoint()) {
-    thread_ = std::thread([this, &model] {
+    thread_ = std::thread([this, &model, digest = std::move(case_digest)] {
       ServeOptions o;
       o.stop = &stop_;
+      o.case_digest = digest;
       o.poll_interval = std::chrono::milliseconds(10);
       serve(model, socket_, o);
     });

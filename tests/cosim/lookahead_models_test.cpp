@@ -1,7 +1,7 @@
 // The lookahead with the real models: the flexible rod case on a coarse grid, the fluid and rod
 // models served on threads over inproc:// and driven by the real run loop, with outputs and
-// checkpoints on the way. With the lookahead (CoupledRun::step) the run must be bitwise the run
-// without it, and a run stopped while a step was sent ahead must resume to the same bits.
+// checkpoints on the way. With the lookahead (ExplicitStaggered::step) the run must be bitwise the
+// run without it, and a run stopped while a step was sent ahead must resume to the same bits.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -16,6 +16,7 @@
 #include "case_setup.hpp"
 #include "common/case_file.hpp"
 #include "common/h5.hpp"
+#include "coordinator/explicit_staggered.hpp"
 #include "coordinator/run.hpp"
 #include "coupled_case.pb.h"
 #include "fakes.hpp"
@@ -64,7 +65,7 @@ struct CoupledServices {
   ServedModel fluid_service, structure_service;
   FluidPeer fluid;
   StructurePeer structure;
-  coordinator::CoupledRun run;
+  coordinator::ExplicitStaggered run;
 };
 
 coordinator::RunOptions options(const thinfsi::CoupledCase& c, const fs::path& dir) {

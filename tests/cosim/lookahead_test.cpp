@@ -1,4 +1,4 @@
-// The lookahead of the coupled step (CoupledRun::step, docs/protocol.md section 5): the next
+// The lookahead of the coupled step (ExplicitStaggered::step, docs/protocol.md section 5): the next
 // step's SET_INTERFACE and REQUEST_PRESSURE go to the fluid during the step before, only when that
 // step follows directly; a stop, a failure or the end of the held phase leave the peers in step.
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include <string>
 #include <thread>
 
-#include "coordinator/coupled_step.hpp"
+#include "coordinator/explicit_staggered.hpp"
 #include "coordinator/run.hpp"
 #include "fakes.hpp"
 
@@ -44,7 +44,7 @@ struct Services {
   ServedModel fluid_service, structure_service;
   FluidPeer fluid;
   StructurePeer structure;
-  coordinator::CoupledRun run;
+  coordinator::ExplicitStaggered run;
 };
 
 class Lookahead : public ::testing::TestWithParam<bool> {

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "child_process.hpp"
-#include "coordinator/coupled_step.hpp"
+#include "coordinator/explicit_staggered.hpp"
 #include "coupling/codec.hpp"
 #include "fakes.hpp"
 
@@ -100,7 +100,7 @@ TEST_P(RealServices, AnswerAHandshakeAndCoupledSteps) {
   Service service(GetParam(), {});
   FluidPeer fluid(context, "inproc://fluid", patient());
   StructurePeer structure(context, service.endpoint, patient());
-  coordinator::CoupledRun coupled(fluid, structure);
+  coordinator::ExplicitStaggered coupled(fluid, structure);
   coupled.start();
   EXPECT_EQ(structure.info().role, Role::structure);
   for (int n = 0; n < 5; ++n) {
@@ -122,7 +122,7 @@ TEST_P(RealServices, CheckpointRestoreAndOutput) {
   Service service(GetParam(), {});
   FluidPeer fluid(context, "inproc://fluid", patient());
   StructurePeer structure(context, service.endpoint, patient());
-  coordinator::CoupledRun coupled(fluid, structure);
+  coordinator::ExplicitStaggered coupled(fluid, structure);
   coupled.start();
   coupled.step(1.0);
   coupled.step(1.0);
@@ -179,7 +179,7 @@ TEST_P(RealServices, AKilledServiceStopsTheCoordinatorWithinSeconds) {
   Service service(GetParam(), {"--advance-delay", "1.0"});
   FluidPeer fluid(context, "inproc://fluid", patient());
   StructurePeer structure(context, service.endpoint, patient());
-  coordinator::CoupledRun coupled(fluid, structure);
+  coordinator::ExplicitStaggered coupled(fluid, structure);
   coupled.start();
   std::thread killer([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -206,7 +206,7 @@ TEST_P(RealServices, AFrozenServiceIsDroppedByTheHeartbeat) {
   o.connection.heartbeat_timeout = std::chrono::milliseconds(1000);
   FluidPeer fluid(context, "inproc://fluid", patient());
   StructurePeer structure(context, service.endpoint, o);
-  coordinator::CoupledRun coupled(fluid, structure);
+  coordinator::ExplicitStaggered coupled(fluid, structure);
   coupled.start();
   coupled.step(1.0);
   service.process->kill(SIGSTOP);  // alive but answering nothing, not even ZMTP pings

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "coordinator/coupled_step.hpp"
+#include "coordinator/explicit_staggered.hpp"
 #include "coordinator/run.hpp"
 #include "coupling/codec.hpp"
 #include "fakes.hpp"
@@ -213,7 +213,7 @@ TEST_F(Protocol, AFailureInsideAPipelinedStepLeavesThePeersInStep) {
     SCOPED_TRACE(extensions ? "extensions" : "basic");
     FluidPeer fluid(context, "inproc://fluid", quick());
     StructurePeer structure(context, "inproc://structure", quick());
-    coordinator::CoupledRun coupled(fluid, structure);
+    coordinator::ExplicitStaggered coupled(fluid, structure);
     coupled.use_protocol_extensions(extensions);
     coupled.start();
     fluid_model.fail_pressures = true;
@@ -240,7 +240,7 @@ TEST_F(Protocol, AFailureInsideAPipelinedStepLeavesThePeersInStep) {
 TEST_F(Protocol, CoupledStepsFollowAlgorithm1) {
   FluidPeer fluid(context, "inproc://fluid", quick());
   StructurePeer structure(context, "inproc://structure", quick());
-  coordinator::CoupledRun run(fluid, structure);
+  coordinator::ExplicitStaggered run(fluid, structure);
   run.start();
   // |v_S| = 2, min(dx, dy) = 0.05: dt_b = 0.025 < dt_CFL = 0.04.
   const double dt_b = 0.05 / 2.0;
@@ -268,7 +268,7 @@ TEST_F(Protocol, TheFluidLimitsDtWhenTheRodIsSlowAndOutputsClipTheStep) {
   structure_model.vy = 0.1;  // dt_b = 0.5
   FluidPeer fluid(context, "inproc://fluid", quick());
   StructurePeer structure(context, "inproc://structure", quick());
-  coordinator::CoupledRun coupled(fluid, structure);
+  coordinator::ExplicitStaggered coupled(fluid, structure);
   coupled.start();
   coordinator::RunOptions o;
   o.t_end = 0.1;
@@ -285,7 +285,7 @@ TEST_F(Protocol, TheFluidLimitsDtWhenTheRodIsSlowAndOutputsClipTheStep) {
 TEST_F(Protocol, HeldPhaseStepsTheFluidOnlyUntilSteady) {
   FluidPeer fluid(context, "inproc://fluid", quick());
   StructurePeer structure(context, "inproc://structure", quick());
-  coordinator::CoupledRun coupled(fluid, structure);
+  coordinator::ExplicitStaggered coupled(fluid, structure);
   coupled.start();
   coordinator::RunOptions o;
   o.t_end = 0.025;
@@ -305,7 +305,7 @@ TEST_F(Protocol, FluidAndStructureAdvanceAtTheSameTime) {
   structure_model.rendezvous = &meet;
   FluidPeer fluid(context, "inproc://fluid", quick());
   StructurePeer structure(context, "inproc://structure", quick());
-  coordinator::CoupledRun coupled(fluid, structure);
+  coordinator::ExplicitStaggered coupled(fluid, structure);
   coupled.start();
   coupled.step(1.0);
   // Each advance waited inside its solver for the other: both requests were out together.
@@ -318,7 +318,7 @@ TEST_F(Protocol, APeerThatStopsAnsweringTimesOutNamingIt) {
   o.advance_timeout = std::chrono::milliseconds(300);
   FluidPeer fluid(context, "inproc://fluid", o);
   StructurePeer structure(context, "inproc://structure", o);
-  coordinator::CoupledRun coupled(fluid, structure);
+  coordinator::ExplicitStaggered coupled(fluid, structure);
   coupled.start();
   structure_model.hang = true;
   const auto t0 = std::chrono::steady_clock::now();

@@ -15,7 +15,7 @@
 #include "case_setup.hpp"
 #include "common/case_file.hpp"
 #include "common/h5.hpp"
-#include "coordinator/coupled_step.hpp"
+#include "coordinator/explicit_staggered.hpp"
 #include "coupled_case.pb.h"
 #include "figures.hpp"
 #include "fluid_model.hpp"

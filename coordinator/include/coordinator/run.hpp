@@ -7,7 +7,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "coordinator/coupled_step.hpp"
+#include "coordinator/coupling_scheme.hpp"
 
 namespace thinfsi::coordinator {
 
@@ -33,7 +33,7 @@ struct RunOptions {
   double checkpoint_interval = 0.0;
   bool resume = false;  // continue from the record in checkpoint_dir
   // Send each step's boundary conditions during the step before when it follows directly
-  // (CoupledRun::step, "Lookahead"); the results are the same bit for bit either way.
+  // (ExplicitStaggered::step, "Lookahead"); the results are the same bit for bit either way.
   bool lookahead = true;
 };
 
@@ -52,8 +52,8 @@ struct RunSummary {
   }
 };
 
-// Runs the case on a started CoupledRun (start() already called). Throws CouplingError if a
+// Runs the case on a started coupling scheme (start() already called). Throws CouplingError if a
 // service fails, times out or drops out; the message names it.
-RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& progress);
+RunSummary run(CouplingScheme& coupled, const RunOptions& options, std::ostream& progress);
 
 }  // namespace thinfsi::coordinator

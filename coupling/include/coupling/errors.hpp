@@ -55,6 +55,11 @@ class ModelError : public CouplingError {
 // The sentence for an ErrorInfo: "[origin] CODE: message (expected X, received Y)".
 std::string describe(const ErrorInfo& info);
 
+// The message of a CASE_MISMATCH: both digests, the likely cause and the fix. `service` names the
+// service ("fluid 'name'").
+std::string case_mismatch_message(const std::string& coordinator_digest, const std::string& service,
+                                  const std::string& service_digest);
+
 // Throws the exception class that matches info.code.
 [[noreturn]] void throw_error(ErrorInfo info);
 

@@ -62,6 +62,7 @@ enum class ErrorCode {
   role_mismatch = 7,
   timeout = 8,
   peer_gone = 9,
+  case_mismatch = 10,
 };
 
 std::string_view kind_name(Kind kind);    // "ADVANCE", "HELLO_REPLY", ...
@@ -91,6 +92,7 @@ struct SolverInfo {
   std::vector<std::string> capabilities;
   std::optional<FluidGridInfo> fluid;
   std::optional<StructureInfo> structure;
+  std::string case_digest;  // of the case the solver parsed (common/case_digest.hpp); empty: none
 };
 
 // The rod's centerline (an open polyline) and its node velocities.
@@ -160,6 +162,7 @@ struct ErrorInfo {
 struct Hello {
   Role expected_role = Role::unspecified;
   std::string client_name, client_version;
+  std::string case_digest{};  // of the coordinator's merged case; empty: none
 };
 struct HelloReply {
   SolverInfo info;

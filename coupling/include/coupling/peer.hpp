@@ -26,12 +26,15 @@ struct PeerOptions {
   Duration call_timeout{10'000};                      // interface, pressures, dt queries
   Duration advance_timeout{120'000};                  // advance, output, checkpoint, restore
   std::uint32_t protocol_version = kProtocolVersion;  // only tests forge another one
+  // Sent in HELLO: the digest of the case the coordinator runs (common/case_digest.hpp). A service
+  // with another case refuses the handshake (CASE_MISMATCH); empty: none sent, none checked.
+  std::string case_digest;
   ConnectionOptions connection;
 };
 
-// Round-trip and in-solver time of all calls so far (the messaging overhead is the difference).
+// In-solver time of all calls so far (the coordinator subtracts it from a step's wall time to get
+// the messaging overhead).
 struct CallStats {
-  double round_trip_seconds = 0.0;
   double service_seconds = 0.0;
   std::int64_t calls = 0;
   double last_service_seconds = 0.0;  // of the latest reply
@@ -42,7 +45,9 @@ class Peer {
   Peer(zmq::context_t& context, std::string endpoint, Role role, PeerOptions options = {});
   virtual ~Peer() = default;
 
-  // The handshake: checks the protocol version and the role, keeps what the solver offers.
+  // The handshake: checks the protocol version, the role and the case digest (the service refuses
+  // a digest that is not its own; so does this side, for a service that reports one but does not
+  // check), keeps what the solver offers.
   const SolverInfo& hello();
   const SolverInfo& info() const { return info_; }
 
@@ -80,7 +85,6 @@ class Peer {
   struct Expected {
     std::uint64_t sequence;
     Kind request, reply;
-    double posted_at;
     std::size_t points;  // REQUEST_PRESSURE: the pressures expected back
   };
   Message check(const std::string& bytes, const Expected& expected);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <atomic>
+#include <string>
 
 #include "coupling/models.hpp"
 #include "coupling/transport.hpp"
@@ -17,6 +18,9 @@ struct ServeOptions {
   const std::atomic<bool>* stop = nullptr;  // optional external stop flag
   Duration poll_interval{100};
   Duration idle_timeout{0};  // 0: wait for requests forever
+  // The digest of the case the service parsed (common/case_digest.hpp): a HELLO with another
+  // digest is refused with CASE_MISMATCH. Empty: the service has no case and accepts any.
+  std::string case_digest;
 };
 
 enum class ServeResult { shutdown, stopped, idle };
@@ -27,7 +31,8 @@ ServeResult serve(StructureModel& model, ServerSocket& socket, const ServeOption
 // The request -> reply function behind serve(), for one session; exposed for tests.
 class FluidSession {
  public:
-  explicit FluidSession(FluidModel& model);
+  // `case_digest`: ServeOptions::case_digest.
+  explicit FluidSession(FluidModel& model, std::string case_digest = {});
   Message handle(const Incoming& request);
   bool finished() const { return finished_; }
 
@@ -47,7 +52,7 @@ class FluidSession {
 
 class StructureSession {
  public:
-  explicit StructureSession(StructureModel& model);
+  explicit StructureSession(StructureModel& model, std::string case_digest = {});
   Message handle(const Incoming& request);
   bool finished() const { return finished_; }
 

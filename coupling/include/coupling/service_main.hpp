@@ -27,7 +27,8 @@ struct ServiceCommandLine {
   std::string endpoint_file;
   double idle_timeout_s = 0.0;
   bool allow_remote = false;
-  int io_cpu = -1;  // >= 0: ZMQ_THREAD_AFFINITY_CPU_ADD for the I/O thread
+  int io_cpu = -1;          // >= 0: ZMQ_THREAD_AFFINITY_CPU_ADD for the I/O thread
+  std::string case_digest;  // set by the main from its parsed case (ServeOptions)
 };
 
 // Adds the common options to `app`, to be stored into `args` when it parses.
