@@ -5,10 +5,11 @@
 //               (coordinator --help lists every option)
 //
 // The services must already be serving their endpoints (deploy/launch.sh starts everything).
-// Writes DIR/history.csv, DIR/summary.json, asks the services for their outputs and for
-// checkpoints (every output.checkpoint_interval and at every clean stop; --resume continues from
-// the last one). Exit status: 0 done, 2 bad input, 3 a service failed or went away, 130
-// interrupted.
+// Writes DIR/case.textproto (the merged case, every --set applied), DIR/history.csv and
+// DIR/summary.json, asks the services for their outputs and for checkpoints (every
+// output.checkpoint_interval and at every clean stop; --resume continues from the last one). Exit
+// status: 0 done, 2 bad input (also a service that parsed another case), 3 a service failed or
+// went away, 130 interrupted.
 #include <zmq.hpp>
 
 #include <CLI/CLI.hpp>

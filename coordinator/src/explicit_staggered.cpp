@@ -146,13 +146,7 @@ StepRecord ExplicitStaggered::held_step(double t_stop, double t_held,
     const double t_next = t_held + r.dt;
     const std::optional<NextStep> next =
         next_follows ? next_follows(t_next) : std::optional<NextStep>{};
-    if (next) {
-      post_interface(interface_, held);
-      ahead_ = Ahead::held;
-      ahead_t_stop_ = next->t_stop;
-      const double bound = next->t_stop - t_next;
-      if (pipelined_ && bound > 0.0) post_advance_ahead(bound, t_next, next->hold_tolerance);
-    }
+    if (next) post_held_step_ahead(held, *next, t_next);
     if (!ask) load = finish_interface();
     s = fluid_.finish_advance();
     check_fluid_step(s, r.dt);

@@ -78,6 +78,18 @@ cosim::Advanced ExplicitStaggered::advance_together(std::optional<cosim::Pressur
   return rod;
 }
 
+// The next held step's SET_INTERFACE and REQUEST_PRESSURE (the same held rod) go with this held
+// step's ADVANCE, and to a "pipelined_step" fluid the next ADVANCE too, bounded by t_stop, which
+// the fluid skips once this step's residual is below the hold's tolerance.
+void ExplicitStaggered::post_held_step_ahead(const InterfaceGeometry& held, const NextStep& next,
+                                             double t_next) {
+  post_interface(interface_, held);
+  ahead_ = Ahead::held;
+  ahead_t_stop_ = next.t_stop;
+  const double bound = next.t_stop - t_next;
+  if (pipelined_ && bound > 0.0) post_advance_ahead(bound, t_next, next.hold_tolerance);
+}
+
 void ExplicitStaggered::abandon() noexcept {
   fluid_.abandon_outstanding();
   structure_.abandon_outstanding();

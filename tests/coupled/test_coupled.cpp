@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -144,8 +145,12 @@ TEST(Coupled, AKilledServiceStopsTheRunWithinSecondsNamingIt) {
   auto t_kill = std::chrono::steady_clock::now();
   for (int k = 0; k < 300 && !killed; ++k) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (slurp(dir / "launch.log").find("coupled step") == std::string::npos) continue;
-    killed = std::system("pkill -KILL -f '[f]luid_service --case .*name=killtest'") == 0;
+    const std::string log = slurp(dir / "launch.log");
+    if (log.find("coupled step") == std::string::npos) continue;
+    // The launcher names the fluid service's pid: "launch: fluid service (pid N) serving ...".
+    std::smatch pid;
+    if (!std::regex_search(log, pid, std::regex("fluid service \\(pid ([0-9]+)\\)"))) continue;
+    killed = ::kill(static_cast<pid_t>(std::stol(pid[1].str())), SIGKILL) == 0;
     t_kill = std::chrono::steady_clock::now();
   }
   runner.join();

@@ -87,6 +87,8 @@ class ExplicitStaggered : public CouplingScheme {
   cosim::Pressures finish_interface();
   // The next step's ADVANCE, sent ahead to a "pipelined_step" fluid.
   void post_advance_ahead(double bound, double t_next, double hold_tolerance);
+  // The next held step's requests, sent with this one's.
+  void post_held_step_ahead(const InterfaceGeometry& held, const NextStep& next, double t_next);
   // The structure's ADVANCE with its load (one message or two).
   void post_structure_advance(const cosim::Pressures& load, double dt);
   cosim::Advanced finish_structure_advance();
