@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs a coupled case: starts the fluid and structure services on free loopback ports, runs the
-# coordinator against them, stops everything on exit or Ctrl-C, returns the coordinator's status.
+# coordinator against them, stops everything on exit, returns the coordinator's status.
+# Ctrl-C, SIGTERM or SIGHUP stop the run as SIGINT to the coordinator does: a stop checkpoint,
+# summary.json saying "interrupted", exit 130; --resume continues it (docs/reliability.md).
 #
 #   deploy/launch.sh CASE.textproto [options]
 #     --structure rod|rigid|python   which structure service (default: the case's structure.solver)
@@ -11,6 +13,10 @@
 #     --threads N                    fluid threads (default: all cores)
 #     --max-steps N                  stop the coupled phase after N steps
 #     --resume                       continue from the last checkpoint in the output folder
+#     --overwrite                    remove a previous run's files from the output folder first
+#                                    (a run refuses a folder holding another run's results)
+#     --service-idle-timeout S       a service exits after S seconds without a request from the
+#                                    coordinator, saying so (default 300; 0: never)
 #     --no-plots                     no pictures or analysis at the end (scripts/plot_run.py, and
 #                                    scripts/analyze_flexible.py for a held-then-released rod)
 #     --quiet                        no progress lines
@@ -31,7 +37,7 @@ die() { echo "launch: $*" >&2; exit 2; }
 case_file=$1; shift
 [[ -r $case_file ]] || die "cannot read the case file '$case_file'"
 structure="" out="" fluid_ep="" structure_ep="" threads="" max_steps="" quiet="" resume=""
-no_plots="" basic="" pin=1
+no_plots="" basic="" pin=1 overwrite="" idle_timeout=300
 sets=()
 while [[ $# -gt 0 ]]; do
   case $1 in
@@ -44,6 +50,8 @@ while [[ $# -gt 0 ]]; do
     --max-steps) max_steps=${2:?}; shift 2 ;;
     --quiet) quiet=--quiet; shift ;;
     --resume) resume=--resume; shift ;;
+    --overwrite) overwrite=--overwrite; shift ;;
+    --service-idle-timeout) idle_timeout=${2:?--service-idle-timeout needs seconds}; shift 2 ;;
     --no-plots) no_plots=1; shift ;;
     --basic-protocol) basic=--basic-protocol; shift ;;
     --no-pin) pin=""; shift ;;
@@ -61,14 +69,34 @@ description=$("$bin/coordinator" --case "$case_file" "${sets[@]}" ${out:+--out "
 while IFS='=' read -r key value; do info[$key]=$value; done <<<"$description"
 structure=${structure:-${info[solver]}}
 out=${info[out]}
-mkdir -p "$out"
-run_dir=$(mktemp -d "${TMPDIR:-/tmp}/thinfsi-launch.XXXXXX")
+[[ $idle_timeout =~ ^[0-9]+([.][0-9]+)?$ ]] ||
+  die "--service-idle-timeout needs seconds >= 0 (0: never); got '$idle_timeout'"
+# The output folder: empty, or this run's own (a resume, or --overwrite), before any log goes in.
+"$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --prepare-out $resume $overwrite \
+  ${quiet:+--quiet} || exit $?
 
+# The services write their endpoints into a folder of this launcher's, removed as soon as both
+# are read. A launcher killed before that leaves it; the next launcher removes such folders of
+# launchers that are gone (the name carries the launcher's pid).
+tmp_root=${TMPDIR:-/tmp}
+for stale in "$tmp_root"/thinfsi-launch.*.*; do
+  [[ -d $stale && -O $stale ]] || continue
+  stale_pid=${stale#"$tmp_root"/thinfsi-launch.}
+  stale_pid=${stale_pid%%.*}
+  [[ $stale_pid =~ ^[0-9]+$ ]] && ! kill -0 "$stale_pid" 2>/dev/null && rm -rf "$stale"
+done
+run_dir=$(mktemp -d "$tmp_root/thinfsi-launch.$$.XXXXXX")
+
+# Every process started here gets --parent-pid: a service whose launcher is gone exits once no
+# request comes for 10 s; the coordinator then stops the run as on Ctrl-C (a stop checkpoint).
+# The services run in sessions of their own (setsid), so that a Ctrl-C in the terminal reaches
+# only the launcher and the coordinator, which stops them in order.
 pids=()
+coordinator=""
 cleanup() {
   local status=$?
-  trap - EXIT INT TERM
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  trap - EXIT INT TERM HUP
+  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null && kill -CONT "$pid" 2>/dev/null; done
   for _ in $(seq 30); do
     local alive=0
     for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
@@ -80,11 +108,24 @@ cleanup() {
   exit "$status"
 }
 trap cleanup EXIT
-trap 'exit 130' INT TERM
+# A signal before the coordinator runs ends the launch; once it runs, the coordinator is told
+# and the launcher waits for it to stop the run.
+on_signal() {
+  if [[ -n $coordinator ]] && kill -0 "$coordinator" 2>/dev/null; then
+    echo "launch: $1: stopping the run at the next step (a checkpoint, then exit 130)" >&2
+    kill -INT "$coordinator" 2>/dev/null || true
+  else
+    exit 130
+  fi
+}
+trap 'on_signal SIGINT' INT
+trap 'on_signal SIGTERM' TERM
+trap 'on_signal SIGHUP' HUP
 
 start() {  # start NAME COMMAND... : runs it in the background with its log in the output folder
   local name=$1; shift
-  "$@" --endpoint-file "$run_dir/$name.endpoint" >"$out/$name.log" 2>&1 &
+  "$@" --endpoint-file "$run_dir/$name.endpoint" --parent-pid $$ --idle-timeout "$idle_timeout" \
+    >"$out/$name.log" 2>&1 &
   pids+=($!)
 }
 wait_endpoint() {  # wait_endpoint NAME PID
@@ -124,7 +165,7 @@ if [[ -n $pin ]] && command -v taskset >/dev/null && mapfile -t cpus < <(cpu_lis
 fi
 
 if [[ -z $fluid_ep ]]; then
-  start fluid "${fluid_env[@]}" "$bin/fluid_service" --case "$case_file" "${sets[@]}" \
+  start fluid "${fluid_env[@]}" setsid "$bin/fluid_service" --case "$case_file" "${sets[@]}" \
     ${threads:+--threads "$threads"} "${io_cpu[@]}"
   fluid_ep=$(wait_endpoint fluid "${pids[-1]}")
   [[ -z $quiet ]] && echo "launch: fluid service (pid ${pids[-1]}) serving $fluid_ep, log $out/fluid.log"
@@ -133,12 +174,12 @@ if [[ -z $structure_ep ]]; then
   read -r -a geometry <<<"${info[structure_args]}"
   case $structure in
     rod) [[ -x $bin/structure_service ]] || die "$bin/structure_service is missing"
-         start structure "${helper[@]}" "$bin/structure_service" --case "$case_file" "${sets[@]}" ;;
-    rigid) start structure "${helper[@]}" "$bin/rigid_structure_service" "${geometry[@]}" \
+         start structure "${helper[@]}" setsid "$bin/structure_service" --case "$case_file" "${sets[@]}" ;;
+    rigid) start structure "${helper[@]}" setsid "$bin/rigid_structure_service" "${geometry[@]}" \
              --name rigid-plate ;;
     python) mass=()
             [[ ${info[mass_per_length]} != 0 ]] && mass=(--mass-per-length "${info[mass_per_length]}")
-            start structure "${helper[@]}" "$python" "$root/python/structure_solver.py" "${geometry[@]}" \
+            start structure "${helper[@]}" setsid "$python" "$root/python/structure_solver.py" "${geometry[@]}" \
               "${mass[@]}" --proto-dir "${bin%/bin}/python" ;;
     *) die "unknown structure solver '$structure' (rod, rigid or python)" ;;
   esac
@@ -163,18 +204,31 @@ show_progress() {
   [[ $pending -eq 1 ]] && printf '\n'
   return 0
 }
+rm -rf "$run_dir"  # the endpoints are read
 : >"$out/coordinator.log"
 
 set +e
 "${helper[@]}" "$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --fluid "$fluid_ep" \
   --structure "$structure_ep" ${max_steps:+--max-steps "$max_steps"} $quiet $resume $basic \
-  > >(show_progress) 2>&1 &
+  --parent-pid $$ > >(show_progress) 2>&1 &
 coordinator=$!
 pids+=("$coordinator")
-wait "$coordinator"
-status=$?
+# `wait` returns early when a trapped signal arrives; the coordinator is then stopping the run.
+while :; do
+  wait "$coordinator"
+  status=$?
+  [[ $status -gt 128 ]] && kill -0 "$coordinator" 2>/dev/null && continue
+  break
+done
+if [[ $status -gt 128 ]]; then  # an interrupted wait or the coordinator's own status: ask again
+  wait "$coordinator" 2>/dev/null
+  again=$?
+  [[ $again -ne 127 ]] && status=$again
+fi
 set -e
 sleep 0.1  # let the progress filter print the last lines
+[[ $status -eq 130 ]] &&
+  echo "launch: the run was interrupted and stopped at a checkpoint; continue it with --resume" >&2
 
 # Pictures of the run (docs/plots.md), unless asked not to or the run failed.
 if [[ $status -eq 0 && -z $no_plots ]]; then

@@ -152,6 +152,10 @@ std::vector<long long> H5Reader::read_int(const std::string& name,
   return read_dataset<long long>(hid_t(file_), path_, name, dims, H5T_NATIVE_LLONG);
 }
 
+bool H5Reader::exists_attr(const std::string& object, const std::string& name) const {
+  return H5Aexists_by_name(hid_t(file_), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
 double H5Reader::read_attr(const std::string& object, const std::string& name) const {
   Handle attr{H5Aopen_by_name(hid_t(file_), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
               H5Aclose};

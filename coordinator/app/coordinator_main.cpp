@@ -7,8 +7,14 @@
 // The services must already be serving their endpoints (deploy/launch.sh starts everything).
 // Writes DIR/history.csv, DIR/summary.json, asks the services for their outputs and for
 // checkpoints (every output.checkpoint_interval and at every clean stop; --resume continues from
-// the last one). Exit status: 0 done, 2 bad input, 3 a service failed or went away, 130
-// interrupted.
+// the last one). The output folder must be empty or the run's own (coordinator/output_dir.hpp);
+// --overwrite removes a previous run's files from it, --prepare-out only readies it (for the
+// launcher) and exits. --parent-pid: the process that started this one (the launcher); when it
+// dies the run stops as on Ctrl-C. Exit status: 0 done, 2 bad input (a damaged checkpoint
+// included), 3 a service failed or went away, 4 a result file could not be written (a full
+// disk), 130 interrupted (SIGINT, SIGTERM, the parent gone).
+#include <sys/prctl.h>
+#include <unistd.h>
 #include <zmq.hpp>
 
 #include <CLI/CLI.hpp>
@@ -25,6 +31,9 @@
 #include "common/case_file.hpp"
 #include "common/cli.hpp"
 #include "common/json_file.hpp"
+#include "coordinator/checkpoints.hpp"
+#include "coordinator/history.hpp"
+#include "coordinator/output_dir.hpp"
 #include "coordinator/run.hpp"
 #include "coupled_case.pb.h"
 #include "figures.hpp"
@@ -48,6 +57,9 @@ struct Args {
   bool describe = false;
   bool resume = false;
   bool basic_protocol = false;
+  bool overwrite = false;
+  bool prepare_out = false;
+  long parent_pid = 0;
 };
 
 Args parse(int argc, char** argv) {
@@ -72,6 +84,27 @@ Args parse(int argc, char** argv) {
       ->type_name("N")
       ->check(common::cli::at_least(0));
   app.add_flag("--resume", a.resume, "Continue from the last checkpoint in the output folder");
+  app.add_flag("--overwrite", a.overwrite,
+               "Remove a previous run's files from the output folder first (other files stay)");
+  app.add_flag("--prepare-out", a.prepare_out,
+               "Only check and ready the output folder, then exit (for the launcher)");
+  app.add_option("--parent-pid", a.parent_pid,
+                 "The process that started this one: when it dies, stop as on Ctrl-C")
+      ->type_name("PID")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            std::size_t used = 0;
+            long pid = 0;
+            try {
+              pid = std::stol(v, &used);
+            } catch (const std::exception&) {
+              used = 0;
+            }
+            if (used != v.size() || pid <= 1)
+              return "needs the process id of the parent (> 1); got '" + v + "'";
+            return "";
+          },
+          "PID"));
   app.add_flag("--quiet", a.quiet, "No progress lines");
   app.add_flag("--basic-protocol", a.basic_protocol,
                "None of the protocol extensions (docs/protocol.md section 5)");
@@ -79,10 +112,13 @@ Args parse(int argc, char** argv) {
                "Print what the launcher needs to know of the case (key=value lines) and exit");
   app.footer(
       "Writes DIR/history.csv, DIR/history.h5 and DIR/summary.json; the services write the fields "
-      "and checkpoints.\nExit status: 0 done, 2 bad input, 3 a service failed or went away, 130 "
+      "and checkpoints.\nExit status: 0 done, 2 bad input, 3 a service failed or went away, 4 a "
+      "result file could not be written, 130 "
       "interrupted.");
   common::cli::parse(app, argc, argv);
-  if (!a.describe && (a.fluid.empty() || a.structure.empty()))
+  if (a.resume && a.overwrite)
+    common::cli::fail(app, "--resume continues the run in the folder, --overwrite removes it: give one");
+  if (!a.describe && !a.prepare_out && (a.fluid.empty() || a.structure.empty()))
     common::cli::fail(app, "--fluid and --structure endpoints are required (or --describe)");
   return a;
 }
@@ -116,6 +152,21 @@ int describe(const thinfsi::CoupledCase& c, const std::string& out) {
   return 0;
 }
 
+// After an error: says it, lets the services go (they exit; a service that is gone or hung is
+// not waited for beyond the call deadline) and returns `status`.
+int stop_services(cosim::Peer& fluid, cosim::Peer& structure, const std::string& what,
+                  int status) {
+  std::cerr << "coordinator: " << what << "\n";
+  for (cosim::Peer* peer : {&fluid, &structure}) {
+    try {
+      peer->abandon_outstanding();
+      peer->shutdown("the coordinator stops: " + what);
+    } catch (...) {
+    }
+  }
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,13 +191,26 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (args.describe) return describe(c, out);
-  if (std::error_code ec; !std::filesystem::create_directories(out, ec) && ec) {
-    std::cerr << "coordinator: --out " << out << ": cannot create the folder (" << ec.message()
-              << ")\n";
+  try {
+    const auto use = args.resume      ? coord::FolderUse::resume
+                     : args.overwrite ? coord::FolderUse::overwrite
+                                      : coord::FolderUse::fresh;
+    const std::vector<std::string> removed = coord::prepare_output_dir(out, use);
+    if (!removed.empty() && !args.quiet)
+      std::cout << "coordinator: removed " << removed.size() << " files of the previous run from "
+                << out << std::endl;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "coordinator: " << e.what() << "\n";
     return 2;
   }
+  if (args.prepare_out) return 0;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // The parent's death (kill -9 of the launcher) arrives as SIGTERM: a clean stop.
+  if (args.parent_pid > 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != pid_t(args.parent_pid)) g_stop = true;  // it died before the prctl
+  }
 
   const auto wall0 = std::chrono::steady_clock::now();
   zmq::context_t context;
@@ -226,21 +290,16 @@ int main(int argc, char** argv) {
                 << std::endl;
     return s.stopped ? 130 : 0;
   } catch (const cosim::CouplingError& e) {
-    std::cerr << "coordinator: " << e.what() << "\n";
-    for (cosim::Peer* peer :
-         {static_cast<cosim::Peer*>(&fluid), static_cast<cosim::Peer*>(&structure)}) {
-      try {
-        peer->abandon_outstanding();
-        peer->shutdown("the coordinator stops: " + std::string(e.what()));
-      } catch (...) {
-      }
-    }
-    return 3;
+    return stop_services(fluid, structure, e.what(), 3);
+  } catch (const coord::WriteError& e) {
+    return stop_services(fluid, structure, e.what(), 4);
+  } catch (const common::JsonFileError& e) {  // summary.json
+    return stop_services(fluid, structure, e.what(), 4);
+  } catch (const coord::CheckpointError& e) {
+    return stop_services(fluid, structure, e.what(), 2);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "coordinator: " << e.what() << "\n";
-    return 2;
+    return stop_services(fluid, structure, e.what(), 2);
   } catch (const std::exception& e) {
-    std::cerr << "coordinator: " << e.what() << "\n";
-    return 3;
+    return stop_services(fluid, structure, e.what(), 3);
   }
 }

@@ -2,13 +2,12 @@
 #include "coordinator/run.hpp"
 
 #include "coordinator/checkpoints.hpp"
+#include "coordinator/history.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <ostream>
 #include <stdexcept>
@@ -21,71 +20,6 @@ std::string output_name(const std::string& prefix, int index) {
   std::snprintf(buf, sizeof buf, "_%05d", index);
   return prefix + buf;
 }
-
-class History {
- public:
-  // A new history, or (keep_lines > 0) the first keep_lines lines of the existing one continued.
-  History(const std::string& path, std::int64_t keep_lines) {
-    if (path.empty()) return;
-    if (keep_lines > 0) {
-      std::ifstream in(path);
-      std::string line, kept;
-      for (std::int64_t n = 0; n < keep_lines && std::getline(in, line); ++n)
-        kept += line + '\n';
-      in.close();
-      out_.open(path, std::ios::trunc);
-      out_ << kept;
-      lines_ = keep_lines;
-    } else {
-      out_.open(path);
-      out_ << "phase,step,time,dt,dt_fluid,dt_b,dt_structure,limiter,max_speed,residual,"
-              "kinetic,strain,external_work,step_seconds,messaging_seconds,fx,fy,deflection_x,"
-              "deflection_y,iterations,membrane,bending,mass,momentum_x,momentum_y,energy,"
-              "outflow_mass,"
-              "outflow_momentum_x,outflow_momentum_y,outflow_energy\n";
-      lines_ = 1;
-    }
-    if (!out_) throw std::runtime_error("cannot write the history file " + path);
-  }
-  std::int64_t lines() const { return lines_; }
-  void flush() {
-    if (out_.is_open()) out_.flush();
-  }
-  // One row. Numbers as std::to_chars writes them: the shortest text that reads back to the same
-  // double (every bit, which the conservation checks need), several times faster than a stream.
-  void add(const char* phase, const StepRecord& r) {
-    if (!out_.is_open()) return;
-    ++lines_;
-    row_.assign(phase);
-    put(r.step);
-    for (double v : {r.time, r.dt, r.dt_fluid, r.dt_b, r.dt_structure})
-      put(v);
-    row_ += ',', row_ += limiter_name(r.limiter);
-    for (double v :
-         {r.max_speed, r.residual, r.energies.kinetic, r.energies.strain, r.energies.external_work,
-          r.step_seconds, r.messaging_seconds, r.fx, r.fy, r.deflection_x, r.deflection_y})
-      put(v);
-    put(std::int64_t(r.iterations));
-    put(r.energies.membrane), put(r.energies.bending);
-    for (const std::vector<double>* v : {&r.totals, &r.boundary_flux})
-      for (std::size_t k = 0; k < 4; ++k)
-        put(k < v->size() ? (*v)[k] : 0.0);
-    row_ += '\n';
-    out_ << row_;
-  }
-
- private:
-  template <class Number>  // double or std::int64_t
-  void put(Number v) {
-    char buf[32];
-    buf[0] = ',';
-    row_.append(buf, std::to_chars(buf + 1, buf + sizeof buf, v).ptr);
-  }
-
-  std::ofstream out_;
-  std::string row_;
-  std::int64_t lines_ = 0;
-};
 
 // Progress lines: simulated time, steps, steps per second and the estimated wall time left.
 class Progress {
@@ -147,15 +81,21 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
       throw std::invalid_argument("--resume: no checkpoint record in " + options.checkpoint_dir +
                                   " (a run writes one at its checkpoints and when it stops)");
     state = *record;
+    verify_files(options.checkpoint_dir, state);  // before anything is restored or rewritten
+  }
+  // On a resume this checks, before the first step, that history.csv still holds the rows the
+  // checkpoint counts.
+  History history(options.history_path, options.resume ? state.history_lines : 0);
+  if (options.resume) {
     coupled.restore(options.checkpoint_dir + "/" + state.prefix);
     coupled.set_middle0({state.middle0_x, state.middle0_y});
     progress << "resumed from " << state.prefix << " (" << state.phase << " phase, "
              << state.held_steps << " held + " << state.steps << " coupled steps)" << std::endl;
   }
-  History history(options.history_path, options.resume ? state.history_lines : 0);
   summary.held_steps = state.held_steps;
   summary.steps = state.steps;
   summary.time = coupled.time();
+  summary.outputs = state.output_index;
 
   std::string previous_checkpoint = options.resume ? state.prefix : "";
   auto checkpoint = [&] {
@@ -165,12 +105,18 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
                   static_cast<long long>(summary.held_steps + summary.steps));
     if (name == previous_checkpoint) return;  // nothing happened since the last one
     coupled.checkpoint(options.checkpoint_dir + "/" + name);
-    history.flush();
+    history.flush();  // the rows the record counts are in the file before the record is
+    const std::string before = state.previous;
+    state.previous = previous_checkpoint;
     state.prefix = name, state.held_steps = summary.held_steps, state.steps = summary.steps;
     state.time = coupled.time(), state.history_lines = history.lines();
     state.middle0_x = coupled.middle0()[0], state.middle0_y = coupled.middle0()[1];
+    state.files = {describe_file(options.checkpoint_dir, std::string(name) + ".fluid"),
+                   describe_file(options.checkpoint_dir, std::string(name) + ".structure")};
     write_record(options.checkpoint_dir, state);
-    prune_checkpoints(options.checkpoint_dir, name, previous_checkpoint);
+    // The one before the previous is no longer named by any record: only its own files go.
+    if (!before.empty() && before != name && before != previous_checkpoint)
+      remove_checkpoint(options.checkpoint_dir, before);
     previous_checkpoint = name;
     progress << "checkpoint " << name << " at t = " << coupled.time() << std::endl;
   };
@@ -205,7 +151,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     for (;;) {
       // A stop waits for a step whose ADVANCE went ahead.
       if (stop_requested(options) && !coupled.advance_ahead())
-        return coupled.settle(), checkpoint(), summary.stopped = true, summary;
+        return coupled.settle(), checkpoint(), history.flush(), summary.stopped = true, summary;
       if (options.hold.max_time > 0.0 && state.held_time >= options.hold.max_time) break;
       if (options.hold.max_steps > 0 && summary.held_steps >= options.hold.max_steps) break;
       StepRecord r = coupled.held_step(t_stop, state.held_time, held_follows);
@@ -234,7 +180,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
                           coupled.steps()};
     coupled.fluid().output(o);
     coupled.structure().output(o);
-    ++summary.outputs;
+    summary.outputs = state.output_index;  // of the whole run, a resumed one included
     summary.output_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
@@ -278,7 +224,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
   while (coupled.time() < options.t_end - eps) {
     // A stop waits for a step already sent ahead (its boundary conditions are in the fluid).
     if (stop_requested(options) && !coupled.posted_ahead())
-      return checkpoint(), summary.stopped = true, summary;
+      return checkpoint(), history.flush(), summary.stopped = true, summary;
     if (options.max_steps > 0 && summary.steps >= options.max_steps) break;
     t_stop = stop_after(coupled.time());
     StepRecord r = coupled.step(t_stop, coupled_follows);
@@ -298,6 +244,7 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
   // run overwrites a stop's output with the one the straight run writes at that index.
   checkpoint();
   write_output();
+  history.flush();
   summary.time = coupled.time();
   return summary;
 }

@@ -1,7 +1,10 @@
 // The rigid, prescribed-motion structure.
 #include "rigid_structure.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -130,14 +133,28 @@ void RigidStructure::output(const Output& request) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
+// Written to path.partial and renamed: a failed write (a full disk) leaves no file under the
+// final name and no partial one.
 void RigidStructure::checkpoint(const std::string& path) {
-  std::ofstream out(path);
-  out << std::setprecision(17) << time_ << ' ' << step_ << ' ' << external_work_ << ' '
-      << spec_.points.size();
-  for (double v : spec_.points)
-    out << ' ' << v;
-  out << '\n';
-  if (!out) throw std::runtime_error("cannot write the checkpoint " + path);
+  bool ok;
+  {
+    std::ofstream out(path + ".partial");
+    out << std::setprecision(17) << time_ << ' ' << step_ << ' ' << external_work_ << ' '
+        << spec_.points.size();
+    for (double v : spec_.points)
+      out << ' ' << v;
+    out << '\n';
+    out.flush();
+    ok = bool(out);
+  }
+  if (!ok) {
+    const std::string why = std::strerror(errno);
+    std::remove((path + ".partial").c_str());
+    throw std::runtime_error("cannot write the checkpoint " + path + " (" + why + ")");
+  }
+  if (std::rename((path + ".partial").c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + path + ".partial to " + path + " (" +
+                             std::strerror(errno) + ")");
 }
 
 StepInfo RigidStructure::restore(const std::string& path) {
@@ -146,10 +163,13 @@ StepInfo RigidStructure::restore(const std::string& path) {
   double t = 0.0, w = 0.0;
   long s = 0;
   in >> t >> s >> w >> n;
+  if (!in || n != spec_.points.size())  // checked before anything is allocated or changed
+    throw std::runtime_error("cannot restore from " + path +
+                             ": not a checkpoint of this rigid structure");
   std::vector<double> pts(n);
   for (auto& v : pts)
     in >> v;
-  if (!in || n != spec_.points.size()) {
+  if (!in || !std::isfinite(t) || !std::isfinite(w)) {
     throw std::runtime_error("cannot restore from " + path +
                              ": not a checkpoint of this rigid structure");
   }

@@ -6,6 +6,8 @@
 // Output, checkpoint, restore and queries are accepted in READY and in the middle state.
 #include "coupling/serve.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -126,6 +128,7 @@ void check_dt(const Advance& a) {
 template <class Session>
 ServeResult serve_loop(Session& session, ServerSocket& socket, const ServeOptions& options) {
   auto last = Clock::now();
+  bool parent_gone = false;
   for (;;) {
     if (options.stop && options.stop->load()) return ServeResult::stopped;
     auto in = socket.receive(options.poll_interval);
@@ -133,6 +136,11 @@ ServeResult serve_loop(Session& session, ServerSocket& socket, const ServeOption
       if (options.idle_timeout.count() > 0 && Clock::now() - last > options.idle_timeout) {
         return ServeResult::idle;
       }
+      if (options.parent_pid > 0 && !parent_gone && getppid() != pid_t(options.parent_pid)) {
+        parent_gone = true;
+      }
+      if (parent_gone && Clock::now() - last > options.parent_gone_grace)
+        return ServeResult::parent_gone;
       continue;
     }
     socket.send(encode(session.handle(*in)));
@@ -217,17 +225,18 @@ Message FluidSession::dispatch(const Message& m) {
 // dt_CFL of the state the step starts from, so the fluid applies the bound itself.
 Message FluidSession::advance(const Advance& r) {
   check_dt(r);
-  interface_set_ = false;
   if (r.skip_below_residual > 0.0 && last_residual_ < r.skip_below_residual) {
     StepInfo held_back{.skipped = true};
     held_back.residual = last_residual_;
     held_back.stable_dt = last_stable_dt_;
+    interface_set_ = false;
     return {.body = Advanced{held_back, std::nullopt, std::nullopt}};
   }
   double dt = r.dt;
   if (r.cfl_bounded)
     dt = std::min(dt, last_stable_dt_ > 0.0 ? last_stable_dt_ : model_.stable_dt());
-  Advanced a{model_.advance(dt), std::nullopt, std::nullopt};
+  Advanced a{model_.advance(dt), std::nullopt, std::nullopt};  // a refusal throws: no change
+  interface_set_ = false;
   a.step.dt = dt;
   // The coordinator bounds the next step with this dt_CFL (a pipelined step needs it).
   if (!(a.step.stable_dt > 0.0)) a.step.stable_dt = model_.stable_dt();

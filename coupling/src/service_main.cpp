@@ -60,12 +60,27 @@ int run(Model& model, const ServiceCommandLine& args) {
     ServeOptions options;
     options.stop = &stop;
     options.idle_timeout = Duration{static_cast<long>(args.idle_timeout_s * 1000.0)};
+    options.parent_pid = args.parent_pid;
     const ServeResult result = serve(model, socket, options);
-    std::cerr << name << ": "
-              << (result == ServeResult::shutdown  ? "shut down by the coordinator"
-                  : result == ServeResult::stopped ? "stopped by a signal"
-                                                   : "idle timeout, exiting")
-              << std::endl;
+    switch (result) {
+      case ServeResult::shutdown:
+        std::cerr << name << ": shut down by the coordinator" << std::endl;
+        return 0;
+      case ServeResult::stopped:
+        std::cerr << name << ": stopped by a signal" << std::endl;
+        return 0;
+      case ServeResult::idle:
+        std::cerr << name << ": error: no request for " << args.idle_timeout_s
+                  << " s (--idle-timeout): the coordinator is stopped, hung or gone; exiting"
+                  << std::endl;
+        return 3;
+      case ServeResult::parent_gone:
+        std::cerr << name << ": error: the process that started this service (pid "
+                  << args.parent_pid << ", --parent-pid) is gone and no request came for "
+                  << double(options.parent_gone_grace.count()) / 1000.0 << " s; exiting"
+                  << std::endl;
+        return 3;
+    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << name << ": error: " << e.what() << std::endl;
@@ -88,6 +103,25 @@ void add_service_options(CLI::App& app, ServiceCommandLine& args) {
                    "Exit after S seconds without a request (0: never)")
       ->type_name("S")
       ->check(common::cli::at_least(0));
+  group
+      ->add_option("--parent-pid", args.parent_pid,
+                   "The process that started this one (a launcher): once it is gone, exit after "
+                   "10 s without a request")
+      ->type_name("P")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            std::size_t used = 0;
+            long pid = 0;
+            try {
+              pid = std::stol(v, &used);
+            } catch (const std::exception&) {
+              used = 0;
+            }
+            if (used != v.size() || pid <= 1)
+              return "needs the process id of the parent (> 1); got '" + v + "'";
+            return "";
+          },
+          "PID"));
   group->add_flag("--allow-remote", args.allow_remote, "Permit a non-loopback tcp endpoint");
   group
       ->add_option("--io-cpu", args.io_cpu,

@@ -1,5 +1,8 @@
 #include "checkpoint.hpp"
 
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "common/h5.hpp"
@@ -7,19 +10,41 @@
 namespace fluid_app {
 namespace {
 const char* kNames[4] = {"state/rho", "state/rho_u", "state/rho_v", "state/rho_E"};
-}
+
+// FNV-1a, 64 bits, over the bytes of the doubles of every array in order: a checksum of the
+// checkpoint's numbers, kept in the file and checked when it is read back.
+struct Checksum {
+  std::uint64_t h = 14695981039346656037ull;
+  void add(const std::vector<double>& v) {
+    for (double x : v) {
+      unsigned char b[sizeof x];
+      std::memcpy(b, &x, sizeof x);
+      for (unsigned char c : b)
+        h = (h ^ c) * 1099511628211ull;
+    }
+  }
+  std::string hex() const {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+  }
+};
+
+}  // namespace
 
 void write_checkpoint(const fluid::Solver& solver, const std::string& path,
                       const std::vector<std::pair<std::string, std::vector<double>>>& extra) {
   const fluid::Grid& g = solver.grid();
   const fluid::Field4& U = solver.state();
   common::H5Writer h5(path);
+  Checksum sum;
   std::vector<double> a(std::size_t(g.nx) * std::size_t(g.ny));
   for (int k = 0; k < 4; ++k) {
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i)
         a[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)] = U[k][U.ext.idx(i, j)];
     h5.write(kNames[k], a, {std::size_t(g.ny), std::size_t(g.nx)});
+    sum.add(a);
   }
   h5.write_int("state/step", {solver.steps()}, {1});
   h5.write_attr("/", "time", solver.time());
@@ -27,11 +52,17 @@ void write_checkpoint(const fluid::Solver& solver, const std::string& path,
   h5.write_attr("/", "dx", g.dx);
   h5.write_attr("/", "dy", g.dy);
   h5.write_attr("/", "kind", std::string("thinfsi fluid checkpoint"));
-  for (const auto& [name, values] : extra)
+  for (const auto& [name, values] : extra) {
     h5.write("extra/" + name, values, {values.size()});
+    sum.add(values);
+  }
+  sum.add({solver.time(), double(solver.steps())});
+  h5.write_attr("/", "checksum", sum.hex());
   h5.commit();
 }
 
+// Everything is read and checked before the solver is touched: a checkpoint that cannot be used
+// leaves the solver as it was.
 std::vector<std::vector<double>> read_checkpoint(fluid::Solver& solver, const std::string& path,
                                                  const std::vector<std::string>& extra) {
   const common::H5Reader h5(path);
@@ -43,20 +74,37 @@ std::vector<std::vector<double>> read_checkpoint(fluid::Solver& solver, const st
   if (h5.read_attr("/", "gamma") != solver.gas().gamma) throw mismatch("gamma differs");
   if (h5.read_attr("/", "dx") != g.dx || h5.read_attr("/", "dy") != g.dy)
     throw mismatch("cell size differs");
-  fluid::Field4& U = solver.state();
+  Checksum sum;
+  std::vector<std::vector<double>> state(4);
   for (int k = 0; k < 4; ++k) {
     std::vector<std::size_t> dims;
-    const std::vector<double> a = h5.read(kNames[k], &dims);
-    if (dims != std::vector<std::size_t>{std::size_t(g.ny), std::size_t(g.nx)})
+    state[k] = h5.read(kNames[k], &dims);
+    if (dims != std::vector<std::size_t>{std::size_t(g.ny), std::size_t(g.nx)} ||
+        state[k].size() != std::size_t(g.nx) * std::size_t(g.ny))
       throw mismatch("grid size differs");
+    sum.add(state[k]);
+  }
+  const double time = h5.read_attr("/", "time");
+  const std::vector<long long> step = h5.read_int("state/step");
+  if (step.size() != 1)
+    throw std::runtime_error(path + ": state/step holds " + std::to_string(step.size()) +
+                             " numbers, not 1; the checkpoint is damaged");
+  std::vector<std::vector<double>> out;
+  for (const std::string& name : extra) {
+    out.push_back(h5.read("extra/" + name));
+    sum.add(out.back());
+  }
+  sum.add({time, double(step[0])});
+  if (h5.exists_attr("/", "checksum") && h5.read_attr_string("/", "checksum") != sum.hex())
+    throw std::runtime_error(path + ": the numbers' checksum is " + sum.hex() + ", but " +
+                             h5.read_attr_string("/", "checksum") +
+                             " was stored when the checkpoint was written; the file is damaged");
+  fluid::Field4& U = solver.state();
+  for (int k = 0; k < 4; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i)
-        U[k][U.ext.idx(i, j)] = a[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)];
-  }
-  solver.set_time(h5.read_attr("/", "time"), long(h5.read_int("state/step").at(0)));
-  std::vector<std::vector<double>> out;
-  for (const std::string& name : extra)
-    out.push_back(h5.read("extra/" + name));
+        U[k][U.ext.idx(i, j)] = state[k][std::size_t(j) * std::size_t(g.nx) + std::size_t(i)];
+  solver.set_time(time, long(step[0]));
   return out;
 }
 

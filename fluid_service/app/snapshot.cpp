@@ -27,7 +27,7 @@ void write_file_atomic(const std::string& path, const std::string& text) {
 
 SnapshotSeries::SnapshotSeries(std::string directory) : directory_(std::move(directory)) {
   std::filesystem::create_directories(directory_);
-  std::ifstream in(directory_ + "/fields.series");  // "file time field field ..." per line
+  std::ifstream in(directory_ + "/fields.series");  // "file time field ... [rod:N]" per line
   std::string line;
   while (std::getline(in, line)) {
     std::istringstream words(line);
@@ -35,8 +35,12 @@ SnapshotSeries::SnapshotSeries(std::string directory) : directory_(std::move(dir
     std::string time;
     if (!(words >> e.file >> time)) continue;
     e.time = std::stod(time);
-    for (std::string f; words >> f;)
-      e.fields.push_back(f);
+    for (std::string f; words >> f;) {
+      if (f.rfind("rod:", 0) == 0)  // the snapshot holds the rod, with this many points
+        e.rod_points = std::stoul(f.substr(4));
+      else
+        e.fields.push_back(f);
+    }
     entries_.push_back(e);
   }
 }
@@ -100,6 +104,7 @@ void SnapshotSeries::write_index(const fluid::Grid& g) const {
     list << e.file << ' ' << e.time;
     for (const std::string& f : e.fields)
       list << ' ' << f;
+    if (e.rod_points) list << " rod:" << e.rod_points;
     list << '\n';
   }
   write_file_atomic(directory_ + "/fields.series", list.str());

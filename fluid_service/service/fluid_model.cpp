@@ -1,6 +1,7 @@
 #include "fluid_model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "checkpoint.hpp"
@@ -28,6 +29,17 @@ ghost::Rod to_rod(const cosim::InterfaceGeometry& g) {
   if (!g.velocities.empty() && g.velocities.size() != g.points.size())
     throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
                             "interface: velocities must be empty or one (vx, vy) per point");
+  for (const std::vector<double>* v : {&g.points, &g.velocities})
+    for (std::size_t k = 0; k < v->size(); ++k)
+      if (!std::isfinite((*v)[k]))
+        throw cosim::ModelError(
+            cosim::ErrorCode::invalid_argument,
+            "interface: " + std::string(v == &g.points ? "point" : "velocity") + " value " +
+                std::to_string(k) + " is " + std::to_string((*v)[k]) +
+                "; every coordinate and velocity must be finite (the fluid is unchanged)");
+  if (!std::isfinite(g.thickness))
+    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
+                            "interface: the thickness is not finite (the fluid is unchanged)");
   ghost::Rod rod;
   for (std::size_t k = 0; k + 1 < g.points.size(); k += 2)
     rod.points.push_back({g.points[k], g.points[k + 1]});
@@ -99,8 +111,9 @@ cosim::Pressures CoupledFluid::pressures(const cosim::PressureQuery& q) {
 cosim::StepInfo CoupledFluid::advance(double dt) {
   try {
     solver_.step(dt);
-  } catch (const fluid::NonPhysicalState& e) {
-    throw cosim::ModelError(cosim::ErrorCode::model_failure, e.what());
+  } catch (const fluid::NonPhysicalState& e) {  // the solver is back at the step's start
+    throw cosim::ModelError(cosim::ErrorCode::model_failure,
+                            std::string(e.what()) + " (the step is refused; the flow is unchanged)");
   }
   // dt_CFL of the new state rides along (the coordinator then needs no separate query), with the
   // totals and what crossed the domain boundary, for the run's conservation record.
@@ -164,16 +177,26 @@ void CoupledFluid::checkpoint(const std::string& path) {
       {{"rod/points", points}, {"rod/velocities", velocities}, {"rod/thickness", {thickness}}});
 }
 
+// A checkpoint that cannot be used leaves the fluid as it was (read_checkpoint checks the file,
+// its sizes and its checksum before it changes the flow; the rod is checked here, after).
 cosim::StepInfo CoupledFluid::restore(const std::string& path) {
+  const fluid::Field4 flow = solver_.state();
+  const double time = solver_.time();
+  const long steps = solver_.steps();
   try {
     const std::vector<std::vector<double>> rod = fluid_app::read_checkpoint(
         solver_, path, {"rod/points", "rod/velocities", "rod/thickness"});
     if (!rod[0].empty()) {
-      const ghost::Rod r = to_rod({rod[0], rod[1], rod[2].at(0)});
+      if (rod[2].size() != 1)
+        throw std::runtime_error(path + ": extra/rod/thickness holds " +
+                                 std::to_string(rod[2].size()) + " numbers, not 1");
+      const ghost::Rod r = to_rod({rod[0], rod[1], rod[2][0]});
       ghost_ = std::make_unique<ghost::GhostFluid>(solver_, r);
       solver_.set_stage_hook(ghost_.get());
     }
   } catch (const std::exception& e) {
+    solver_.state() = flow;
+    solver_.set_time(time, steps);
     throw cosim::ModelError(cosim::ErrorCode::invalid_argument, e.what());
   }
   return {solver_.time(), solver_.steps(), 0.0, solver_.stable_dt()};

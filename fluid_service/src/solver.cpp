@@ -319,11 +319,28 @@ void Solver::step(double dt) {
   if (!(dt > 0) || !std::isfinite(dt))
     throw std::invalid_argument("Solver::step: dt must be positive and finite, got " +
                                 std::to_string(dt));
+  // A step that fails leaves the state as it was: U^n is back from U0_, the clock unchanged.
+  const double t0 = t_;
+  const long steps0 = steps_;
+  const double last_dt0 = last_dt_;
+  const Conserved outflow0 = last_boundary_outflow_;
+  auto restore = [&] {
+    const Extent& e = U_.ext;
+    for (int k = 0; k < 4; ++k)
+      for (int j = 0; j < e.ny; ++j)
+        std::copy(U0_[k] + e.idx(0, j), U0_[k] + e.idx(0, j) + e.nx, U_[k] + e.idx(0, j));
+    t_ = t0, steps_ = steps0, last_dt_ = last_dt0, last_boundary_outflow_ = outflow0;
+  };
   // U* = U^n + (dt/2) L(U^n); the update keeps U^n in U0_ for the second stage
   compute_residual(U_, R_);
   bool ok = update(U_, R_, 0.5 * dt, U_, &U0_);
   if (hook_) hook_->after_update(grid_, U_);
-  if (!ok) check_state(U_, 1);  // finds the cell and throws (unless the hook repaired it)
+  try {
+    if (!ok) check_state(U_, 1);  // finds the cell and throws (unless the hook repaired it)
+  } catch (...) {
+    restore();
+    throw;
+  }
   // U^{n+1} = U^n + dt L(U*)
   compute_residual(U_, R_);
   // Midpoint RK2: U^{n+1} - U^n = dt L(U*), so the step's boundary outflow is dt times that of
@@ -337,7 +354,12 @@ void Solver::step(double dt) {
   ok = update(U0_, R_, dt, U_);
   if (hook_) hook_->after_update(grid_, U_);
   t_ += dt, ++steps_, last_dt_ = dt;
-  if (!ok) check_state(U_, 2);
+  try {
+    if (!ok) check_state(U_, 2);
+  } catch (...) {
+    restore();
+    throw;
+  }
 }
 
 // The two whole-field sums below go row by row in parallel, then add the rows' sums in row

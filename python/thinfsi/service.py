@@ -302,6 +302,9 @@ def add_service_arguments(parser, default_name):
                         help="allow an endpoint that is not a loopback address")
     parser.add_argument("--idle-timeout", type=float, default=0.0,
                         help="exit after this many seconds without a request (0: never)")
+    parser.add_argument("--parent-pid", type=int, default=0,
+                        help="the process that started this one (a launcher): once it is gone, "
+                             "exit after 10 s without a request")
     parser.add_argument("--name", default=default_name, help="the solver's name in replies")
     parser.add_argument("--advance-delay", type=float, default=0.0,
                         help="seconds to wait in every ADVANCE (tests)")
@@ -310,9 +313,14 @@ def add_service_arguments(parser, default_name):
                              "thinfsi.protocol")
 
 
-def serve(service, endpoint, endpoint_file="", idle_timeout=0.0, log=sys.stderr):
-    """Binds a REP socket on `endpoint` and answers requests until SHUTDOWN, SIGINT/SIGTERM or
-    `idle_timeout` seconds without one. Returns the reason it stopped."""
+PARENT_GONE_GRACE = 10.0  # seconds without a request, once the parent is gone
+
+
+def serve(service, endpoint, endpoint_file="", idle_timeout=0.0, log=sys.stderr, parent_pid=0):
+    """Binds a REP socket on `endpoint` and answers requests until SHUTDOWN, SIGINT/SIGTERM,
+    `idle_timeout` seconds without one, or (parent_pid > 0) PARENT_GONE_GRACE seconds without one
+    once that process is gone. Returns the reason it stopped; the reason of the last two begins
+    with "error:"."""
     import zmq
 
     stop = []
@@ -335,10 +343,18 @@ def serve(service, endpoint, endpoint_file="", idle_timeout=0.0, log=sys.stderr)
     print(f"{service.name}: listening on {bound}", file=log, flush=True)
     last = time.monotonic()
     reason = "stopped by a signal"
+    parent_gone = False
     while not stop:
         if socket.poll(100) == 0:
             if idle_timeout > 0 and time.monotonic() - last > idle_timeout:
-                reason = "idle timeout, exiting"
+                reason = (f"error: no request for {idle_timeout:g} s (--idle-timeout): the "
+                          "coordinator is stopped, hung or gone; exiting")
+                break
+            parent_gone = parent_gone or (parent_pid > 0 and os.getppid() != parent_pid)
+            if parent_gone and time.monotonic() - last > PARENT_GONE_GRACE:
+                reason = (f"error: the process that started this service (pid {parent_pid}, "
+                          f"--parent-pid) is gone and no request came for {PARENT_GONE_GRACE:g} s; "
+                          "exiting")
                 break
             continue
         frames = socket.recv_multipart()
@@ -377,8 +393,9 @@ def main(make_model, description, default_name, add_arguments=None, argv=None, p
         ap.error(str(e))
     service = StructureService(pb, model, args.name, args.advance_delay)
     try:
-        serve(service, args.endpoint, args.endpoint_file, args.idle_timeout)
+        reason = serve(service, args.endpoint, args.endpoint_file, args.idle_timeout,
+                       parent_pid=args.parent_pid)
     except OSError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         return 2
-    return 0
+    return 3 if reason.startswith("error:") else 0

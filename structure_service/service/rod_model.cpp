@@ -1,6 +1,8 @@
 #include "rod_model.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -101,6 +103,7 @@ void CoupledRod::output(const cosim::Output& request) {
   const int nodes = rod_.num_nodes();
   // CSV, one row per node: x, y, theta, vx, vy, omega (read by scripts/plot_run.py).
   const std::string csv = request.path + ".structure.csv";
+  bool written;
   {
     std::ofstream out(csv + ".partial");
     out << std::setprecision(17) << "# t = " << request.time << ", step " << request.step
@@ -110,6 +113,13 @@ void CoupledRod::output(const cosim::Output& request) {
       out << x[k] << ',' << x[k + 1] << ',' << x[k + 2] << ',' << v[k] << ',' << v[k + 1] << ','
           << v[k + 2] << '\n';
     }
+    out.flush();
+    written = bool(out);
+  }
+  if (!written) {
+    const std::string why = std::strerror(errno);
+    std::filesystem::remove(csv + ".partial");
+    throw std::runtime_error(csv + ": cannot write the rod's output (" + why + ")");
   }
   std::filesystem::rename(csv + ".partial", csv);
   // HDF5: the same plus the axial force of each element, N = E A ln(l / L), and the two face
@@ -155,13 +165,35 @@ void CoupledRod::checkpoint(const std::string& path) {
   h5.commit();
 }
 
+// Everything is read and checked before anything changes: a refused RESTORE leaves the rod as
+// it was.
 cosim::StepInfo CoupledRod::restore(const std::string& path) {
   try {
     const common::H5Reader h5(path);
-    rod_.restore_state(h5.read("rod/state"));
-    steps_ = h5.read_int("rod/step").at(0);
-    external_work_ = h5.read("rod/external_work").at(0);
+    const std::vector<double> state = h5.read("rod/state");
+    const std::vector<long long> step = h5.read_int("rod/step");
+    const std::vector<double> work = h5.read("rod/external_work");
     const std::vector<double> load = h5.read("rod/previous_load");
+    auto check = [&](const char* name, std::size_t got, std::size_t expected) {
+      if (got != expected)
+        throw std::runtime_error(path + ": " + name + " holds " + std::to_string(got) +
+                                 " numbers; a checkpoint of this rod holds " +
+                                 std::to_string(expected) +
+                                 " (the file is damaged or of another case)");
+    };
+    check("rod/step", step.size(), 1);
+    check("rod/external_work", work.size(), 1);
+    check("rod/previous_load", load.size(), 3 * std::size_t(rod_.num_nodes()));
+    for (const std::vector<double>* v : {&state, &work, &load})
+      for (double x : *v)
+        if (!std::isfinite(x))
+          throw std::runtime_error(path + ": a value is not finite (" + std::to_string(x) +
+                                   "); the checkpoint is damaged");
+    rod::Rod restored = rod_;
+    restored.restore_state(state);  // checks the state's size against the rod's
+    rod_ = std::move(restored);
+    steps_ = step[0];
+    external_work_ = work[0];
     previous_load_ = Eigen::Map<const Eigen::VectorXd>(load.data(), Eigen::Index(load.size()));
   } catch (const std::exception& e) {
     throw cosim::ModelError(cosim::ErrorCode::invalid_argument, e.what());

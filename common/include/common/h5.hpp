@@ -54,6 +54,7 @@ class H5Reader {
   std::vector<double> read(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
   std::vector<long long> read_int(const std::string& name,
                                   std::vector<std::size_t>* dims = nullptr) const;
+  bool exists_attr(const std::string& object, const std::string& name) const;
   double read_attr(const std::string& object, const std::string& name) const;
   std::string read_attr_string(const std::string& object, const std::string& name) const;
 

@@ -3,7 +3,9 @@
 // what is wrong.
 #pragma once
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,14 +31,22 @@ inline std::string json_text(const Json& value) {
 }
 
 // Writes `path` atomically: `path`.partial, then renamed over `path` (a reader never sees half a
-// file). Throws JsonFileError naming the file when it cannot be written.
+// file). Throws JsonFileError naming the file and the reason when it cannot be written, and
+// leaves no partial file.
 inline void write_json_file(const std::string& path, const Json& value) {
   const std::string tmp = path + ".partial";
+  bool ok;
   {
     std::ofstream out(tmp, std::ios::trunc);
     out << json_text(value);
     out.flush();
-    if (!out) throw JsonFileError(tmp + ": cannot write (is the folder there and writable?)");
+    ok = bool(out);
+  }
+  if (!ok) {  // a full disk, say: no partial file stays, the previous file is kept
+    const std::string why = std::strerror(errno);
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw JsonFileError(tmp + ": cannot write (" + why + "; is the folder there and writable?)");
   }
   std::filesystem::rename(tmp, path);
 }

@@ -44,7 +44,7 @@ struct RunSummary {
   double step_seconds = 0.0;       // wall time in steps
   double messaging_seconds = 0.0;  // of which outside the solvers
   bool stopped = false;            // by options.stop
-  int outputs = 0;                 // output requests made by this process
+  int outputs = 0;                 // outputs of the run (a resumed run's include the earlier)
   double output_seconds = 0.0;     // wall time of those (both services writing)
   double history_seconds = 0.0;    // wall time spent writing the per-step history
   double messaging_fraction() const {
@@ -53,7 +53,9 @@ struct RunSummary {
 };
 
 // Runs the case on a started CoupledRun (start() already called). Throws CouplingError if a
-// service fails, times out or drops out; the message names it.
+// service fails, times out or drops out (the message names it), WriteError (history.hpp) if a
+// result file cannot be written, CheckpointError (checkpoints.hpp) if a resume finds a damaged
+// checkpoint, std::invalid_argument for a bad option.
 RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& progress);
 
 }  // namespace thinfsi::coordinator

@@ -3,7 +3,9 @@
 // serve() never throws for anything a peer sends: malformed bytes, a wrong protocol version, a
 // message of the wrong kind or a failing model each get a structured Error reply, and serving
 // goes on. It returns after answering Shutdown, when *options.stop becomes true (checked every
-// poll_interval; a signal handler sets it), or after idle_timeout without any request.
+// poll_interval; a signal handler sets it), after idle_timeout without any request, or, when
+// the process that started it (parent_pid) is gone, after parent_gone_grace without a request:
+// long enough for a coordinator that outlives the launcher to stop cleanly through it.
 #pragma once
 
 #include <atomic>
@@ -17,9 +19,11 @@ struct ServeOptions {
   const std::atomic<bool>* stop = nullptr;  // optional external stop flag
   Duration poll_interval{100};
   Duration idle_timeout{0};  // 0: wait for requests forever
+  long parent_pid = 0;       // > 0: watch this process (getppid() changes when it dies)
+  Duration parent_gone_grace{10'000};
 };
 
-enum class ServeResult { shutdown, stopped, idle };
+enum class ServeResult { shutdown, stopped, idle, parent_gone };
 
 ServeResult serve(FluidModel& model, ServerSocket& socket, const ServeOptions& options = {});
 ServeResult serve(StructureModel& model, ServerSocket& socket, const ServeOptions& options = {});

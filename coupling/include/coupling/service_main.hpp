@@ -5,7 +5,10 @@
 // Common options:
 //   --endpoint E       bind here (default tcp://127.0.0.1:*, a free loopback port)
 //   --endpoint-file F  write the bound endpoint to F once listening (for launchers and tests)
-//   --idle-timeout S   exit after S seconds without a request (default 0: never)
+//   --idle-timeout S   exit after S seconds without a request (default 0: never), saying so
+//   --parent-pid P     the process that started this one (a launcher): once it is gone, exit
+//                      after 10 s without a request (a coordinator still running gets that long
+//                      to stop the run cleanly)
 //   --allow-remote     permit a non-loopback tcp endpoint
 //   --io-cpu N         run ZeroMQ's I/O thread on CPU N only (a launcher keeps it off the cores
 //                      the solver's threads compute on; default: anywhere)
@@ -26,6 +29,7 @@ struct ServiceCommandLine {
   std::string endpoint = "tcp://127.0.0.1:*";
   std::string endpoint_file;
   double idle_timeout_s = 0.0;
+  long parent_pid = 0;
   bool allow_remote = false;
   int io_cpu = -1;  // >= 0: ZMQ_THREAD_AFFINITY_CPU_ADD for the I/O thread
 };
@@ -43,7 +47,8 @@ ServiceCommandLine parse_service_command_line(CLI::App& app, int argc, char** ar
 const std::atomic<bool>& install_stop_signals();
 
 // Binds, writes the endpoint file, serves until SHUTDOWN, a signal or the idle timeout.
-// Returns the process exit status: 0 on a clean stop, 1 on a failure (printed to stderr).
+// Returns the process exit status: 0 on a clean stop, 1 on a failure (printed to stderr), 3 when
+// the idle timeout or the parent's death ended it (the coordinator is hung or gone).
 int run_service(FluidModel& model, const ServiceCommandLine& args);
 int run_service(StructureModel& model, const ServiceCommandLine& args);
 

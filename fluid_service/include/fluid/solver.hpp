@@ -73,7 +73,7 @@ class Solver {
   void set_initial(const std::function<Primitive(double x, double y)>& w0);
 
   double stable_dt() const;  // CFL time step of the current state
-  void step(double dt);      // one midpoint RK2 step; throws NonPhysicalState
+  void step(double dt);      // one midpoint RK2 step; throws NonPhysicalState, state unchanged
   void set_stage_hook(StageHook* hook) { hook_ = hook; }  // not owned; nullptr removes it
 
   const Grid& grid() const { return grid_; }

@@ -1,0 +1,96 @@
+# Helpers of the fault-injection tests (tests/faults/*.sh): a scratch folder, a launcher run in a
+# process group of the test's own, the processes it started, and checks that say what failed.
+# Each test kills only processes it started: the launcher's group and the pids it recorded.
+set -uo pipefail
+root=${THINFSI_ROOT:?THINFSI_ROOT: the repository}
+build=${THINFSI_BUILD:?THINFSI_BUILD: the build folder}
+bin=$build/bin
+name=$(basename "$0" .sh)
+work=$(mktemp -d "${TMPDIR:-/tmp}/thinfsi-fault-$name.XXXXXX")
+export TMPDIR=$work/tmp  # the launcher's own temporary folders go here, where the test sees them
+mkdir -p "$TMPDIR"
+launcher=""
+started=()  # every pid a run of this test started (the launcher's descendants, recorded)
+
+# A small plate (40 x 30 cells) on the rigid structure: about 2600 steps per 20 time units.
+plate=("$root/cases/plate_18.textproto" --set grid.nx=40 --set grid.ny=30 --threads 1 --no-plots)
+
+fail() { echo "FAIL: $*" >&2; [[ -f $work/launch.log ]] && sed 's/^/  launch.log: /' "$work/launch.log" >&2; exit 1; }
+skip() { echo "SKIP: $*"; exit 77; }
+pass() { echo "PASS: $*"; }
+
+# The descendants of a pid, from /proc (nothing is looked up by name).
+descendants() {
+  local p c
+  for p in "$@"; do
+    for c in $(cat /proc/"$p"/task/*/children 2>/dev/null); do
+      echo "$c"
+      descendants "$c"
+    done
+  done
+}
+alive() {  # alive PID: running (a zombie is not)
+  local state
+  state=$(awk '{print $3}' /proc/"$1"/stat 2>/dev/null) || return 1
+  [[ -n $state && $state != Z ]]
+}
+record() {  # remembers the launcher's current descendants
+  local p
+  for p in $(descendants "$launcher"); do
+    [[ " ${started[*]} " == *" $p "* ]] || started+=("$p")
+  done
+}
+# Starts deploy/launch.sh in the background in a new session and process group, as a shell
+# starts a foreground job: the group gets what Ctrl-C sends. (A shell script's background job
+# starts with SIGINT ignored, which no bash can undo; Python puts the default action back.)
+launch_bg() {
+  THINFSI_BUILD_DIR=$build /usr/bin/python3 -c 'import os, signal, sys
+signal.signal(signal.SIGINT, signal.SIG_DFL)
+signal.signal(signal.SIGQUIT, signal.SIG_DFL)
+os.setsid()
+os.execvp("bash", ["bash"] + sys.argv[1:])' "$root/deploy/launch.sh" "$@" >"$work/launch.log" 2>&1 &
+  launcher=$!
+  started+=("$launcher")
+}
+launch_fg() {  # launch_fg ARGS... : runs to the end; the status in $status
+  THINFSI_BUILD_DIR=$build bash "$root/deploy/launch.sh" "$@" >"$work/launch.log" 2>&1
+  status=$?
+}
+wait_for() {  # wait_for SECONDS COMMAND...: true once the command succeeds
+  local deadline=$((SECONDS + $1)); shift
+  until "$@"; do
+    [[ $SECONDS -ge $deadline ]] && return 1
+    [[ -n $launcher ]] && record
+    sleep 0.1
+  done
+}
+launcher_status() {  # waits for the background launcher (at most $1 s); its status in $status
+  wait_for "$1" bash -c "! kill -0 $launcher 2>/dev/null || [[ \$(awk '{print \$3}' /proc/$launcher/stat) == Z ]]" ||
+    fail "the launcher did not exit within $1 s"
+  wait "$launcher"
+  status=$?
+}
+none_left() {  # none_left SECONDS: every process the run started is gone within SECONDS
+  local p
+  wait_for "$1" bash -c 'for p in '"${started[*]}"'; do state=$(awk "{print \$3}" /proc/$p/stat 2>/dev/null); [[ -n $state && $state != Z ]] && exit 1; done; exit 0' ||
+    fail "processes left $1 s after the end: $(for p in "${started[@]}"; do alive "$p" && tr '\0' ' ' </proc/"$p"/cmdline && echo; done)"
+}
+json() {  # json FILE KEY: a value of summary.json or checkpoint.json, as written
+  sed -n "s/^ *\"$2\": \"\{0,1\}\([^\",]*\)\"\{0,1\},\{0,1\}\$/\1/p" "$1" | head -1
+}
+expect_in() {  # expect_in FILE TEXT
+  grep -qF -- "$2" "$1" || fail "$1 does not say '$2'; it holds: $(head -c 2000 "$1")"
+}
+expect_not_in() {
+  ! grep -qF -- "$2" "$1" || fail "$1 says '$2': $(grep -F -- "$2" "$1" | head -3)"
+}
+cleanup() {
+  local p
+  [[ -n $launcher ]] && record
+  [[ -n $launcher ]] && kill -KILL -- -"$launcher" 2>/dev/null
+  for p in "${started[@]}"; do kill -CONT "$p" 2>/dev/null; kill -KILL "$p" 2>/dev/null; done
+  for m in "${mounts[@]}"; do umount "$m" 2>/dev/null; done
+  if [[ -n ${KEEP:-} ]]; then echo "kept $work"; else rm -rf "$work"; fi
+}
+mounts=()
+trap cleanup EXIT
