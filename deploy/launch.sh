@@ -122,10 +122,15 @@ trap 'on_signal SIGINT' INT
 trap 'on_signal SIGTERM' TERM
 trap 'on_signal SIGHUP' HUP
 
+# The logs of a resumed run continue those of the run before.
+[[ -z $resume ]] && for name in fluid structure coordinator; do : >"$out/$name.log"; done
+[[ -n $resume ]] && for name in fluid structure coordinator; do
+  echo "--- resumed $(date -u '+%Y-%m-%d %H:%M:%S UTC')" >>"$out/$name.log"
+done
 start() {  # start NAME COMMAND... : runs it in the background with its log in the output folder
   local name=$1; shift
   "$@" --endpoint-file "$run_dir/$name.endpoint" --parent-pid $$ --idle-timeout "$idle_timeout" \
-    >"$out/$name.log" 2>&1 &
+    >>"$out/$name.log" 2>&1 &
   pids+=($!)
 }
 wait_endpoint() {  # wait_endpoint NAME PID
@@ -205,7 +210,6 @@ show_progress() {
   return 0
 }
 rm -rf "$run_dir"  # the endpoints are read
-: >"$out/coordinator.log"
 
 set +e
 "${helper[@]}" "$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --fluid "$fluid_ep" \

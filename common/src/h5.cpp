@@ -1,6 +1,11 @@
 #include "common/h5.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <cstdio>
 #include <functional>
@@ -62,15 +67,32 @@ std::vector<T> read_dataset(hid_t file, const std::string& path, const std::stri
 
 }  // namespace
 
+// The file is built in memory (HDF5's core driver, no backing store) and written out by commit()
+// with plain checked writes: HDF5 itself never meets a full disk (a close that fails there leaves
+// the file open inside the library, whose clean-up at exit then crashes), and a failed write is
+// reported where it happens, with the reason. The partial file is opened here, so that an
+// unwritable folder is reported before any work.
 H5Writer::H5Writer(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions here
-  file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  check(file_ >= 0, partial_ + ": cannot create the file (does the folder exist, is it writable?)");
+  fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  check(fd_ >= 0, partial_ + ": cannot create the file (" + std::strerror(errno) +
+                      "; does the folder exist, is it writable?)");
+  Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  check(fapl.id >= 0 && H5Pset_fapl_core(fapl.id, 1 << 20, 0) >= 0,
+        partial_ + ": cannot set up the in-memory file");
+  file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
+  if (file_ < 0) {
+    ::close(fd_);
+    std::remove(partial_.c_str());
+    fd_ = -1;
+  }
+  check(file_ >= 0, partial_ + ": cannot create the in-memory HDF5 file");
 }
 
 H5Writer::~H5Writer() {
-  if (file_ >= 0) {
-    H5Fclose(hid_t(file_));
+  if (file_ >= 0) H5Fclose(hid_t(file_));
+  if (fd_ >= 0) {  // not committed: no partial file stays behind
+    ::close(fd_);
     std::remove(partial_.c_str());
   }
 }
@@ -110,10 +132,33 @@ void H5Writer::write_attr(const std::string& object, const std::string& name,
 }
 
 void H5Writer::commit() {
-  check(file_ >= 0, path_ + ": commit() called twice");
+  check(file_ >= 0 && fd_ >= 0, path_ + ": commit() called twice");
   check(H5Fflush(hid_t(file_), H5F_SCOPE_GLOBAL) >= 0, partial_ + ": flush failed");
-  check(H5Fclose(hid_t(file_)) >= 0, partial_ + ": close failed");
+  const ssize_t size = H5Fget_file_image(hid_t(file_), nullptr, 0);
+  check(size > 0, partial_ + ": cannot take the file's image");
+  std::vector<char> image(static_cast<std::size_t>(size));
+  check(H5Fget_file_image(hid_t(file_), image.data(), image.size()) == size,
+        partial_ + ": cannot take the file's image");
+  H5Fclose(hid_t(file_));
   file_ = -1;
+  std::size_t done = 0;
+  while (done < image.size()) {
+    const ssize_t n = ::write(fd_, image.data() + done, image.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
+      throw H5Error(partial_ + ": cannot write (" + why + "; " + std::to_string(done) + " of " +
+                    std::to_string(image.size()) + " bytes written); the partial file is removed");
+    }
+    done += std::size_t(n);
+  }
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (closed != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(partial_.c_str());
+    throw H5Error(partial_ + ": cannot close (" + why + "); the partial file is removed");
+  }
   check(std::rename(partial_.c_str(), path_.c_str()) == 0,
         partial_ + ": cannot rename to " + path_);
 }

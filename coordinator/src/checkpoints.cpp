@@ -59,8 +59,7 @@ void verify_files(const std::string& dir, const CheckpointRecord& record) {
                             " were written; the file is truncated or replaced. Restore the "
                             "file, or start the run over (--overwrite)");
     if (now.fnv1a64 != f.fnv1a64)
-      throw CheckpointError(path + ": checksum " + hex(now.fnv1a64) + ", but " +
-                            hex(f.fnv1a64) +
+      throw CheckpointError(path + ": checksum " + hex(now.fnv1a64) + ", but " + hex(f.fnv1a64) +
                             " was recorded when it was written; the file is damaged. Restore "
                             "the file, or start the run over (--overwrite)");
   }

@@ -97,13 +97,13 @@ void History::write_buffer() {
       const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
       const bool cut = ::ftruncate(fd_, complete_bytes_) == 0 &&
                        ::lseek(fd_, complete_bytes_, SEEK_SET) == complete_bytes_;
-      const std::int64_t rows = lines_ - std::int64_t(std::count(buffer_.begin(), buffer_.end(), '\n'));
+      const std::int64_t rows =
+          lines_ - std::int64_t(std::count(buffer_.begin(), buffer_.end(), '\n'));
       buffer_.clear();
       ::close(fd_);
       fd_ = -1;
       throw WriteError(path_ + ": cannot write the history (" + why + "); " +
-                       (cut ? "the file keeps its first " + std::to_string(rows) +
-                                  " complete lines"
+                       (cut ? "the file keeps its first " + std::to_string(rows) + " complete lines"
                             : "the file could not be cut back to its complete lines") +
                        ". Free some space (or choose another --out) and resume from the last "
                        "checkpoint with --resume");

@@ -41,7 +41,8 @@ std::string some(const std::vector<std::string>& names) {
 
 bool is_run_file(const std::string& name) {
   static const std::regex re(
-      "(\\.thinfsi-run|fields_[0-9]{6}\\.h5|fields\\.(xmf|series)|out_[0-9]{5}\\.structure\\.(csv|h5)|"
+      "(\\.thinfsi-run|fields_[0-9]{6}\\.h5|fields\\.(xmf|series)|out_[0-9]{5}\\.structure\\.(csv|"
+      "h5)|"
       "history\\.(csv|h5)|summary\\.json|checkpoint\\.json|checkpoint_[0-9]{8}\\.(fluid|structure)|"
       "(fluid|structure|coordinator|plots|analysis)\\.log|flexible_report\\.json|"
       "plots/[A-Za-z_]+(_t[-+0-9.a-z]+)?\\.(png|gif))(\\.partial|\\.tmp)?");
@@ -53,14 +54,15 @@ std::vector<std::string> prepare_output_dir(const std::string& dir, FolderUse us
   std::error_code ec;
   fs::create_directories(d, ec);
   if (ec || !fs::is_directory(d))
-    throw std::invalid_argument("the output folder " + dir + " cannot be created (" +
-                                ec.message() + "); choose another --out");
+    throw std::invalid_argument("the output folder " + dir + " cannot be created (" + ec.message() +
+                                "); choose another --out");
   std::vector<std::string> removed;
   const std::vector<std::string> names = entries(d);
   const bool marked = std::find(names.begin(), names.end(), kMarker) != names.end();
   if (use == FolderUse::overwrite) {
     for (const std::string& n : names) {
-      if (is_run_file(n) && fs::is_regular_file(d / n) && fs::remove(d / n, ec)) removed.push_back(n);
+      if (is_run_file(n) && fs::is_regular_file(d / n) && fs::remove(d / n, ec))
+        removed.push_back(n);
     }
     if (fs::is_directory(d / "plots")) {
       for (const std::string& n : entries(d / "plots"))

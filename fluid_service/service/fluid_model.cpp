@@ -112,8 +112,9 @@ cosim::StepInfo CoupledFluid::advance(double dt) {
   try {
     solver_.step(dt);
   } catch (const fluid::NonPhysicalState& e) {  // the solver is back at the step's start
-    throw cosim::ModelError(cosim::ErrorCode::model_failure,
-                            std::string(e.what()) + " (the step is refused; the flow is unchanged)");
+    throw cosim::ModelError(
+        cosim::ErrorCode::model_failure,
+        std::string(e.what()) + " (the step is refused; the flow is unchanged)");
   }
   // dt_CFL of the new state rides along (the coordinator then needs no separate query), with the
   // totals and what crossed the domain boundary, for the run's conservation record.

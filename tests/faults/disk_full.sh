@@ -16,6 +16,7 @@ lines=$(sed -n 's/.*the file keeps its first \([0-9]*\) complete lines.*/\1/p' "
 [[ -n $lines ]] || fail "the error does not say how many lines were kept"
 [[ $(wc -l <"$out/history.csv") -eq $lines ]] || fail "history.csv holds $(wc -l <"$out/history.csv") lines, not $lines"
 [[ $(tail -c 1 "$out/history.csv" | od -An -c | tr -d ' ') == '\n' ]] || fail "history.csv ends mid-line"
+expect_not_in "$work/launch.log" "Segmentation fault"
 bad=$(awk -F, 'NR > 1 && NF != 30' "$out/history.csv" | head -1)
 [[ -z $bad ]] || fail "an incomplete line in history.csv: $bad"
 partial=$(find "$out" -name '*.partial')
@@ -26,7 +27,8 @@ none_left 5
 umount "$out" && mount -t tmpfs -o size=40k tmpfs "$out" || fail "cannot remount the tmpfs"
 launch_fg "${plate[@]}" --set end_time=4 --set output.interval=1 --out "$out"
 [[ $status -eq 3 ]] || fail "a snapshot on a full disk: status $status, not 3"
-expect_in "$work/launch.log" "fields_00000"
+expect_in "$work/launch.log" "fields_000000.h5.partial: cannot write (No space left on device"
+expect_not_in "$work/launch.log" "Segmentation fault"
 partial=$(find "$out" -name '*.partial')
 [[ -z $partial ]] || fail "partial files left: $partial"
 none_left 5

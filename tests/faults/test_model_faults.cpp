@@ -72,9 +72,18 @@ struct Fluid {
   }
 };
 
-std::vector<std::vector<double>> flow_of(fluid_service::CoupledFluid& f) {
-  const auto& U = f.solver().state();
-  return {U.c[0], U.c[1], U.c[2], U.c[3], {f.solver().time(), double(f.solver().steps())}};
+// The state: the conserved variables of every interior cell (the halo is rebuilt from the
+// boundary conditions at every stage), the time and the step count.
+std::vector<double> flow_of(const fluid_service::CoupledFluid& f) {
+  const fluid::Field4& U = f.solver().state();
+  std::vector<double> v;
+  for (int j = 0; j < U.ext.ny; ++j)
+    for (int i = 0; i < U.ext.nx; ++i) {
+      const fluid::Conserved q = U.cons(i, j);
+      v.insert(v.end(), {q.rho, q.mu, q.mv, q.E});
+    }
+  v.insert(v.end(), {f.solver().time(), double(f.solver().steps())});
+  return v;
 }
 
 TEST(Faults, ARefusedFluidAdvanceChangesNoStateAndTheNextStepIsTheSameBits) {
@@ -88,8 +97,8 @@ TEST(Faults, ARefusedFluidAdvanceChangesNoStateAndTheNextStepIsTheSameBits) {
       << a.error_of(refused);
   EXPECT_EQ(flow_of(a.model), before);
   // The session still has its interface: the next ADVANCE needs no SET_INTERFACE again.
-  ASSERT_TRUE(std::holds_alternative<Advanced>(a.send(Advance{.dt = dt}).body))
-      << a.error_of(a.send(Advance{.dt = dt}));
+  const Message next = a.send(Advance{.dt = dt});
+  ASSERT_TRUE(std::holds_alternative<Advanced>(next.body)) << a.error_of(next);
   ASSERT_TRUE(std::holds_alternative<Advanced>(b.send(Advance{.dt = dt}).body));
   EXPECT_EQ(flow_of(a.model), flow_of(b.model));
 }
@@ -155,7 +164,8 @@ TEST(Faults, ARodCheckpointWithAShortArrayIsRefusedAndTheRodIsKept) {
   const fs::path dir = scratch("rod_checkpoint");
   const thinfsi::CoupledCase c = the_case();
   structure_service::CoupledRod rod(structure_service::rod_params_of(c, "flexible_short"));
-  const std::string good = (dir / "good.structure").string(), bad = (dir / "bad.structure").string();
+  const std::string good = (dir / "good.structure").string(),
+                    bad = (dir / "bad.structure").string();
   rod.checkpoint(good);
   {
     const common::H5Reader in(good);
@@ -240,9 +250,9 @@ TEST(Faults, TheCheckpointRecordNamesEachFileWithItsSizeAndChecksum) {
 
 TEST(Faults, RemovingAnOldCheckpointRemovesOnlyItsOwnFiles) {
   const fs::path dir = scratch("prune");
-  for (const char* n : {"checkpoint_00000001.fluid", "checkpoint_00000001.structure",
-                        "checkpoint_00000002.fluid", "checkpoint_notes.txt",
-                        "checkpoint_00000001.fluid.txt"})
+  for (const char* n :
+       {"checkpoint_00000001.fluid", "checkpoint_00000001.structure", "checkpoint_00000002.fluid",
+        "checkpoint_notes.txt", "checkpoint_00000001.fluid.txt"})
     std::ofstream(dir / n) << "x";
   remove_checkpoint(dir.string(), "checkpoint_00000001");
   remove_checkpoint(dir.string(), "checkpoint_notes");  // not a checkpoint's prefix: nothing
@@ -268,9 +278,9 @@ TEST(Faults, TheOutputFolderIsRefusedUnlessItIsTheRunsOwn) {
     EXPECT_NE(std::string(e.what()).find("is not a thinfsi run's"), std::string::npos);
   }
   fs::create_directories(dir / "new" / "plots");
-  for (const char* n : {"fields_000004.h5", "out_00004.structure.csv", "plots/history.png",
-                        "plots/pressure_t1.20.png", "plots/my_drawing.svg", "notes.txt",
-                        "fields_4.h5"})
+  for (const char* n :
+       {"fields_000004.h5", "out_00004.structure.csv", "plots/history.png",
+        "plots/pressure_t1.20.png", "plots/my_drawing.svg", "notes.txt", "fields_4.h5"})
     std::ofstream(dir / "new" / n) << "x";
   const std::vector<std::string> removed =
       prepare_output_dir((dir / "new").string(), FolderUse::overwrite);

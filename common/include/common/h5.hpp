@@ -2,7 +2,9 @@
 //
 // H5Writer writes into "<path>.partial" and renames it to `path` in commit(), so a crash or an
 // error mid-write never leaves a half-written file under the final name, and never destroys the
-// file that was there before. A writer destroyed without commit() removes its partial file.
+// file that was there before. A writer destroyed without commit() removes its partial file. The
+// file is built in memory and written by commit() with checked writes: a full disk is an H5Error
+// naming the file and the reason, and leaves no partial file.
 #pragma once
 
 #include <cstddef>
@@ -40,6 +42,7 @@ class H5Writer {
  private:
   std::string path_, partial_;
   long long file_ = -1;
+  int fd_ = -1;  // the partial file, written by commit()
 };
 
 // Reads what H5Writer wrote.

@@ -24,7 +24,7 @@ struct CheckpointFile {
 struct CheckpointRecord {
   std::string prefix;    // file prefix relative to the checkpoint folder
   std::string previous;  // the checkpoint before (kept as well), "" if none
-  std::string phase;   // "held" or "coupled"
+  std::string phase;     // "held" or "coupled"
   std::int64_t held_steps = 0;
   double held_time = 0.0;                   // the fluid's time in the held phase
   std::int64_t steps = 0;                   // coupled steps
