@@ -11,4 +11,8 @@ bash "$root/deploy/build.sh"
 case_file=$root/cases/plate_18.textproto  # unless the first argument is a case, not an option
 if [[ $# -gt 0 && $1 != -* ]]; then case_file=$1; shift; fi
 cd "$root"
-exec bash "$root/deploy/launch.sh" "$case_file" "$@"
+# The default folder (runs/<case name>) is this script's to reuse: a run again replaces its files
+# (--overwrite), unless the run is continued (--resume).
+again=--overwrite
+for a in "$@"; do [[ $a == --resume || $a == --overwrite ]] && again=""; done
+exec bash "$root/deploy/launch.sh" "$case_file" $again "$@"

@@ -29,7 +29,7 @@ perf_pid=$!
 trap 'kill "$perf_pid" 2>/dev/null || true' EXIT
 for _ in $(seq 300); do [[ -s $endpoint ]] && break; sleep 0.1; done
 [[ -s $endpoint ]] || { echo "profile_flexible: the fluid service did not start (see $out/fluid_perf.log)" >&2; exit 3; }
-THINFSI_BUILD_DIR=${bin%/bin} bash "$root/deploy/launch.sh" "$case_file" "$@" --quiet --no-plots \
+THINFSI_BUILD_DIR=${bin%/bin} bash "$root/deploy/launch.sh" "$case_file" "$@" --quiet --no-plots --overwrite \
   --fluid-endpoint "$(cat "$endpoint")" --out "$out/run"
 wait "$perf_pid" || true
 trap - EXIT

@@ -29,7 +29,7 @@ run() {  # tag nx ny
     return
   fi
   echo "running $1 ($2 x $3) into $dir"
-  bash "$root/deploy/launch.sh" "$root/cases/flexible.textproto" --quiet --out "$dir" \
+  bash "$root/deploy/launch.sh" "$root/cases/flexible.textproto" --quiet --overwrite --out "$dir" \
     --set grid.nx="$2" --set grid.ny="$3" "${extra[@]}"
   grep -E '^ *[0-9]\. |^   ' "$dir/analysis.log" || true
 }

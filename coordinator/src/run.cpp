@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <ostream>
 #include <stdexcept>
@@ -111,8 +112,12 @@ RunSummary run(CoupledRun& coupled, const RunOptions& options, std::ostream& pro
     state.prefix = name, state.held_steps = summary.held_steps, state.steps = summary.steps;
     state.time = coupled.time(), state.history_lines = history.lines();
     state.middle0_x = coupled.middle0()[0], state.middle0_y = coupled.middle0()[1];
-    state.files = {describe_file(options.checkpoint_dir, std::string(name) + ".fluid"),
-                   describe_file(options.checkpoint_dir, std::string(name) + ".structure")};
+    // Each file's size and checksum, checked before a resume. A service on another machine
+    // writes where the coordinator cannot read: its file goes unrecorded.
+    state.files.clear();
+    for (const char* suffix : {".fluid", ".structure"})
+      if (std::filesystem::exists(options.checkpoint_dir + "/" + name + suffix))
+        state.files.push_back(describe_file(options.checkpoint_dir, std::string(name) + suffix));
     write_record(options.checkpoint_dir, state);
     // The one before the previous is no longer named by any record: only its own files go.
     if (!before.empty() && before != name && before != previous_checkpoint)

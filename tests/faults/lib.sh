@@ -55,6 +55,7 @@ os.execvp("bash", ["bash"] + sys.argv[1:])' "$root/deploy/launch.sh" "$@" >"$wor
 launch_fg() {  # launch_fg ARGS... : runs to the end; the status in $status
   THINFSI_BUILD_DIR=$build bash "$root/deploy/launch.sh" "$@" >"$work/launch.log" 2>&1
   status=$?
+  cat "$work/launch.log" >>"$work/all.log"  # every launch's output, for a look afterwards (KEEP=1)
 }
 wait_for() {  # wait_for SECONDS COMMAND...: true once the command succeeds
   local deadline=$((SECONDS + $1)); shift

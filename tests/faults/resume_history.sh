@@ -12,7 +12,7 @@ launch_fg "${args[@]}" --out "$out" --resume
 [[ $status -eq 2 ]] || fail "a resume without history.csv: status $status, not 2"
 expect_in "$work/launch.log" "history.csv is missing, but the checkpoint record says the run had written"
 [[ $(md5sum <"$out/checkpoint.json") == "$record_before" ]] || fail "the refused resume changed checkpoint.json"
-expect_not_in "$out/coordinator.log" "coupled step"
+[[ ! -e $out/history.csv ]] || fail "the refused resume wrote a history.csv"
 head -n 20 "$work/history.csv" >"$out/history.csv"
 launch_fg "${args[@]}" --out "$out" --resume
 [[ $status -eq 2 ]] || fail "a resume with a cut history.csv: status $status, not 2"
