@@ -12,6 +12,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kMarker = ".thinfsi-run";
+constexpr const char* kLauncherLog = "launch.log";
 
 // The results of a run: a folder holding one of these is a finished or stopped run's.
 bool is_result(const std::string& name) {
@@ -57,7 +58,10 @@ std::vector<std::string> prepare_output_dir(const std::string& dir, FolderUse us
     throw std::invalid_argument("the output folder " + dir + " cannot be created (" + ec.message() +
                                 "); choose another --out");
   std::vector<std::string> removed;
-  const std::vector<std::string> names = entries(d);
+  std::vector<std::string> names = entries(d);
+  // The launcher's own output, when its caller sends it into the folder (`> DIR/launch.log`): it
+  // neither makes the folder another's nor is removed (it is being written).
+  std::erase(names, std::string(kLauncherLog));
   const bool marked = std::find(names.begin(), names.end(), kMarker) != names.end();
   if (use == FolderUse::overwrite) {
     for (const std::string& n : names) {

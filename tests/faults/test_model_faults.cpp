@@ -270,6 +270,12 @@ TEST(Faults, TheOutputFolderIsRefusedUnlessItIsTheRunsOwn) {
   EXPECT_NO_THROW(prepare_output_dir((dir / "new").string(), FolderUse::fresh));
   std::ofstream(dir / "new" / "summary.json") << "{}";
   EXPECT_THROW(prepare_output_dir((dir / "new").string(), FolderUse::fresh), std::invalid_argument);
+  // The launcher's output sent into the folder by its caller counts for nothing.
+  fs::create_directories(dir / "logged");
+  std::ofstream(dir / "logged" / "launch.log") << "launch: ...";
+  EXPECT_NO_THROW(prepare_output_dir((dir / "logged").string(), FolderUse::fresh));
+  EXPECT_TRUE(prepare_output_dir((dir / "logged").string(), FolderUse::overwrite).size() == 1);
+  EXPECT_TRUE(fs::exists(dir / "logged" / "launch.log"));  // only the marker went
   std::ofstream(dir / "mine.txt") << "mine";
   try {
     prepare_output_dir(dir.string(), FolderUse::fresh);

@@ -2,7 +2,9 @@
 // folder marked by the file .thinfsi-run that holds no results yet (the launcher prepares it and
 // puts the services' logs there), or the folder of the run it resumes. A folder holding anything
 // else is refused, so that two runs' snapshots never mix. --overwrite removes the files a run
-// writes (the names listed in docs/output.md) and nothing else; a user's own files stay.
+// writes (the names listed in docs/output.md) and nothing else; a user's own files stay. A
+// launch.log (the launcher's output sent into the folder by its caller) is neither counted nor
+// removed.
 #pragma once
 
 #include <string>
