@@ -8,8 +8,9 @@ launch_bg "${plate[@]}" --set end_time=400 --set output.interval=0 --service-idl
 wait_for 60 test -s "$out/history.csv" || fail "the run did not start within 60 s"
 record
 coordinator=""
-for p in "${started[@]}"; do
-  [[ $(tr '\0' ' ' </proc/"$p"/cmdline 2>/dev/null) == *bin/coordinator\ * ]] && coordinator=$p
+for e in "${started[@]}"; do
+  p=${e%%:*}
+  ours "$e" && [[ $(tr '\0' ' ' </proc/"$p"/cmdline 2>/dev/null) == *bin/coordinator\ * ]] && coordinator=$p
 done
 [[ -n $coordinator ]] || fail "no coordinator among the launcher's processes"
 kill -STOP "$coordinator"

@@ -10,10 +10,10 @@ wait_for 60 test -f "$out/checkpoint.json" || fail "no checkpoint within 60 s"
 record
 kill -KILL -- -"$launcher"
 wait "$launcher" 2>/dev/null
+launcher=""  # reaped
 none_left 20
 expect_in "$out/fluid.log" "is gone and no request came for 10 s"
 expect_in "$out/structure.log" "is gone and no request came for 10 s"
-launcher=""
 launch_fg "${args[@]}" --set end_time=5 --out "$out" --resume
 [[ $status -eq 0 ]] || fail "--resume after the kill: status $status"
 pass "kill -9 of the launcher's group: the services exited by themselves, the checkpoint resumed"

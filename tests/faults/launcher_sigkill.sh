@@ -10,6 +10,7 @@ wait_for 60 test -s "$out/history.csv" || fail "the run did not start within 60 
 record
 kill -KILL "$launcher"
 wait "$launcher" 2>/dev/null
+launcher=""  # reaped
 none_left 20
 [[ $(json "$out/summary.json" ended_by) == interrupted ]] ||
   fail "summary.json: ended_by is '$(json "$out/summary.json" ended_by 2>/dev/null)', not interrupted"
@@ -21,7 +22,6 @@ left=$(ls -d "$TMPDIR"/thinfsi-launch.* 2>/dev/null)
 # A folder of a launcher that is gone (its pid no longer runs), and one of a running process.
 sleep 0 & dead=$!; wait $dead
 mkdir -p "$TMPDIR/thinfsi-launch.$dead.AAAAAA" "$TMPDIR/thinfsi-launch.$$.BBBBBB"
-launcher=""
 launch_fg "${plate[@]}" --set end_time=1 --out "$work/next"
 [[ $status -eq 0 ]] || fail "the next run: status $status"
 [[ ! -e $TMPDIR/thinfsi-launch.$dead.AAAAAA ]] || fail "the next launcher left the dead launcher's folder"
