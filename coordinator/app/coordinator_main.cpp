@@ -117,7 +117,8 @@ Args parse(int argc, char** argv) {
       "interrupted.");
   common::cli::parse(app, argc, argv);
   if (a.resume && a.overwrite)
-    common::cli::fail(app, "--resume continues the run in the folder, --overwrite removes it: give one");
+    common::cli::fail(app,
+                      "--resume continues the run in the folder, --overwrite removes it: give one");
   if (!a.describe && !a.prepare_out && (a.fluid.empty() || a.structure.empty()))
     common::cli::fail(app, "--fluid and --structure endpoints are required (or --describe)");
   return a;
@@ -154,8 +155,7 @@ int describe(const thinfsi::CoupledCase& c, const std::string& out) {
 
 // After an error: says it, lets the services go (they exit; a service that is gone or hung is
 // not waited for beyond the call deadline) and returns `status`.
-int stop_services(cosim::Peer& fluid, cosim::Peer& structure, const std::string& what,
-                  int status) {
+int stop_services(cosim::Peer& fluid, cosim::Peer& structure, const std::string& what, int status) {
   std::cerr << "coordinator: " << what << "\n";
   for (cosim::Peer* peer : {&fluid, &structure}) {
     try {
