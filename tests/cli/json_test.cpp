@@ -114,7 +114,7 @@ TEST(CheckpointRecord, ADamagedRecordIsRefusedNamingTheFileAndTheField) {
   const std::string e = error_of([&] { thinfsi::coordinator::read_record(d.string()); });
   EXPECT_EQ(e, path +
                    ": 'held_steps' is \"x\", not a whole number; the checkpoint record is "
-                   "damaged (delete it to start over)");
+                   "damaged (start the run over with --overwrite)");
   std::ofstream(path) << "not json";
   EXPECT_NE(error_of([&] {
               thinfsi::coordinator::read_record(d.string());

@@ -11,8 +11,8 @@ check() {  # check TEXT COMMAND...: status 2, TEXT in the output
 case=$root/cases/plate_18.textproto
 check "--service-idle-timeout needs seconds" env THINFSI_BUILD_DIR="$build" bash "$root/deploy/launch.sh" "$case" --service-idle-timeout soon --out "$work/a"
 check "give one" "$bin/coordinator" --case "$case" --fluid tcp://127.0.0.1:1 --structure tcp://127.0.0.1:2 --resume --overwrite --out "$work/b"
-check "--parent-pid needs the process id" "$bin/coordinator" --case "$case" --fluid tcp://127.0.0.1:1 --structure tcp://127.0.0.1:2 --parent-pid me --out "$work/c"
-check "--parent-pid needs the process id" "$bin/fluid_service" --case "$case" --parent-pid 1
-check "--parent-pid needs the process id" "$bin/rigid_structure_service" --line 0,0,1,0 --parent-pid -5
+check "needs the process id of the parent" "$bin/coordinator" --case "$case" --fluid tcp://127.0.0.1:1 --structure tcp://127.0.0.1:2 --parent-pid me --out "$work/c"
+check "needs the process id of the parent" "$bin/fluid_service" --case "$case" --parent-pid 1
+check "needs the process id of the parent" "$bin/rigid_structure_service" --line 0,0,1,0 --parent-pid -5
 [[ ! -e $work/a && ! -e $work/b && ! -e $work/c ]] || fail "a refused command created its output folder"
 pass "bad option values: status 2 naming the option"

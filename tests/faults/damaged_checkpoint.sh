@@ -32,7 +32,8 @@ resume_refused "a missing file" "$prefix.structure: missing"
 cp "$work/structure.good" "$structure"
 
 sed -i 's/"held_steps": 0/"held_steps": x0/' "$out/checkpoint.json"
-resume_refused "a damaged record" "a value of the checkpoint record is not a number"
+resume_refused "a damaged record" "checkpoint.json: not valid JSON"
+expect_in "$work/launch.log" "the checkpoint record is damaged (start the run over with --overwrite)"
 cp "$work/record.good" "$out/checkpoint.json"
 
 launch_fg "${args[@]}" --out "$out" --resume
