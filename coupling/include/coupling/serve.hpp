@@ -3,7 +3,9 @@
 // serve() never throws for anything a peer sends: malformed bytes, a wrong protocol version, a
 // message of the wrong kind or a failing model each get a structured Error reply, and serving
 // goes on. It returns after answering Shutdown, when *options.stop becomes true (checked every
-// poll_interval; a signal handler sets it), or after idle_timeout without any request.
+// poll_interval; a signal handler sets it), after idle_timeout without any request, or, when
+// the process that started it (parent_pid) is gone, after parent_gone_grace without a request:
+// long enough for a coordinator that outlives the launcher to stop cleanly through it.
 #pragma once
 
 #include <atomic>
@@ -21,9 +23,11 @@ struct ServeOptions {
   // The digest of the case the service parsed (common/case_digest.hpp): a HELLO with another
   // digest is refused with CASE_MISMATCH. Empty: the service has no case and accepts any.
   std::string case_digest;
+  long parent_pid = 0;  // > 0: watch this process (getppid() changes when it dies)
+  Duration parent_gone_grace{10'000};
 };
 
-enum class ServeResult { shutdown, stopped, idle };
+enum class ServeResult { shutdown, stopped, idle, parent_gone };
 
 ServeResult serve(FluidModel& model, ServerSocket& socket, const ServeOptions& options = {});
 ServeResult serve(StructureModel& model, ServerSocket& socket, const ServeOptions& options = {});
