@@ -32,11 +32,14 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)   # JSON files (nlohmann-json3-dev
 add_library(thinfsi_warnings INTERFACE)
 # -Wno-missing-field-initializers: the message structs are aggregates with default member
 # initializers, so {a, b} leaving the later members at their defaults is intended.
-target_compile_options(thinfsi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                                                  -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
-                                                  -Wno-missing-field-initializers)
+# Only inside this build: the exported package's thinfsi::warnings is empty.
+set(_thinfsi_warnings -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wconversion
+                      -Wno-sign-conversion -Wno-missing-field-initializers)
+target_compile_options(thinfsi_warnings INTERFACE "$<BUILD_INTERFACE:${_thinfsi_warnings}>")
 
 add_library(thinfsi_flags INTERFACE)
+# The headers use C++20 (std::span, <numbers>): projects that link the libraries get it too.
+target_compile_features(thinfsi_flags INTERFACE cxx_std_20)
 # No floating-point contraction (FMA): with it, a*b + c*d and c*d + a*b round differently, which
 # breaks the exact mirror symmetry and x/y equivalence of the scheme (tests/fluid/test_solver.cpp).
 # -fno-math-errno and -fno-trapping-math change no result; they let sqrt and guarded divisions
@@ -69,6 +72,9 @@ if(TARGET thinfsi_coupling AND TARGET thinfsi_rod_app)
   add_subdirectory(structure_service/service)
 endif()
 add_subdirectory(python)  # the Python package (python/README.md)
+
+# install() rules and the exported package: find_package(thinfsi) (cmake/thinfsiInstall.cmake).
+include(cmake/thinfsiInstall.cmake)
 
 if(THINFSI_BUILD_TESTS)
   enable_testing()

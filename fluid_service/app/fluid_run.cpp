@@ -16,6 +16,7 @@
 #include "common/case_file.hpp"
 #include "common/cli.hpp"
 #include "common/json_file.hpp"
+#include "common/openmp_defaults.hpp"
 #include "coupled_case.pb.h"
 #include "fluid/exact_riemann.hpp"
 #include "snapshot.hpp"
@@ -47,7 +48,8 @@ Args parse(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_option("--out", a.out, "Output folder (default: the case's output.directory)")
       ->type_name("DIR");
-  app.add_option("--threads", a.threads, "OpenMP threads (0: all cores; default: the case's)")
+  app.add_option("--threads", a.threads,
+                 "OpenMP threads (default: the case's; 0: the CPUs other programs leave free)")
       ->type_name("N")
       ->check(common::cli::at_least(0));
   app.add_flag("--quiet", a.quiet, "No progress lines");
@@ -88,6 +90,8 @@ double riemann_l1_error(const fluid_app::RiemannProblem& r, const fluid::Solver&
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Idle OpenMP threads sleep unless the environment says otherwise (docs/running.md "Threads").
+  thinfsi::common::wait_passively_unless_set(argv);
   const Args args = parse(argc, argv);
   fluid_app::FluidSetup setup;
   try {
@@ -109,6 +113,14 @@ int main(int argc, char** argv) {
               << ": body: thin bodies are run by plate_run for now (the ghost fluid method is "
                  "not wired into fluid_run yet); remove the body section\n";
     return 2;
+  }
+  if (setup.options.threads == 0) {
+    const thinfsi::common::ThreadChoice choice = thinfsi::common::default_threads();
+    setup.options.threads = choice.threads;
+    if (!args.quiet)
+      std::printf(
+          "fluid_run: %d OpenMP thread%s (%s; --threads N or OMP_NUM_THREADS=N to choose)\n",
+          choice.threads, choice.threads == 1 ? "" : "s", choice.reason.c_str());
   }
 
   std::signal(SIGINT, on_signal);

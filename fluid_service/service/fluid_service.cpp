@@ -13,13 +13,15 @@
 #include "common/case_digest.hpp"
 #include "common/case_file.hpp"
 #include "common/cli.hpp"
+#include "common/openmp_defaults.hpp"
 #include "coupled_case.pb.h"
 #include "coupling/service_main.hpp"
 #include "fluid_model.hpp"
 
 int main(int argc, char** argv) {
-  // OpenMP settings (OMP_WAIT_POLICY, OMP_NUM_THREADS, ...) come from the environment: libgomp
-  // reads it before main(), so setting them here would change nothing.
+  // Idle OpenMP threads sleep unless the environment says otherwise (a new execution when it
+  // does not: libgomp reads its settings before main()).
+  thinfsi::common::wait_passively_unless_set(argv);
   namespace cosim = thinfsi::cosim;
   CLI::App app{
       "The fluid of a coupled case (thinfsi.CoupledCase) behind the coupling protocol "
@@ -33,7 +35,8 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "Override a case key (repeatable)")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
-  app.add_option("--threads", threads, "OpenMP threads (0: all cores; default: the case's)")
+  app.add_option("--threads", threads,
+                 "OpenMP threads (default: the case's; 0: the CPUs other programs leave free)")
       ->type_name("N")
       ->check(common::cli::at_least(0));
   app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
@@ -47,6 +50,13 @@ int main(int argc, char** argv) {
     args.case_digest = common::case_digest(c);  // compared in the handshake
     fluid_app::FluidSetup setup = fluid_app::fluid_setup_from(c, case_path);
     if (threads >= 0) setup.options.threads = threads;
+    if (setup.options.threads == 0) {
+      const thinfsi::common::ThreadChoice choice = thinfsi::common::default_threads();
+      setup.options.threads = choice.threads;
+      std::cerr << "fluid_service: " << choice.threads << " OpenMP thread"
+                << (choice.threads == 1 ? "" : "s") << " (" << choice.reason
+                << "; --threads N or OMP_NUM_THREADS=N to choose)\n";
+    }
     model = std::make_unique<fluid_service::CoupledFluid>(setup);
   } catch (const std::exception& e) {
     std::cerr << "fluid_service: " << e.what() << "\n";
