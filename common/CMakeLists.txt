@@ -4,7 +4,7 @@ add_library(thinfsi_common STATIC ${COMMON_SOURCES})
 target_include_directories(thinfsi_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                  ${HDF5_INCLUDE_DIRS})
 target_link_libraries(thinfsi_common PUBLIC protobuf::libprotobuf ${HDF5_C_LIBRARIES} thinfsi_flags
-                                     PRIVATE thinfsi_warnings)
+                                     PRIVATE OpenMP::OpenMP_CXX thinfsi_warnings)
 
 # The project's version for every --version, from project(VERSION) in the top CMakeLists.txt.
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/version.hpp.in

@@ -1,18 +1,27 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build, the tests and the plots need (as root, or with sudo).
 # Does nothing when they are all there already.
+#   Environment: THINFSI_DEPS, the groups to install (default "build test python"):
+#     build   compiler, CMake and the libraries the programs link
+#     test    GoogleTest and Google Benchmark (CMake looks for them while tests are configured)
+#     python  Python with the modules of the plots, the scripts, the Python package and its tests
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/cli.sh"
 cli_standard "deploy/install-deps.sh" "$@"
 [[ $# -eq 0 ]] || cli_unknown install-deps "$1"
-packages=(
-  build-essential cmake pkg-config git
-  libeigen3-dev libprotobuf-dev protobuf-compiler libzmq3-dev cppzmq-dev libhdf5-dev
-  libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf
-  python3-pip python3-setuptools python3-wheel python3-venv
+declare -A groups=(
+  [build]="build-essential cmake pkg-config git libeigen3-dev libprotobuf-dev protobuf-compiler
+           libzmq3-dev cppzmq-dev libhdf5-dev libcli11-dev nlohmann-json3-dev"
+  [test]="libgtest-dev libgmock-dev libbenchmark-dev"
+  [python]="python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf
+            python3-pip python3-setuptools python3-wheel python3-venv"
 )
+packages=()
+for g in ${THINFSI_DEPS:-build test python}; do
+  [[ -n ${groups[$g]:-} ]] || { echo "install-deps: unknown group '$g' in THINFSI_DEPS (build, test or python)" >&2; exit 2; }
+  read -r -d '' -a more <<<"${groups[$g]}" || true
+  packages+=("${more[@]}")
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

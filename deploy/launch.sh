@@ -178,7 +178,14 @@ sleep 0.1  # let the progress filter print the last lines
 
 # Pictures of the run (docs/plots.md), unless asked not to or the run failed.
 if [[ $status -eq 0 && -z $no_plots ]]; then
-  if /usr/bin/python3 -c 'import h5py, matplotlib' 2>/dev/null; then
+  # deploy/run.sh installs the Python packages while it builds: wait for them (THINFSI_DEPS_PID).
+  if [[ -n ${THINFSI_DEPS_PID:-} ]] && kill -0 "$THINFSI_DEPS_PID" 2>/dev/null; then
+    [[ -z $quiet ]] && echo "launch: waiting for the Python packages the pictures need (installing, log ${THINFSI_DEPS_LOG:-})"
+    while kill -0 "$THINFSI_DEPS_PID" 2>/dev/null; do sleep 1; done
+  fi
+  if ! /usr/bin/python3 -c 'import h5py, matplotlib' 2>/dev/null; then
+    echo "launch: no pictures: python3-h5py and python3-matplotlib are missing (bash deploy/install-deps.sh${THINFSI_DEPS_LOG:+; log $THINFSI_DEPS_LOG})" >&2
+  else
     /usr/bin/python3 "$root/scripts/plot_run.py" "$out" >"$out/plots.log" 2>&1 \
       && echo "launch: pictures in $out/plots" \
       || echo "launch: the plots failed (see $out/plots.log); the results are complete" >&2

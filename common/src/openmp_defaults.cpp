@@ -1,5 +1,6 @@
 #include "common/openmp_defaults.hpp"
 
+#include <omp.h>
 #include <sched.h>
 #include <unistd.h>
 
@@ -15,10 +16,35 @@
 #include <thread>
 
 namespace thinfsi::common {
+namespace {
+
+// The CPUs of all the OpenMP places, sorted (none when OMP_PLACES is not in use).
+std::vector<int> place_cpus() {
+  std::vector<int> cpus;
+  for (int p = 0; p < omp_get_num_places(); ++p) {
+    std::vector<int> ids(std::size_t(std::max(0, omp_get_place_num_procs(p))));
+    omp_get_place_proc_ids(p, ids.data());
+    cpus.insert(cpus.end(), ids.begin(), ids.end());
+  }
+  std::sort(cpus.begin(), cpus.end());
+  cpus.erase(std::unique(cpus.begin(), cpus.end()), cpus.end());
+  return cpus;
+}
+
+}  // namespace
 
 void wait_passively_unless_set(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
   if (::setenv("OMP_WAIT_POLICY", "PASSIVE", 1) != 0) return;
+  // With OMP_PROC_BIND set, libgomp has already bound this thread to the first place; the new
+  // execution would inherit that one place as its whole affinity mask. Give it back every place.
+  if (omp_get_num_places() > 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    for (int cpu : place_cpus())
+      if (cpu >= 0 && cpu < CPU_SETSIZE) CPU_SET(cpu, &set);
+    if (CPU_COUNT(&set) > 0) ::sched_setaffinity(0, sizeof set, &set);
+  }
   ::execv("/proc/self/exe", argv);
   // Only reached when the new execution did not start.
   std::fprintf(stderr,
@@ -84,8 +110,12 @@ std::string read_file(const char* path) {
   return s.str();
 }
 
-std::vector<int> affinity_cpus() {
-  std::vector<int> cpus;
+// The CPUs this process may compute on: those of the OpenMP places when OMP_PLACES is set (libgomp
+// then binds the initial thread to the first place at load, so the thread's own affinity mask is
+// one place), else the affinity mask, else every online CPU.
+std::vector<int> usable_cpus() {
+  std::vector<int> cpus = place_cpus();
+  if (!cpus.empty()) return cpus;
   cpu_set_t set;
   CPU_ZERO(&set);
   if (::sched_getaffinity(0, sizeof set, &set) == 0) {
@@ -113,7 +143,7 @@ ThreadChoice default_threads(double sample_seconds) {
     const int n = std::atoi(env);  // "4" or the first level of "4,2"
     if (n > 0) return {n, std::string("OMP_NUM_THREADS=") + env};
   }
-  const std::vector<int> cpus = affinity_cpus();
+  const std::vector<int> cpus = usable_cpus();
   const int n = int(cpus.size());
   const std::string plural = n == 1 ? " CPU" : " CPUs";
   const std::vector<CpuTicks> before = parse_proc_stat(read_file("/proc/stat"));

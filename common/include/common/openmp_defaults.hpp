@@ -42,7 +42,8 @@ struct ThreadChoice {
 };
 
 // OMP_NUM_THREADS when it is set (a positive whole number; otherwise ignored), else
-// threads_for_shared_machine() on the CPUs this process may run on (its affinity mask) and
+// threads_for_shared_machine() on the CPUs this process may run on (the OpenMP places when
+// OMP_PLACES is set, else its affinity mask) and
 // their busy share over a `sample_seconds` look at /proc/stat (all the CPUs when /proc/stat
 // cannot be read).
 ThreadChoice default_threads(double sample_seconds = 0.1);
