@@ -8,7 +8,7 @@
 #     --set key=value                override a case key (repeatable; passed to every process)
 #     --fluid-endpoint E             use a fluid service already serving E instead of starting one
 #     --structure-endpoint E         the same for the structure
-#     --threads N                    fluid threads (default: all cores)
+#     --threads N                    fluid threads (default: the free CPUs, docs/running.md)
 #     --max-steps N                  stop the coupled phase after N steps
 #     --resume                       continue from the last checkpoint in the output folder
 #     --no-plots                     no pictures or analysis at the end (scripts/plot_run.py, and

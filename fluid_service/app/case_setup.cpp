@@ -129,7 +129,7 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
     s.options.cfl_form = fluid::CflForm::kMax;
   else
     ck.require(false, "numerics.cfl_form", "'" + n.cfl_form() + "' is not one of: sum, max");
-  ck.require(n.threads() >= 0, "numerics.threads", "must be >= 0 (0: all cores)");
+  ck.require(n.threads() >= 0, "numerics.threads", "must be >= 0 (0: the CPUs other programs leave free)");
   s.options.threads = n.threads();
 
   const auto& ic = initial;
