@@ -73,6 +73,16 @@ if(TARGET thinfsi_coupling AND TARGET thinfsi_rod_app)
 endif()
 add_subdirectory(python)  # the Python package (python/README.md)
 
+# What deploy/launch.sh runs, as one target, so that deploy/run.sh builds only that and builds it
+# as one parallel build (several --target names are built one after the other).
+add_custom_target(thinfsi_run_programs)
+foreach(t coordinator fluid_service structure_service rigid_structure_service
+          thinfsi_coupling_python thinfsi_python)
+  if(TARGET ${t})
+    add_dependencies(thinfsi_run_programs ${t})
+  endif()
+endforeach()
+
 # install() rules and the exported package: find_package(thinfsi) (cmake/thinfsiInstall.cmake).
 include(cmake/thinfsiInstall.cmake)
 

@@ -2,7 +2,8 @@
 # Installs the Debian packages the build, the tests and the plots need (as root, or with sudo).
 # Does nothing when they are all there already.
 #   Environment: THINFSI_DEPS, the groups to install (default "build test python"):
-#     build   compiler, CMake and the libraries the programs link
+#     build   compiler, CMake and the libraries the programs link (g++ and make rather than
+#             build-essential, and no git: 17 packages and 22 MB less, no Perl)
 #     test    GoogleTest and Google Benchmark (CMake looks for them while tests are configured)
 #     python  Python with the modules of the plots, the scripts, the Python package and its tests
 set -euo pipefail
@@ -10,7 +11,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/cli.sh"
 cli_standard "deploy/install-deps.sh" "$@"
 [[ $# -eq 0 ]] || cli_unknown install-deps "$1"
 declare -A groups=(
-  [build]="build-essential cmake pkg-config git libeigen3-dev libprotobuf-dev protobuf-compiler
+  [build]="g++ make cmake pkg-config libeigen3-dev libprotobuf-dev protobuf-compiler
            libzmq3-dev cppzmq-dev libhdf5-dev libcli11-dev nlohmann-json3-dev"
   [test]="libgtest-dev libgmock-dev libbenchmark-dev"
   [python]="python3 python3-numpy python3-h5py python3-matplotlib python3-zmq python3-protobuf

@@ -16,8 +16,7 @@ export THINFSI_DEPS_LOG=${TMPDIR:-/tmp}/thinfsi-install-deps.log
 THINFSI_DEPS=python bash "$root/deploy/install-deps.sh" >"$THINFSI_DEPS_LOG" 2>&1 &
 export THINFSI_DEPS_PID=$!
 THINFSI_DEPS="build test" \
-  THINFSI_BUILD_TARGETS="coordinator fluid_service structure_service rigid_structure_service
-                         thinfsi_coupling_python" bash "$root/deploy/build.sh"
+  THINFSI_BUILD_TARGETS=thinfsi_run_programs bash "$root/deploy/build.sh"
 case_file=$root/cases/plate_18.textproto  # unless the first argument is a case, not an option
 if [[ $# -gt 0 && $1 != -* ]]; then case_file=$1; shift; fi
 cd "$root"
