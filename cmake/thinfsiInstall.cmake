@@ -40,14 +40,15 @@ endfunction()
 set(_thinfsi_exported "")
 foreach(pair flags:thinfsi_flags warnings:thinfsi_warnings proto:thinfsi_proto
              common:thinfsi_common fluid:thinfsi_fluid ghost:thinfsi_ghost rod:thinfsi_rod
-             coupling:thinfsi_coupling)
+             coupling:thinfsi_coupling cli:thinfsi_cli json:thinfsi_json)
   string(REPLACE ":" ";" pair "${pair}")
   list(GET pair 0 name)
   list(GET pair 1 target)
   if(TARGET ${target})
     set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
     get_target_property(type ${target} TYPE)
-    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+    get_target_property(includes ${target} INTERFACE_INCLUDE_DIRECTORIES)
+    if(includes)
       thinfsi_relocatable_includes(${target})
     endif()
     list(APPEND _thinfsi_exported ${target})
@@ -79,6 +80,10 @@ foreach(dir fluid_service/include/fluid fluid_service/ghost/include/ghost
             COMPONENT development FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
   endif()
 endforeach()
+if(EXISTS ${PROJECT_BINARY_DIR}/common/generated/common/version.hpp)
+  install(FILES ${PROJECT_BINARY_DIR}/common/generated/common/version.hpp
+          DESTINATION ${THINFSI_INSTALL_INCLUDEDIR}/common COMPONENT development)
+endif()
 install(DIRECTORY ${PROJECT_BINARY_DIR}/proto/ DESTINATION ${THINFSI_INSTALL_INCLUDEDIR}
         COMPONENT development FILES_MATCHING PATTERN "*.pb.h" PATTERN "CMakeFiles" EXCLUDE)
 
