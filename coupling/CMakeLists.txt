@@ -12,16 +12,6 @@ target_include_directories(thinfsi_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(thinfsi_coupling PUBLIC cppzmq Threads::Threads thinfsi_flags
                                        PRIVATE thinfsi_proto thinfsi_cli thinfsi_warnings)
 
-# A prescribed-motion (rigid) structure: the model as a library (tests use it in process) and
-# its service executable.
-add_library(thinfsi_rigid_structure STATIC apps/rigid_structure.cpp)
-target_include_directories(thinfsi_rigid_structure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
-target_link_libraries(thinfsi_rigid_structure PUBLIC thinfsi_coupling PRIVATE thinfsi_warnings)
-
-add_executable(rigid_structure_service apps/rigid_structure_service.cpp)
-target_link_libraries(rigid_structure_service PRIVATE thinfsi_rigid_structure thinfsi_cli
-                                                      thinfsi_warnings)
-
 # Python bindings of the protocol for python/structure_solver.py, generated at build time into
 # the build tree (never committed): <build>/python/coupling_pb2.py.
 set(THINFSI_PYTHON_PROTO_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL
