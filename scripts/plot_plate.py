@@ -31,7 +31,7 @@ def summary(d):
     return read(os.path.join(d, "summary.csv"))[0]
 
 
-# exact plateaus (the same relations as ghost/exact_plate.hpp), for the curves of Figs. 7, 8
+# exact plateaus (the same relations as fluid/exact_plate.hpp), for the curves of Figs. 7, 8
 def theta_of_beta(b):
     m2s = (M * math.sin(b)) ** 2
     return math.atan(2 / math.tan(b) * (m2s - 1) / (M * M * (G + math.cos(2 * b)) + 2))

@@ -21,7 +21,7 @@ namespace {
 struct Case {
   std::unique_ptr<fluid::Solver> solver;
   ghost::Rod rod;
-  ghost::PlateExact exact;
+  fluid::PlateExact exact;
 };
 
 Case make_case() {
@@ -35,7 +35,7 @@ Case make_case() {
   fluid::SolverOptions opt;
   opt.threads = 1;
   Case c{std::make_unique<fluid::Solver>(grid, fluid::Gas{}, bc, opt), ghost::plate_rod(s), {}};
-  c.exact = ghost::plate_exact(1.8, 18.0 * 3.141592653589793 / 180, 1.4, c.rod.points[0].x,
+  c.exact = fluid::plate_exact(1.8, 18.0 * 3.141592653589793 / 180, 1.4, c.rod.points[0].x,
                                c.rod.points[0].y, c.rod.points[1].x, c.rod.points[1].y);
   c.solver->set_initial([&](double x, double y) {
     const auto q = c.exact.state(x, y);

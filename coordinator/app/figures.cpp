@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "ghost/exact_plate.hpp"
+#include "fluid/exact_plate.hpp"
 
 namespace thinfsi::coordinator {
 
@@ -30,8 +30,8 @@ PlateFigures plate_figures(const cosim::InterfaceState& plate, const cosim::Pres
   }
   f.p_windward = count ? sw / count / p_inf : NAN;
   f.p_leeward = count ? sl / count / p_inf : NAN;
-  const ghost::PlateExact exact =
-      ghost::plate_exact(f.mach, f.alpha_deg * M_PI / 180.0, gamma, x0, y0, x1, y1);
+  const fluid::PlateExact exact =
+      fluid::plate_exact(f.mach, f.alpha_deg * M_PI / 180.0, gamma, x0, y0, x1, y1);
   f.p_windward_exact = exact.p_windward, f.p_leeward_exact = exact.p_leeward;
   f.lift_exact = exact.lift();
   f.lift_error_percent = 100.0 * (f.lift - f.lift_exact) / f.lift_exact;

@@ -7,7 +7,7 @@
 #include "common/case_file.hpp"
 #include "coupled_case.pb.h"
 #include "fluid_case.pb.h"
-#include "ghost/exact_plate.hpp"
+#include "fluid/exact_plate.hpp"
 
 namespace fluid_app {
 namespace {
@@ -169,12 +169,12 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
       const double le_x = pw.leading_edge().x(), le_y = pw.leading_edge().y();
       const double te_x = pw.trailing_edge().x(), te_y = pw.trailing_edge().y();
       const double alpha = std::atan2(le_y - te_y, te_x - le_x);
-      if (mach > 1 && alpha > 0 && alpha < ghost::max_deflection(mach, s.gas.gamma)) {
-        const ghost::PlateExact exact =
-            ghost::plate_exact(mach, alpha, s.gas.gamma, le_x, le_y, te_x, te_y);
+      if (mach > 1 && alpha > 0 && alpha < fluid::max_deflection(mach, s.gas.gamma)) {
+        const fluid::PlateExact exact =
+            fluid::plate_exact(mach, alpha, s.gas.gamma, le_x, le_y, te_x, te_y);
         // The exact solution is in units of rho_inf and a_inf.
         s.initial = [=](double x, double y) {
-          const ghost::PlateExact::State q = exact.state(x, y);
+          const fluid::PlateExact::State q = exact.state(x, y);
           return fluid::Primitive{rho * q.rho, a * q.u, a * q.v, rho * a * a * q.p};
         };
       } else {

@@ -44,7 +44,7 @@ Loads plate_loads(const GhostFluid& gf, double h, double p_inf) {
   return L;
 }
 
-Profile row_profile(const fluid::Solver& solver, const GhostFluid& gf, const PlateExact& ex,
+Profile row_profile(const fluid::Solver& solver, const GhostFluid& gf, const fluid::PlateExact& ex,
                     const std::string& name, double y, double p_inf) {
   const fluid::Grid& g = solver.grid();
   Profile pr;
@@ -93,11 +93,11 @@ PlateResult run_plate(const PlateSetup& s) {
   opt.flux = s.flux, opt.cfl = s.cfl, opt.threads = s.threads;
   fluid::Solver solver(grid, gas, bc, opt);
   const Rod rod = plate_rod(s);
-  r.exact = plate_exact(s.mach, deg(s.alpha_deg), s.gamma, rod.points[0].x, rod.points[0].y,
-                        rod.points[1].x, rod.points[1].y);
+  r.exact = fluid::plate_exact(s.mach, deg(s.alpha_deg), s.gamma, rod.points[0].x, rod.points[0].y,
+                               rod.points[1].x, rod.points[1].y);
   if (s.exact_start) {
     solver.set_initial([&](double x, double y) {
-      const PlateExact::State q = r.exact.state(x, y);
+      const fluid::PlateExact::State q = r.exact.state(x, y);
       return fluid::Primitive{q.rho, q.u, q.v, q.p};
     });
   } else {
@@ -194,7 +194,7 @@ PistonResult run_piston(const PistonSetup& s) {
   rod.thickness = s.thickness_cells * h;
   GhostFluid gf(solver, rod, {});
   solver.set_stage_hook(&gf);
-  r.speed_exact = piston_shock_speed(s.up, 1.0, s.gamma);
+  r.speed_exact = fluid::piston_shock_speed(s.up, 1.0, s.gamma);
   r.p_shocked_exact = p0 + 1.0 * r.speed_exact * s.up;
   const double p_mid = 0.5 * (p0 + r.p_shocked_exact);
   double x_half = 0, t_half = 0;

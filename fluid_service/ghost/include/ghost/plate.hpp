@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "fluid/flux.hpp"
-#include "ghost/exact_plate.hpp"
+#include "fluid/exact_plate.hpp"
 #include "ghost/interface.hpp"
 
 namespace ghost {
@@ -51,7 +51,7 @@ struct Profile {
 
 struct PlateResult {
   PlateSetup setup;
-  PlateExact exact;
+  fluid::PlateExact exact;
   double lift = 0, lift_exact = 0, lift_error_pct = 0;
   double p_windward = 0, p_leeward = 0;  // p / p_inf, mean over the middle half of the chord
   long steps = 0;

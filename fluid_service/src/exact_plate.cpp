@@ -1,12 +1,12 @@
 // Exact oblique-shock / Prandtl-Meyer solution of the flat plate (see exact_plate.hpp).
-#include "ghost/exact_plate.hpp"
+#include "fluid/exact_plate.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
-namespace ghost {
+namespace fluid {
 namespace {
 
 // theta(beta) of the theta-beta-M relation.
@@ -200,4 +200,4 @@ double piston_shock_speed(double up, double c0, double gamma) {
   return a + std::sqrt(a * a + c0 * c0);
 }
 
-}  // namespace ghost
+}  // namespace fluid
