@@ -9,6 +9,8 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <string>
+
 #include "bench_main.hpp"
 #include "fluid/solver.hpp"
 
@@ -49,10 +51,14 @@ void args(benchmark::internal::Benchmark* b) {
   b->ArgNames({"n", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 }
 
-BENCHMARK_CAPTURE(run, efm, FluxKind::kEfm)->Apply(args);
-BENCHMARK_CAPTURE(run, godunov, FluxKind::kGodunov)->Apply(args);
-BENCHMARK_CAPTURE(run, roe, FluxKind::kRoe)->Apply(args);
-BENCHMARK_CAPTURE(run, hllc, FluxKind::kHllc)->Apply(args);
+// One benchmark per flux of the registry, named after it (efm/n:400/threads:1, ...).
+const bool kRegistered = [] {
+  for (FluxKind flux : kAllFluxKinds)
+    benchmark::RegisterBenchmark(std::string(flux_name(flux)).c_str(),
+                                 [flux](benchmark::State& state) { run(state, flux); })
+        ->Apply(args);
+  return true;
+}();
 
 }  // namespace
 

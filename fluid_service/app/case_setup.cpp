@@ -116,7 +116,7 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
 
   const auto& n = numerics;
   try {
-    s.options.flux = fluid::parse_flux_kind(n.flux().empty() ? "roe" : n.flux());
+    if (!n.flux().empty()) s.options.flux = fluid::parse_flux_kind(n.flux());
   } catch (const std::invalid_argument& e) {
     ck.require(false, "numerics.flux", e.what());
   }

@@ -17,7 +17,7 @@
 #include <sstream>
 #include <utility>
 
-#include "fluid/flux_dispatch.hpp"
+#include "fluid/fluxes.hpp"
 #include "fluid/muscl.hpp"
 
 namespace fluid {
@@ -83,9 +83,8 @@ THINFSI_FLATTEN void y_face_fluxes(const Field4& W, int j, const Row4& sb, const
                       wb.p + 0.5 * b3[i]};
     const Primitive R{wt.rho - 0.5 * t0[i], wt.u - 0.5 * t1[i], wt.v - 0.5 * t2[i],
                       wt.p - 0.5 * t3[i]};
-    const FluxResult f = flux(L, R, gas);
-    g0[i] = f.flux.rho, g1[i] = f.flux.mv, g2[i] = f.flux.mu,
-    g3[i] = f.flux.E;  // rotate back to (x, y)
+    const Conserved f = flux(L, R, gas);
+    g0[i] = f.rho, g1[i] = f.mv, g2[i] = f.mu, g3[i] = f.E;  // rotate back to (x, y)
   }
 }
 
@@ -110,8 +109,8 @@ THINFSI_FLATTEN void x_fluxes(const Field4& W, int j, const Gas& gas, Scratch& s
                       wl.p + 0.5 * s3[f - 1]};
     const Primitive R{wr.rho - 0.5 * s0[f], wr.u - 0.5 * s1[f], wr.v - 0.5 * s2[f],
                       wr.p - 0.5 * s3[f]};
-    const FluxResult q = flux(L, R, gas);
-    f0[f] = q.flux.rho, f1[f] = q.flux.mu, f2[f] = q.flux.mv, f3[f] = q.flux.E;
+    const Conserved q = flux(L, R, gas);
+    f0[f] = q.rho, f1[f] = q.mu, f2[f] = q.mv, f3[f] = q.E;
   }
 }
 
@@ -383,14 +382,14 @@ double Solver::last_relative_change() const {
   return change / total;
 }
 
-FluxResult Solver::face_flux(const Primitive& left, const Primitive& right) const {
+Conserved Solver::face_flux(const Primitive& left, const Primitive& right) const {
   return with_flux(options_.flux, [&](auto flux) { return flux(left, right, gas_); });
 }
 
 Conserved Solver::stencil_flux(const Primitive& s0, const Primitive& s1, const Primitive& s2,
                                const Primitive& s3) const {
   const FaceStates f = reconstruct_face(s0, s1, s2, s3, gas_);
-  return face_flux(f.left, f.right).flux;
+  return face_flux(f.left, f.right);
 }
 
 }  // namespace fluid

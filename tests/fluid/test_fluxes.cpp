@@ -8,13 +8,11 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <type_traits>
 
 #include "fluid/exact_riemann.hpp"
-#include "fluid/flux.hpp"
-#include "fluid/flux_efm.hpp"
-#include "fluid/flux_godunov.hpp"
-#include "fluid/flux_hllc.hpp"
-#include "fluid/flux_roe.hpp"
+#include "fluid/fluxes.hpp"
 
 namespace fluid {
 namespace {
@@ -24,18 +22,26 @@ const Gas kAir{1.4};
 template <class F>
 class FluxTest : public ::testing::Test {};
 
-using AllFluxes = ::testing::Types<EfmFlux, GodunovFlux, RoeFlux, HllcFlux>;
-// Fluxes that resolve a stationary contact exactly (EFM, a kinetic splitting, does not).
-using ContactFluxes = ::testing::Types<GodunovFlux, RoeFlux, HllcFlux>;
+// The registry's fluxes as gtest type lists: every flux, and those that declare they resolve a
+// stationary contact exactly.
+template <class List>
+struct AsTestTypes;
+template <class... F>
+struct AsTestTypes<FluxList<F...>> {
+  using All = ::testing::Types<F...>;
+  template <class... G>
+  static ::testing::Types<G...> from(std::tuple<G...>);
+  using Contact = decltype(from(
+      std::tuple_cat(std::conditional_t<F::resolves_contacts, std::tuple<F>, std::tuple<>>{}...)));
+};
+using AllFluxes = AsTestTypes<Fluxes>::All;
+using ContactFluxes = AsTestTypes<Fluxes>::Contact;
 
 class FluxNames {
  public:
   template <class T>
   static std::string GetName(int) {
-    if (std::is_same_v<T, EfmFlux>) return "Efm";
-    if (std::is_same_v<T, GodunovFlux>) return "Godunov";
-    if (std::is_same_v<T, RoeFlux>) return "Roe";
-    return "Hllc";
+    return std::string(T::name);
   }
 };
 TYPED_TEST_SUITE(FluxTest, AllFluxes, FluxNames);
@@ -69,14 +75,13 @@ TYPED_TEST(FluxTest, ConsistentWithThePhysicalFlux) {
   std::mt19937_64 gen(12345);
   for (int k = 0; k < 2000; ++k) {
     const Primitive w = random_state(gen);
-    const FluxResult r = flux(w, w, kAir);
+    const Conserved r = flux(w, w, kAir);
     const Conserved f = physical_flux(w, kAir);
     const double tol = 1e-14 * flux_scale(w);
-    EXPECT_NEAR(r.flux.rho, f.rho, tol);
-    EXPECT_NEAR(r.flux.mu, f.mu, tol);
-    EXPECT_NEAR(r.flux.mv, f.mv, tol);
-    EXPECT_NEAR(r.flux.E, f.E, tol);
-    EXPECT_NEAR(r.max_speed, std::abs(w.u) + kAir.sound_speed(w.rho, w.p), 1e-14 * flux_scale(w));
+    EXPECT_NEAR(r.rho, f.rho, tol);
+    EXPECT_NEAR(r.mu, f.mu, tol);
+    EXPECT_NEAR(r.mv, f.mv, tol);
+    EXPECT_NEAR(r.E, f.E, tol);
   }
 }
 
@@ -92,13 +97,12 @@ TYPED_TEST(FluxTest, MirrorSymmetricBitForBit) {
     const Primitive L = random_state(gen);
     Primitive R = random_state(gen);
     if (k % 2) R = {L.rho * 1.01, L.u + 0.01, L.v, L.p * 0.99};  // weak waves too
-    const FluxResult a = flux(L, R, kAir);
-    const FluxResult b = flux(mirror(R), mirror(L), kAir);
-    ASSERT_EQ(a.flux.rho, -b.flux.rho) << k;
-    ASSERT_EQ(a.flux.mu, b.flux.mu) << k;
-    ASSERT_EQ(a.flux.mv, -b.flux.mv) << k;
-    ASSERT_EQ(a.flux.E, -b.flux.E) << k;
-    ASSERT_EQ(a.max_speed, b.max_speed) << k;
+    const Conserved a = flux(L, R, kAir);
+    const Conserved b = flux(mirror(R), mirror(L), kAir);
+    ASSERT_EQ(a.rho, -b.rho) << k;
+    ASSERT_EQ(a.mu, b.mu) << k;
+    ASSERT_EQ(a.mv, -b.mv) << k;
+    ASSERT_EQ(a.E, -b.E) << k;
   }
 }
 
@@ -111,14 +115,14 @@ TYPED_TEST(FluxTest, CommonTangentialVelocityIsCarriedPassively) {
     Primitive L = random_state(gen), R = random_state(gen);
     L.v = R.v = 0.0;
     const double w = 2.5;
-    const FluxResult a = flux(L, R, kAir);
+    const Conserved a = flux(L, R, kAir);
     L.v = R.v = w;
-    const FluxResult b = flux(L, R, kAir);
+    const Conserved b = flux(L, R, kAir);
     const double tol = 1e-12 * std::max(flux_scale(L), flux_scale(R));
-    EXPECT_NEAR(b.flux.rho, a.flux.rho, tol);
-    EXPECT_NEAR(b.flux.mu, a.flux.mu, tol);
-    EXPECT_NEAR(b.flux.mv, a.flux.mv + w * a.flux.rho, tol);
-    EXPECT_NEAR(b.flux.E, a.flux.E + w * a.flux.mv + 0.5 * w * w * a.flux.rho, tol);
+    EXPECT_NEAR(b.rho, a.rho, tol);
+    EXPECT_NEAR(b.mu, a.mu, tol);
+    EXPECT_NEAR(b.mv, a.mv + w * a.rho, tol);
+    EXPECT_NEAR(b.E, a.E + w * a.mv + 0.5 * w * w * a.rho, tol);
   }
 }
 
@@ -130,11 +134,11 @@ TYPED_TEST(ContactTest, StationaryShearContactHasZeroMassFlux) {
     Primitive L = random_state(gen), R = random_state(gen);
     L.u = R.u = 0.0;
     R.p = L.p;
-    const FluxResult r = flux(L, R, kAir);
-    EXPECT_EQ(r.flux.rho, 0.0);
-    EXPECT_EQ(r.flux.mv, 0.0);
-    EXPECT_NEAR(r.flux.E, 0.0, 1e-13 * flux_scale(L));  // HLLC: E/rho*rho rounds
-    EXPECT_NEAR(r.flux.mu, L.p, 1e-14 * L.p);
+    const Conserved r = flux(L, R, kAir);
+    EXPECT_EQ(r.rho, 0.0);
+    EXPECT_EQ(r.mv, 0.0);
+    EXPECT_NEAR(r.E, 0.0, 1e-13 * flux_scale(L));  // HLLC: E/rho*rho rounds
+    EXPECT_NEAR(r.mu, L.p, 1e-14 * L.p);
   }
 }
 
@@ -145,9 +149,9 @@ TYPED_TEST(ContactTest, MovingShearContactIsUpwinded) {
   for (int k = 0; k < 500; ++k) {
     Primitive L = random_state(gen), R = random_state(gen);
     R.u = L.u, R.p = L.p;
-    const FluxResult r = flux(L, R, kAir);
+    const Conserved r = flux(L, R, kAir);
     const Conserved f = physical_flux(L.u > 0.0 ? L : R, kAir);
-    EXPECT_LE(max_diff(r.flux, f), 1e-12 * std::max(flux_scale(L), flux_scale(R)));
+    EXPECT_LE(max_diff(r, f), 1e-12 * std::max(flux_scale(L), flux_scale(R)));
   }
 }
 
@@ -177,7 +181,7 @@ TEST(EfmFlux, LeaksMassThroughAStationaryContact) {
   const EfmFlux flux;
   const Primitive L{1.0, 0.0, 0.0, 1.0}, R{0.25, 0.0, 0.0, 1.0};
   const double expected = std::sqrt(1.0 / (2.0 * std::acos(-1.0))) * (1.0 - 0.5);
-  EXPECT_NEAR(flux(L, R, kAir).flux.rho, expected, 1e-15);
+  EXPECT_NEAR(flux(L, R, kAir).rho, expected, 1e-15);
 }
 
 // Weak waves: |F(L, R) - F_Godunov(L, R)| = O(eps^2) for Roe and HLLC (both linearise to the
@@ -196,7 +200,7 @@ TYPED_TEST(FluxTest, WeakWavesAgreeWithTheExactGodunovFlux) {
     auto diff = [&](double eps) {
       const Primitive L{q.rho - eps * d.rho, q.u - eps * d.u, q.v - eps * d.v, q.p - eps * d.p};
       const Primitive R{q.rho + eps * d.rho, q.u + eps * d.u, q.v + eps * d.v, q.p + eps * d.p};
-      return max_diff(flux(L, R, kAir).flux, godunov(L, R, kAir).flux) / flux_scale(q);
+      return max_diff(flux(L, R, kAir), godunov(L, R, kAir)) / flux_scale(q);
     };
     const double e1 = diff(1e-2), e2 = diff(5e-3);
     worst_e1 = std::max(worst_e1, e1);
@@ -223,16 +227,14 @@ TYPED_TEST(FluxTest, StrongRarefactionsStayFinite) {
     SCOPED_TRACE(u);
     for (double shift : {0.0, 0.3, -1.0}) {
       const Primitive L{1.0, shift - u, 0.5, 0.4}, R{1.0, shift + u, -0.5, 0.4};
-      const FluxResult r = flux(L, R, kAir);
-      EXPECT_TRUE(std::isfinite(r.flux.rho) && std::isfinite(r.flux.mu) &&
-                  std::isfinite(r.flux.mv) && std::isfinite(r.flux.E));
-      EXPECT_TRUE(std::isfinite(r.max_speed));
-      EXPECT_GE(r.max_speed, std::abs(shift) + u);
+      const Conserved r = flux(L, R, kAir);
+      EXPECT_TRUE(std::isfinite(r.rho) && std::isfinite(r.mu) && std::isfinite(r.mv) &&
+                  std::isfinite(r.E));
     }
   }
   // Toro tests 3 to 5: strong shocks
-  const FluxResult r = flux(Primitive{1.0, 0.0, 0.0, 1000.0}, Primitive{1.0, 0.0, 0.0, 0.01}, kAir);
-  EXPECT_TRUE(std::isfinite(r.flux.E));
+  const Conserved r = flux(Primitive{1.0, 0.0, 0.0, 1000.0}, Primitive{1.0, 0.0, 0.0, 0.01}, kAir);
+  EXPECT_TRUE(std::isfinite(r.E));
 }
 
 // Godunov's flux is the flux of the exact solution at x/t = 0.
@@ -244,19 +246,20 @@ TEST(GodunovFlux, IsThePhysicalFluxOfTheExactSolutionOnTheFace) {
     const RiemannSolution s = solve_riemann(L, R, kAir);
     if (s.vacuum) continue;
     const ExactRiemann rs(L, R, kAir);
-    EXPECT_LE(max_diff(flux(L, R, kAir).flux, physical_flux(rs.sample(0.0), kAir)),
+    EXPECT_LE(max_diff(flux(L, R, kAir), physical_flux(rs.sample(0.0), kAir)),
               1e-14 * std::max(flux_scale(L), flux_scale(R)));
-    EXPECT_NEAR(flux(L, R, kAir).max_speed, s.max_abs_speed(kAir), 1e-14 * s.max_abs_speed(kAir));
-    EXPECT_GE(flux(L, R, kAir).max_speed, std::abs(rs.u_star()));
   }
 }
 
-TEST(FluxKind, ParsesAndNamesEveryKind) {
-  for (FluxKind k : {FluxKind::kEfm, FluxKind::kGodunov, FluxKind::kRoe, FluxKind::kHllc}) {
+TEST(FluxRegistry, ParsesAndNamesEveryKind) {
+  ASSERT_EQ(kAllFluxKinds.size(), kFluxCount);
+  for (FluxKind k : kAllFluxKinds) {
     EXPECT_EQ(parse_flux_kind(flux_name(k)), k);
+    EXPECT_EQ(with_flux(k, [](auto f) { return decltype(f)::name; }), flux_name(k));
   }
-  EXPECT_EQ(flux_name(FluxKind::kRoe), "roe");
-  EXPECT_EQ(parse_flux_kind("hllc"), FluxKind::kHllc);
+  EXPECT_EQ(flux_name(flux_kind<RoeFlux>), "roe");
+  EXPECT_EQ(parse_flux_kind("hllc"), flux_kind<HllcFlux>);
+  EXPECT_EQ(flux_names(), "efm, godunov, roe, hllc");
   try {
     parse_flux_kind("ausm");
     FAIL() << "no exception";
@@ -265,6 +268,25 @@ TEST(FluxKind, ParsesAndNamesEveryKind) {
     EXPECT_NE(what.find("'ausm'"), std::string::npos) << what;
     EXPECT_NE(what.find("efm, godunov, roe, hllc"), std::string::npos) << what;
   }
+  EXPECT_THROW(flux_name(static_cast<FluxKind>(kFluxCount)), std::invalid_argument);
+  EXPECT_THROW(with_flux(static_cast<FluxKind>(kFluxCount), [](auto) {}), std::invalid_argument);
+}
+
+// The registry's names are unique, lower case, and each flux's dispatch calls that flux.
+TEST(FluxRegistry, NamesAreUniqueAndDispatchCallsTheNamedFlux) {
+  for (std::size_t i = 0; i < kFluxCount; ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_NE(Fluxes::names[i], Fluxes::names[j]);
+    for (char c : Fluxes::names[i])
+      EXPECT_TRUE((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_') << c;
+  }
+  const Primitive L{1.0, 0.3, -0.2, 1.0}, R{0.5, -0.1, 0.4, 0.6};
+  const Conserved roe = RoeFlux{}(L, R, kAir), efm = EfmFlux{}(L, R, kAir);
+  EXPECT_EQ(max_diff(with_flux(flux_kind<RoeFlux>, [&](auto f) { return f(L, R, kAir); }), roe),
+            0.0);
+  EXPECT_EQ(max_diff(with_flux(flux_kind<EfmFlux>, [&](auto f) { return f(L, R, kAir); }), efm),
+            0.0);
+  EXPECT_GT(max_diff(roe, efm), 0.0);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fluid/exact_riemann.hpp"
@@ -29,9 +30,13 @@ struct ShockTube {
   const char* name;
   Primitive left, right;
   double x0, t_end;
-  // L1(rho) at N = 400 per FluxKind (efm, godunov, roe, hllc): the measured value + ~20 %
+  // L1(rho) at N = 400 per flux, in the order of kBoundColumns: the measured value + ~20 %
   double bound[4];
 };
+
+// The fluxes the bounds were measured for. A flux of the registry not listed here must do at
+// least as well as the worst of them (the largest bound of the tube).
+constexpr std::string_view kBoundColumns[] = {"efm", "godunov", "roe", "hllc"};
 
 const ShockTube kTubes[] = {
     {"Sod",
@@ -154,13 +159,15 @@ TEST_P(ShockTubes, ConvergeToTheExactSolutionAlongXAndAlongY) {
   }
   EXPECT_LT(l1[1], l1[0]);
   EXPECT_LT(l1[2], l1[1]);
-  EXPECT_LT(l1[2], tube.bound[static_cast<int>(flux)]);
+  double bound = *std::max_element(std::begin(tube.bound), std::end(tube.bound));
+  for (std::size_t c = 0; c < std::size(kBoundColumns); ++c)
+    if (kBoundColumns[c] == flux_name(flux)) bound = tube.bound[c];
+  EXPECT_LT(l1[2], bound);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllTubes, ShockTubes,
                          ::testing::Combine(::testing::Range(0, int(std::size(kTubes))),
-                                            ::testing::Values(FluxKind::kEfm, FluxKind::kGodunov,
-                                                              FluxKind::kRoe, FluxKind::kHllc)),
+                                            ::testing::ValuesIn(kAllFluxKinds)),
                          [](const ::testing::TestParamInfo<std::tuple<int, FluxKind>>& p) {
                            return std::string(kTubes[std::get<0>(p.param)].name) + "_" +
                                   std::string(flux_name(std::get<1>(p.param)));

@@ -44,7 +44,7 @@ TEST_P(EveryFlux, ConservesMassMomentumEnergyToRoundOffWithPeriodicBoundaries) {
 // totals() and last_relative_change() against the same sums taken cell by cell here.
 TEST(Solver, SumsTheFieldAndItsLastChangeOverTheInteriorCells) {
   const Grid g = unit_grid(23, 17);
-  Solver s(g, Gas{}, all(BcKind::kPeriodic), {FluxKind::kHllc, 0.5, CflForm::kSum, 2});
+  Solver s(g, Gas{}, all(BcKind::kPeriodic), {flux_kind<HllcFlux>, 0.5, CflForm::kSum, 2});
   s.set_initial(lumpy);
   EXPECT_EQ(s.last_relative_change(), 0);  // no step yet
   const Field4 before = s.state();
@@ -143,16 +143,14 @@ TEST_P(EveryFlux, TreatsXAndYAlike) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Fluxes, EveryFlux,
-                         ::testing::Values(FluxKind::kEfm, FluxKind::kGodunov, FluxKind::kRoe,
-                                           FluxKind::kHllc),
+INSTANTIATE_TEST_SUITE_P(Fluxes, EveryFlux, ::testing::ValuesIn(kAllFluxKinds),
                          [](const auto& flux) { return std::string(flux_name(flux.param)); });
 
 TEST(Solver, UniformFlowStaysUniformWithInflowAndOutflow) {
   const Primitive w{1.293, 680.0, 0.0, 101325.0};
   Boundaries bc = all(BcKind::kOutflow);
   bc.left = {BcKind::kInflow, w};
-  Solver s(unit_grid(20, 10), Gas{}, bc, {FluxKind::kRoe, 0.8});
+  Solver s(unit_grid(20, 10), Gas{}, bc, {flux_kind<RoeFlux>, 0.8});
   s.set_initial([&](double, double) { return w; });
   for (int k = 0; k < 20; ++k)
     s.step(s.stable_dt());
@@ -189,7 +187,7 @@ TEST_P(EveryFlux, BoundaryOutflowClosesTheBalanceOfEveryConservedQuantity) {
 TEST(Solver, NamesTheCellTimeAndStepOfANonPhysicalState) {
   // Two strong streams colliding at CFL 1 with the max form of the limit blow up; the error says
   // where and when instead of leaving NaNs in the field.
-  Solver s(unit_grid(20, 20), Gas{}, all(BcKind::kWall), {FluxKind::kRoe, 1.0, CflForm::kMax});
+  Solver s(unit_grid(20, 20), Gas{}, all(BcKind::kWall), {flux_kind<RoeFlux>, 1.0, CflForm::kMax});
   s.set_initial([](double x, double) { return Primitive{1.0, x < 0.5 ? 50.0 : -50.0, 0.0, 1e-3}; });
   try {
     for (int k = 0; k < 200; ++k)
@@ -207,7 +205,7 @@ TEST(Solver, RefusesBadParametersWithReasons) {
   EXPECT_THROW(Solver(unit_grid(0, 10), Gas{}, all(BcKind::kOutflow), {}), std::invalid_argument);
   EXPECT_THROW(Solver(unit_grid(10, 10), Gas{1.0}, all(BcKind::kOutflow), {}),
                std::invalid_argument);
-  EXPECT_THROW(Solver(unit_grid(10, 10), Gas{}, all(BcKind::kOutflow), {FluxKind::kRoe, 1.5}),
+  EXPECT_THROW(Solver(unit_grid(10, 10), Gas{}, all(BcKind::kOutflow), {flux_kind<RoeFlux>, 1.5}),
                std::invalid_argument);
   Boundaries bc = all(BcKind::kOutflow);
   bc.left.kind = BcKind::kPeriodic;

@@ -71,9 +71,7 @@ TEST_P(Vortex, ConvergesAtSecondOrder) {
   EXPECT_GE(std::log2(e[1] / e[2]), 1.8);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryFlux, Vortex,
-                         ::testing::Values(FluxKind::kEfm, FluxKind::kGodunov, FluxKind::kRoe,
-                                           FluxKind::kHllc),
+INSTANTIATE_TEST_SUITE_P(EveryFlux, Vortex, ::testing::ValuesIn(kAllFluxKinds),
                          [](const ::testing::TestParamInfo<FluxKind>& p) {
                            return std::string(flux_name(p.param));
                          });

@@ -15,7 +15,7 @@ std::unique_ptr<Solver> make() {
   const SideBc out{BcKind::kOutflow, {}};
   Boundaries bc{{BcKind::kInflow, {1.0, 2.0, 0.3, 1.0}}, out, {BcKind::kWall, {}}, out};
   auto s = std::make_unique<Solver>(Grid{48, 32, 0.0, 0.0, 1.0 / 48, 1.0 / 32}, Gas{1.4}, bc,
-                                    SolverOptions{FluxKind::kHllc, 0.6});
+                                    SolverOptions{flux_kind<HllcFlux>, 0.6});
   s->set_initial([](double x, double y) {
     return Primitive{1.0 + 0.5 * std::exp(-30 * ((x - .5) * (x - .5) + (y - .5) * (y - .5))), 0.0,
                      0.0, 1.0};

@@ -29,8 +29,7 @@ void run_steps(fluid::Solver& s, int n) {
 // A rod across the whole domain with a shock tube above it and a different gas at rest below:
 // the lower side keeps its state bit for bit and the upper side keeps its mass to round-off.
 TEST(Pollution, RodAcrossTheDomainSeparatesTwoStates) {
-  for (fluid::FluxKind kind : {fluid::FluxKind::kRoe, fluid::FluxKind::kHllc, fluid::FluxKind::kEfm,
-                               fluid::FluxKind::kGodunov}) {
+  for (fluid::FluxKind kind : fluid::kAllFluxKinds) {
     const fluid::Grid g = unit_grid(40);
     fluid::Boundaries bc;
     bc.left.kind = bc.right.kind = bc.bottom.kind = bc.top.kind = fluid::BcKind::kWall;
@@ -157,8 +156,7 @@ TEST(Plate, EighteenDegreesCoarseLift) {
 
 // Every flux kind of the fluid solver works next to the rod: plateaus at 10 degrees.
 TEST(Plate, TenDegreesPlateausWithEveryFlux) {
-  for (fluid::FluxKind kind : {fluid::FluxKind::kRoe, fluid::FluxKind::kHllc, fluid::FluxKind::kEfm,
-                               fluid::FluxKind::kGodunov}) {
+  for (fluid::FluxKind kind : fluid::kAllFluxKinds) {
     ghost::PlateSetup s;
     s.alpha_deg = 10, s.flux = kind, s.threads = 1;
     s.max_time = 1.0, s.min_time = 1.0;

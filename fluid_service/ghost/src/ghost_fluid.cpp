@@ -266,7 +266,7 @@ void GhostFluid::correct_residual(const fluid::Grid& grid, const fluid::Field4& 
                          wa.p + 0.5 * da.p};
     const Primitive right{wb.rho - 0.5 * db.rho, wb.u - 0.5 * db.u, wb.v - 0.5 * db.v,
                           wb.p - 0.5 * db.p};
-    const fluid::Conserved f = solver_.face_flux(left, right).flux;
+    const fluid::Conserved f = solver_.face_flux(left, right);
     job_flux_[n] = job.dir == 1 ? fluid::swap_uv(f) : f;
   }
   for (const Fix& f : fixes_) {

@@ -114,11 +114,10 @@ inline Conserved half_flux(const Primitive& w, double sign, const Gas& gas) {
 }  // namespace efm_detail
 
 struct EfmFlux {
-  FluxResult operator()(const Primitive& left, const Primitive& right, const Gas& gas) const {
-    const double cl = std::sqrt(gas.gamma * left.p / left.rho);
-    const double cr = std::sqrt(gas.gamma * right.p / right.rho);
-    return {efm_detail::half_flux(left, 1.0, gas) + efm_detail::half_flux(right, -1.0, gas),
-            std::max(std::abs(left.u) + cl, std::abs(right.u) + cr)};
+  static constexpr std::string_view name = "efm";
+  static constexpr bool resolves_contacts = false;  // a kinetic splitting diffuses a contact
+  Conserved operator()(const Primitive& left, const Primitive& right, const Gas& gas) const {
+    return efm_detail::half_flux(left, 1.0, gas) + efm_detail::half_flux(right, -1.0, gas);
   }
 };
 

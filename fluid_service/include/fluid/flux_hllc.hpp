@@ -35,7 +35,9 @@ inline Conserved star_state(const Primitive& w, double E, double S, double s_sta
 }  // namespace hllc_detail
 
 struct HllcFlux {
-  FluxResult operator()(const Primitive& l, const Primitive& r, const Gas& gas) const {
+  static constexpr std::string_view name = "hllc";
+  static constexpr bool resolves_contacts = true;
+  Conserved operator()(const Primitive& l, const Primitive& r, const Gas& gas) const {
     const double g = gas.gamma, gm1 = g - 1.0;
     const Conserved Ul = to_conserved(l, gas), Ur = to_conserved(r, gas);
     const double cl = std::sqrt(g * l.p / l.rho), cr = std::sqrt(g * r.p / r.rho);
@@ -51,8 +53,7 @@ struct HllcFlux {
     const Conserved Usr = hllc_detail::star_state(r, Ur.E, SR, s_star);
     const Conserved d =
         (std::abs(SL) * (Usl - Ul) + std::abs(SR) * (Ur - Usr)) + std::abs(s_star) * (Usr - Usl);
-    const Conserved f = 0.5 * ((physical_flux(l, gas) + physical_flux(r, gas)) - d);
-    return {f, std::max(std::abs(SL), std::abs(SR))};
+    return 0.5 * ((physical_flux(l, gas) + physical_flux(r, gas)) - d);
   }
 };
 

@@ -52,7 +52,9 @@ inline double sound_speed_of(double rho, double m, double n, double E, const Gas
 }  // namespace roe_detail
 
 struct RoeFlux {
-  FluxResult operator()(const Primitive& l, const Primitive& r, const Gas& gas) const {
+  static constexpr std::string_view name = "roe";
+  static constexpr bool resolves_contacts = true;
+  Conserved operator()(const Primitive& l, const Primitive& r, const Gas& gas) const {
     const double g = gas.gamma, gm1 = g - 1.0;
     const double El = l.p / gm1 + 0.5 * l.rho * (l.u * l.u + l.v * l.v);
     const double Er = r.p / gm1 + 0.5 * r.rho * (r.u * r.u + r.v * r.v);
@@ -91,8 +93,7 @@ struct RoeFlux {
     const double s14 = b1 + b4, d41 = b4 - b1, sum = s14 + b2;
     const Conserved d{sum, sum * u + d41 * c, sum * v + b3,
                       (s14 * H + d41 * (u * c)) + (b2 * (0.5 * q2) + b3 * v)};
-    const double smax = std::max({std::abs(l.u) + cl, std::abs(r.u) + cr, std::abs(u) + c});
-    return {0.5 * (fl + fr - d), smax};
+    return 0.5 * (fl + fr - d);
   }
 };
 

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "fluid/boundary.hpp"
-#include "fluid/flux.hpp"
+#include "fluid/fluxes.hpp"
 #include "fluid/gas.hpp"
 #include "fluid/grid.hpp"
 
@@ -26,7 +26,7 @@ enum class CflForm {
 };
 
 struct SolverOptions {
-  FluxKind flux = FluxKind::kRoe;
+  FluxKind flux = flux_kind<RoeFlux>;
   double cfl = 0.5;
   CflForm cfl_form = CflForm::kSum;
   int threads = 0;  // 0: all the cores OpenMP offers
@@ -98,7 +98,7 @@ class Solver {
 
   // The numerical flux of this solver's kind across an x-normal face, for code that works
   // cell by cell near a boundary (the ghost fluid band). For a y face swap u and v around it.
-  FluxResult face_flux(const Primitive& left, const Primitive& right) const;
+  Conserved face_flux(const Primitive& left, const Primitive& right) const;
   // Residual of one face direction from a 4-cell stencil (s0, s1 | s2, s3) in the x frame.
   Conserved stencil_flux(const Primitive& s0, const Primitive& s1, const Primitive& s2,
                          const Primitive& s3) const;

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "fluid/flux.hpp"
 #include "fluid/exact_plate.hpp"
+#include "fluid/fluxes.hpp"
 #include "ghost/interface.hpp"
 
 namespace ghost {
@@ -23,7 +23,7 @@ struct PlateSetup {
   int extra_below = 0;
   double shift_y = 0;  // move the plate up by shift_y * h (tests the tip's place in its cell)
   double mach = 1.8, gamma = 1.4;
-  fluid::FluxKind flux = fluid::FluxKind::kRoe;
+  fluid::FluxKind flux = fluid::flux_kind<fluid::RoeFlux>;
   double cfl = 0.5;
   double thickness_cells = 0.5;  // h_s = thickness_cells * h
   double band_cells = 4.0;
@@ -73,7 +73,7 @@ struct PistonSetup {
   int nx = 200, ny = 4;  // on [0, 1] x [0, ny / nx]
   double up = 0.5;       // piston speed (gas at rest: rho = 1, p = 1 / gamma, c = 1)
   double x_start = 0.2, t_end = 0.3, gamma = 1.4;
-  fluid::FluxKind flux = fluid::FluxKind::kRoe;
+  fluid::FluxKind flux = fluid::flux_kind<fluid::RoeFlux>;
   double cfl = 0.5, thickness_cells = 0.5;
   int threads = 0;
 };
