@@ -174,7 +174,7 @@ void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin
   p.part([&] { fluid_app::fluid_setup_from(c, origin); });
   if (c.grid().lx() > 0 && c.grid().ly() > 0) check_inside(p, c);
   if (rod)
-    p.part([&] { rod_app::rod_setup_from(c, origin); });
+    p.part([&] { rod_app::rod_params_of(c, origin); });
   else if (solver == "rigid" || solver == "python")
     check_geometry(p, c.structure());
   else

@@ -1,4 +1,4 @@
-// Structure case file -> rod::RodParams and the run's settings, with every check (rod_case.hpp).
+// Case messages -> rod::RodParams and the run's settings, with every check (rod_case.hpp).
 #include "rod_case.hpp"
 
 #include <cmath>
@@ -26,9 +26,10 @@ std::string pair(double x, double y) {
   return s.str();
 }
 
+// Refuses a value with the case, the key (after `prefix`: "structure." for the rod of a coupled
+// case), the value and the fix.
 class Checker {
  public:
-  // `prefix` goes before every key: "structure." for the rod of a coupled case.
   Checker(std::string origin, std::string prefix)
       : origin_(std::move(origin)), prefix_(std::move(prefix)) {}
   void require(bool ok, const std::string& key, const std::string& value,
@@ -38,6 +39,8 @@ class Checker {
   void positive(double v, const std::string& key, const std::string& fix) const {
     require(std::isfinite(v) && v > 0, key, num(v), "must be > 0 (" + fix + ")");
   }
+  const std::string& origin() const { return origin_; }
+  const std::string& prefix() const { return prefix_; }
 
  private:
   std::string origin_, prefix_;
@@ -47,16 +50,14 @@ rod::Vec2 point(const thinfsi::RodCase::Point& p) {
   return {p.x(), p.y()};
 }
 
-RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
-                 const std::vector<std::string>& overrides, const std::string& prefix = "") {
-  for (const std::string& o : overrides)
-    common::apply_override(c, o);
-  common::require_finite(c, origin, prefix);
-  const Checker check(origin, prefix);
-  RodSetup s;
-  s.name = c.name();
-  s.case_text = common::to_text(c);
-
+// The rod's parameters from the messages that a standalone rod case (thinfsi::RodCase) and the
+// structure of a coupled case (thinfsi::CoupledCase::Structure) share: material, section,
+// geometry, supports, newmark (all but dt and end_time) and quadrature_points_per_element.
+// `records`: how many records a standalone run keeps in memory (0 in a coupled run).
+template <class Message>
+rod::RodParams rod_params_from(const Message& c, const Checker& check, double records) {
+  common::require_finite(c, check.origin(), check.prefix());
+  rod::RodParams params;
   check.positive(c.material().youngs_modulus(), "material.youngs_modulus",
                  "Young's modulus in Pa, e.g. 6.0e9");
   check.positive(c.material().density(), "material.density", "density in kg/m^3, e.g. 1000");
@@ -65,17 +66,14 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
                  "second moment of area per unit span in m^4, e.g. 2.25e-9");
   check.require(std::isfinite(c.section().thickness()) && c.section().thickness() >= 0,
                 "section.thickness", num(c.section().thickness()), "must be >= 0 (m)");
-  s.params.material = {c.material().youngs_modulus(), c.material().density()};
-  s.params.section = {c.section().area(), c.section().inertia(), c.section().thickness()};
+  params.material = {c.material().youngs_modulus(), c.material().density()};
+  params.section = {c.section().area(), c.section().inertia(), c.section().thickness()};
 
   // The memory before the nodes are made: the rod and, in a standalone run, its records.
-  const auto& nw = c.newmark();
   auto memory = [&](long nodes) {
     std::vector<common::MemoryPart> parts{rod_memory(nodes)};
-    if (c.output().interval() >= 1 && nw.dt() > 0 && nw.end_time() >= nw.dt() && prefix.empty())
-      parts.push_back(rod_records_memory(
-          nodes, std::ceil(nw.end_time() / nw.dt() / c.output().interval()) + 2));
-    common::require_memory(parts, common::available_memory_bytes(), origin);
+    if (records > 0) parts.push_back(rod_records_memory(nodes, records));
+    common::require_memory(parts, common::available_memory_bytes(), check.origin());
   };
   const auto& g = c.geometry();
   if (g.has_straight()) {
@@ -86,7 +84,7 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
     check.require(std::hypot(b.x - a.x, b.y - a.y) > 0, "geometry.straight.end", pair(b.x, b.y),
                   "must differ from geometry.straight.start");
     memory(st.n_elements() + 1L);
-    s.params.nodes = rod::straight_nodes(a, b, st.n_elements());
+    params.nodes = rod::straight_nodes(a, b, st.n_elements());
   } else if (g.has_polyline()) {
     const auto& pl = g.polyline();
     check.require(pl.points_size() >= 2, "geometry.polyline.points",
@@ -94,12 +92,12 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
     for (int i = 0; i < pl.points_size(); ++i) {
       const rod::Vec2 p = point(pl.points(i));
       if (i > 0) {
-        const rod::Vec2 q = s.params.nodes.back();
+        const rod::Vec2 q = params.nodes.back();
         check.require(std::hypot(p.x - q.x, p.y - q.y) > 0,
                       "geometry.polyline.points[" + std::to_string(i) + "]", pair(p.x, p.y),
                       "repeats the previous point; remove it");
       }
-      s.params.nodes.push_back(p);
+      params.nodes.push_back(p);
     }
   } else {
     check.require(false, "geometry", "(unset)",
@@ -107,8 +105,8 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
                   "geometry { polyline { points {...} points {...} } }");
   }
 
-  if (g.has_polyline()) memory(long(s.params.nodes.size()));
-  const int n_nodes = static_cast<int>(s.params.nodes.size());
+  if (g.has_polyline()) memory(long(params.nodes.size()));
+  const int n_nodes = static_cast<int>(params.nodes.size());
   for (int i = 0; i < c.supports_size(); ++i) {
     const auto& sp = c.supports(i);
     const std::string key = "supports[" + std::to_string(i) + "].node";
@@ -118,9 +116,10 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
                       std::to_string(n_nodes) + " from the end");
     check.require(sp.x() || sp.y() || sp.theta(), "supports[" + std::to_string(i) + "]",
                   "(nothing restrained)", "set at least one of x, y, theta to true");
-    s.params.supports.push_back({node, sp.x(), sp.y(), sp.theta()});
+    params.supports.push_back({node, sp.x(), sp.y(), sp.theta()});
   }
 
+  const auto& nw = c.newmark();
   check.require(nw.beta() > 0 && nw.beta() <= 0.5, "newmark.beta", num(nw.beta()),
                 "must lie in (0, 0.5]: 0.25 (trapezoidal, conserves energy) or 0.5 (the paper's, "
                 "with gamma = 1, dissipative)");
@@ -129,22 +128,45 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
   check.require(nw.beta() >= nw.gamma() / 2 - 1e-12, "newmark.beta", num(nw.beta()),
                 "must be >= gamma/2 = " + num(nw.gamma() / 2) +
                     " for unconditional stability; raise beta or lower gamma");
-  check.positive(nw.dt(), "newmark.dt", "time step in s, e.g. 8e-6");
-  check.require(std::isfinite(nw.end_time()) && nw.end_time() >= nw.dt(), "newmark.end_time",
-                num(nw.end_time()), "must be >= newmark.dt = " + num(nw.dt()) + " (s)");
   check.require(nw.tol() >= 0 && nw.tol() < 1, "newmark.tol", num(nw.tol()),
                 "must lie in [0, 1) (0 means 1e-10)");
   check.require(nw.max_iter() >= 0 && nw.max_iter() <= 200, "newmark.max_iter",
                 std::to_string(nw.max_iter()), "must lie in [0, 200] (0 means 25)");
-  s.params.newmark = {nw.beta(), nw.gamma(), nw.tol() > 0 ? nw.tol() : 1e-10,
-                      nw.max_iter() > 0 ? nw.max_iter() : 25};
-  s.dt = nw.dt();
-  s.end_time = nw.end_time();
+  params.newmark = {nw.beta(), nw.gamma(), nw.tol() > 0 ? nw.tol() : 1e-10,
+                    nw.max_iter() > 0 ? nw.max_iter() : 25};
 
   const int qp = c.quadrature_points_per_element();
   check.require(qp >= 0 && qp <= 4, "quadrature_points_per_element", std::to_string(qp),
                 "must lie in 1 .. 4 (0 means 2)");
-  s.params.quadrature_points_per_element = qp > 0 ? qp : 2;
+  params.quadrature_points_per_element = qp > 0 ? qp : 2;
+
+  try {
+    rod::Rod probe(params);  // the library's own checks (coincident nodes, ...)
+  } catch (const rod::Error& e) {
+    throw CaseError(check.origin() + ": " + e.what());
+  }
+  return params;
+}
+
+RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
+                 const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides)
+    common::apply_override(c, o);
+  const Checker check(origin, "");
+  RodSetup s;
+  s.name = c.name();
+  s.case_text = common::to_text(c);
+
+  const auto& nw = c.newmark();
+  const bool records_known = c.output().interval() >= 1 && nw.dt() > 0 && nw.end_time() >= nw.dt();
+  s.params = rod_params_from(
+      c, check, records_known ? std::ceil(nw.end_time() / nw.dt() / c.output().interval()) + 2 : 0);
+
+  check.positive(nw.dt(), "newmark.dt", "time step in s, e.g. 8e-6");
+  check.require(std::isfinite(nw.end_time()) && nw.end_time() >= nw.dt(), "newmark.end_time",
+                num(nw.end_time()), "must be >= newmark.dt = " + num(nw.dt()) + " (s)");
+  s.dt = nw.dt();
+  s.end_time = nw.end_time();
 
   const auto& ld = c.load();
   check.require(std::isfinite(ld.pressure_difference()), "load.pressure_difference",
@@ -164,12 +186,6 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
                 std::to_string(c.output().interval()), "must be >= 1 (steps between records)");
   s.output_path = c.output().path();
   s.output_interval = c.output().interval();
-
-  try {
-    rod::Rod probe(s.params);  // the library's own checks (coincident nodes, ...)
-  } catch (const rod::Error& e) {
-    throw CaseError(origin + ": " + e.what());
-  }
   return s;
 }
 
@@ -187,21 +203,8 @@ common::MemoryPart rod_records_memory(long nodes, double records) {
   return {what.str(), 48.0 * double(nodes) * records};
 }
 
-RodSetup rod_setup_from(const thinfsi::CoupledCase& c, const std::string& origin) {
-  const auto& st = c.structure();
-  thinfsi::RodCase r;
-  r.set_name(c.name());
-  *r.mutable_material() = st.material();
-  *r.mutable_section() = st.section();
-  *r.mutable_geometry() = st.geometry();
-  *r.mutable_supports() = st.supports();
-  *r.mutable_newmark() = st.newmark();
-  r.mutable_newmark()->set_dt(1.0);  // not used: the coordinator sets each step's dt
-  r.mutable_newmark()->set_end_time(1.0);
-  r.set_quadrature_points_per_element(st.quadrature_points_per_element());
-  r.mutable_output()->set_path("unused.h5");
-  r.mutable_output()->set_interval(1);
-  return convert(r, origin, {}, "structure.");
+rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin) {
+  return rod_params_from(c.structure(), Checker(origin, "structure."), 0);
 }
 
 RodSetup load_rod_case(const std::string& path, const std::vector<std::string>& overrides) {

@@ -1,4 +1,5 @@
-// From a structure case file (proto/rod_case.proto) to the values the rod library takes.
+// From a structure case file (proto/rod_case.proto), or the structure of a coupled case
+// (proto/coupled_case.proto), to the values the rod library takes.
 //
 // Everything is checked here, before anything runs: a value out of range is refused with the case
 // file, the key, the value and what would be accepted (common::CaseError).
@@ -41,10 +42,10 @@ RodSetup load_rod_case(const std::string& path, const std::vector<std::string>& 
 RodSetup parse_rod_case(const std::string& text, const std::string& origin,
                         const std::vector<std::string>& overrides = {});
 
-// The rod of a coupled case (its `structure` part), checked by the same code with the same
-// messages, its keys named from the coupled case ("structure.material.density"). Its dt and
-// end_time are placeholders: the coordinator sets each step.
-RodSetup rod_setup_from(const thinfsi::CoupledCase& c, const std::string& origin);
+// The rod of a coupled case (its `structure` part), built from its messages by the same checks
+// with the same messages, its keys named from the coupled case ("structure.material.density").
+// The time step and the end come from the coordinator.
+rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin);
 
 // The memory a rod of `nodes` nodes takes in a run (docs/reliability.md, "Bad inputs"): its
 // state, the work vectors of the Newton solve and the banded tangent with its factors, all

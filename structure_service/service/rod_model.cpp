@@ -5,18 +5,10 @@
 #include <fstream>
 #include <iomanip>
 
-#include "common/case_file.hpp"
 #include "common/h5.hpp"
-#include "coupled_case.pb.h"
-#include "rod_case.hpp"
-#include "rod_case.pb.h"
 
 namespace structure_service {
 namespace cosim = thinfsi::cosim;
-
-rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin) {
-  return rod_app::rod_setup_from(c, origin).params;
-}
 
 CoupledRod::CoupledRod(rod::RodParams params)
     : rod_(std::move(params)), previous_load_(Eigen::VectorXd::Zero(3 * rod_.num_nodes())) {}

@@ -7,17 +7,12 @@
 
 #include "coupling/models.hpp"
 #include "rod/rod.hpp"
-
-namespace thinfsi {
-class CoupledCase;
-}
+#include "rod_case.hpp"
 
 namespace structure_service {
 
-// The rod of a coupled case (its `structure` part), checked as a standalone rod case by the same
-// code (rod_app) with the same messages; `origin` names it in errors. The time step and end come
-// from the coordinator.
-rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin);
+// The rod of a coupled case (rod_case.hpp, the one place that converts case messages).
+using rod_app::rod_params_of;
 
 class CoupledRod final : public thinfsi::cosim::StructureModel {
  public:

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/case_file.hpp"
+#include "coupled_case.pb.h"
 #include "rod_case.hpp"
 
 namespace {
@@ -73,6 +74,68 @@ TEST(RodCase, BadValuesNameKeyValueAndFix) {
   const size_t g0 = text.find("geometry"), g1 = text.find('\n', g0);
   EXPECT_NE(error_of({}, text.substr(0, g0) + text.substr(g1)).find("geometry = (unset)"),
             std::string::npos);
+}
+
+// The structure of a coupled case carries the same messages; it converts to the same parameters
+// (no time step or output needed there) and is refused with its keys under "structure.".
+const char* kCoupledStructure = R"(
+structure {
+  material { youngs_modulus: 6.0e9 density: 1000 }
+  section { area: 1.0e-3 inertia: 2.25e-9 thickness: 3.0e-3 }
+  geometry { straight { start { x: 0 y: -0.5 } end { x: 0 y: 0.5 } n_elements: 50 } }
+  supports { node: 0 x: true }
+  supports { node: -1 x: true }
+  newmark { beta: 0.5 gamma: 1.0 }
+}
+)";
+
+thinfsi::CoupledCase coupled(const std::vector<std::string>& overrides = {}) {
+  thinfsi::CoupledCase c;
+  common::parse_text_proto(kCoupledStructure, "coupled.textproto", c);
+  for (const std::string& o : overrides)
+    common::apply_override(c, o);
+  return c;
+}
+
+TEST(RodCase, CoupledStructureConvertsLikeTheStandaloneCase) {
+  const rod::RodParams a = rod_app::parse_rod_case(kCase, "case.textproto").params;
+  const rod::RodParams b = rod_app::rod_params_of(coupled(), "coupled.textproto");
+  ASSERT_EQ(b.nodes.size(), a.nodes.size());
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    EXPECT_EQ(b.nodes[i].x, a.nodes[i].x);
+    EXPECT_EQ(b.nodes[i].y, a.nodes[i].y);
+  }
+  ASSERT_EQ(b.supports.size(), a.supports.size());
+  for (std::size_t i = 0; i < a.supports.size(); ++i) {
+    EXPECT_EQ(b.supports[i].node, a.supports[i].node);
+    EXPECT_EQ(b.supports[i].x, a.supports[i].x);
+    EXPECT_EQ(b.supports[i].y, a.supports[i].y);
+    EXPECT_EQ(b.supports[i].theta, a.supports[i].theta);
+  }
+  EXPECT_EQ(b.material.E, a.material.E);
+  EXPECT_EQ(b.material.rho, a.material.rho);
+  EXPECT_EQ(b.section.A, a.section.A);
+  EXPECT_EQ(b.section.I, a.section.I);
+  EXPECT_EQ(b.section.thickness, a.section.thickness);
+  EXPECT_EQ(b.newmark.beta, a.newmark.beta);
+  EXPECT_EQ(b.newmark.gamma, a.newmark.gamma);
+  EXPECT_EQ(b.newmark.tol, a.newmark.tol);
+  EXPECT_EQ(b.newmark.max_iter, a.newmark.max_iter);
+  EXPECT_EQ(b.quadrature_points_per_element, a.quadrature_points_per_element);
+}
+
+TEST(RodCase, CoupledStructureErrorsNameTheCoupledKey) {
+  try {
+    rod_app::rod_params_of(coupled({"structure.material.density=0"}), "coupled.textproto");
+    FAIL() << "density 0 accepted";
+  } catch (const common::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "coupled.textproto: structure.material.density = 0: must be > 0"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(rod_app::rod_params_of(coupled({"structure.newmark.beta=0.3"}), "c"),
+               common::CaseError);  // beta < gamma / 2
 }
 
 }  // namespace
