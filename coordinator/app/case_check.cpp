@@ -77,8 +77,6 @@ void check_own_keys(Problems& p, const thinfsi::CoupledCase& c) {
             std::to_string(c.max_steps()) + ": must be >= 0 (0: no limit)");
   p.require(c.end_time() > 0 || c.max_steps() > 0, "end_time",
             "the coupled phase needs an end: set end_time (or max_steps)");
-  p.require(c.crossing_fraction() >= 0 && c.crossing_fraction() <= 1, "crossing_fraction",
-            num(c.crossing_fraction()) + ": must be in (0, 1] (0 means 1)");
   const auto& h = c.hold();
   p.require(h.max_time() >= 0, "hold.max_time", num(h.max_time()) + ": must be >= 0 (s)");
   p.require(h.max_steps() >= 0, "hold.max_steps", std::to_string(h.max_steps()) + ": must be >= 0");

@@ -21,16 +21,6 @@ void BandedMatrix::set_zero() {
   std::fill(ab_.begin(), ab_.end(), 0.0);
 }
 
-void BandedMatrix::multiply(std::span<const double> x, std::span<double> y) const {
-  for (int i = 0; i < n_; ++i) {
-    double s = 0;
-    const int j0 = std::max(0, i - kl_), j1 = std::min(n_ - 1, i + ku_);
-    for (int j = j0; j <= j1; ++j)
-      s += (*this)(i, j) * x[j];
-    y[i] = s;
-  }
-}
-
 void BandedMatrix::eliminate(int i) {
   for (int j = std::max(0, i - kl_); j <= std::min(n_ - 1, i + ku_); ++j)
     (*this)(i, j) = 0;

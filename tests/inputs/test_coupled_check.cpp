@@ -92,7 +92,6 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{{"end_time=0"}, "\n  end_time: the coupled phase needs an end"},
         Bad{{"end_time=-1"}, "\n  end_time: -1: must be >= 0 (s)"},
         Bad{{"max_steps=-5"}, "\n  max_steps: -5: must be >= 0 (0: no limit)"},
-        Bad{{"crossing_fraction=2"}, "\n  crossing_fraction: 2: must be in (0, 1] (0 means 1)"},
         Bad{{"hold.tolerance=-1"}, "\n  hold.tolerance: -1: must be >= 0"},
         Bad{{"hold.max_time=0", "hold.tolerance=0"},
             "\n  hold: the held phase needs an end: max_time, max_steps or tolerance"},

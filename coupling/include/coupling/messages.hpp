@@ -248,10 +248,4 @@ inline Kind Message::kind() const {
   return kBodyKinds[body.index()];
 }
 
-// The kind of a body type, e.g. kind_of<Advance>() == Kind::advance.
-template <class T>
-Kind kind_of() {
-  return kBodyKinds[Body(std::in_place_type<T>).index()];
-}
-
 }  // namespace thinfsi::cosim

@@ -18,8 +18,6 @@ class BandedMatrix {
   // A(i, j); |i - j| must lie within the band (checked only in debug builds).
   double& operator()(int i, int j) { return ab_[index(i, j)]; }
   double operator()(int i, int j) const { return ab_[index(i, j)]; }
-  // y = A x (only before factor()).
-  void multiply(std::span<const double> x, std::span<double> y) const;
   // Replaces row i and column i by those of the identity (a fixed dof).
   void eliminate(int i);
 

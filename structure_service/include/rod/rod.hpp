@@ -68,7 +68,6 @@ class Rod {
   // State: (x, y, theta) per node, and its rates.
   std::span<const double> positions() const { return x_; }
   std::span<const double> velocities() const { return v_; }
-  std::span<const double> accelerations() const { return a_; }
   // Sets positions and velocities (initial conditions); restrained dofs must keep their reference
   // value and zero velocity. Then call initialize_acceleration().
   void set_state(std::span<const double> x, std::span<const double> v);
