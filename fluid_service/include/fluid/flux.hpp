@@ -1,4 +1,4 @@
-// Numerical fluxes: small functors with one signature (STYLE.md, point 3). A flux is a struct
+// Numerical fluxes: small functors with one signature. A flux is a struct
 //
 //   struct MyFlux {
 //     static constexpr std::string_view name = "my";  // as written in case files
