@@ -6,8 +6,8 @@
 #include "common/case_checks.hpp"
 #include "common/case_file.hpp"
 #include "coupled_case.pb.h"
-#include "fluid_case.pb.h"
 #include "fluid/exact_plate.hpp"
+#include "fluid_case.pb.h"
 
 namespace fluid_app {
 namespace {
