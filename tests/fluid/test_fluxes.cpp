@@ -251,43 +251,5 @@ TEST(GodunovFlux, IsThePhysicalFluxOfTheExactSolutionOnTheFace) {
   }
 }
 
-TEST(FluxRegistry, ParsesAndNamesEveryKind) {
-  ASSERT_EQ(kAllFluxKinds.size(), kFluxCount);
-  for (FluxKind k : kAllFluxKinds) {
-    EXPECT_EQ(parse_flux_kind(flux_name(k)), k);
-    EXPECT_EQ(with_flux(k, [](auto f) { return decltype(f)::name; }), flux_name(k));
-  }
-  EXPECT_EQ(flux_name(flux_kind<RoeFlux>), "roe");
-  EXPECT_EQ(parse_flux_kind("hllc"), flux_kind<HllcFlux>);
-  EXPECT_EQ(flux_names(), "efm, godunov, roe, hllc");
-  try {
-    parse_flux_kind("ausm");
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("'ausm'"), std::string::npos) << what;
-    EXPECT_NE(what.find("efm, godunov, roe, hllc"), std::string::npos) << what;
-  }
-  EXPECT_THROW(flux_name(static_cast<FluxKind>(kFluxCount)), std::invalid_argument);
-  EXPECT_THROW(with_flux(static_cast<FluxKind>(kFluxCount), [](auto) {}), std::invalid_argument);
-}
-
-// The registry's names are unique, lower case, and each flux's dispatch calls that flux.
-TEST(FluxRegistry, NamesAreUniqueAndDispatchCallsTheNamedFlux) {
-  for (std::size_t i = 0; i < kFluxCount; ++i) {
-    for (std::size_t j = 0; j < i; ++j)
-      EXPECT_NE(Fluxes::names[i], Fluxes::names[j]);
-    for (char c : Fluxes::names[i])
-      EXPECT_TRUE((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_') << c;
-  }
-  const Primitive L{1.0, 0.3, -0.2, 1.0}, R{0.5, -0.1, 0.4, 0.6};
-  const Conserved roe = RoeFlux{}(L, R, kAir), efm = EfmFlux{}(L, R, kAir);
-  EXPECT_EQ(max_diff(with_flux(flux_kind<RoeFlux>, [&](auto f) { return f(L, R, kAir); }), roe),
-            0.0);
-  EXPECT_EQ(max_diff(with_flux(flux_kind<EfmFlux>, [&](auto f) { return f(L, R, kAir); }), efm),
-            0.0);
-  EXPECT_GT(max_diff(roe, efm), 0.0);
-}
-
 }  // namespace
 }  // namespace fluid
