@@ -71,6 +71,9 @@ endif()
 if(TARGET thinfsi_coupling AND TARGET thinfsi_rod_app)
   add_subdirectory(structure_service/service)
 endif()
+if(TARGET thinfsi_coupling)
+  add_subdirectory(structure_service/rigid)
+endif()
 add_subdirectory(python)  # the Python package (python/README.md)
 
 # What deploy/launch.sh runs, as one target, so that deploy/run.sh builds only that and builds it
