@@ -1,9 +1,9 @@
 // The baseline of the messaging target: a coupled case's steps in ONE process, calling
-// the same model classes the services wrap (fluid_service::CoupledFluid, structure_service::
-// CoupledRod) in the order of CoupledRun::held_step / CoupledRun::step (docs/method.md section 0,
-// the paper's Algorithm 1), with the coordinator's own dt functions. What a run through the
-// services costs on top of this is the messaging (scripts/bench_messaging.sh, docs/performance.md
-// "Messaging").
+// the same model classes the services wrap (thinfsi::fluid_service::CoupledFluid,
+// structure_service:: CoupledRod) in the order of CoupledRun::held_step / CoupledRun::step
+// (docs/method.md section 0, the paper's Algorithm 1), with the coordinator's own dt functions.
+// What a run through the services costs on top of this is the messaging
+// (scripts/bench_messaging.sh, docs/performance.md "Messaging").
 //
 //   bench_coupling --case cases/flexible.textproto [--held N] [--coupled M] [--skip K]
 //                  [--threads T] [--set key=value]... [--history FILE]
@@ -36,7 +36,7 @@
 
 namespace {
 
-namespace cosim = thinfsi::cosim;
+namespace coupling = thinfsi::coupling;
 namespace coord = thinfsi::coordinator;
 using Clock = std::chrono::steady_clock;
 
@@ -54,7 +54,7 @@ Args parse(int argc, char** argv) {
       "A coupled case's steps in one process, through the models the services wrap: the "
       "baseline of the messaging overhead (docs/performance.md \"Messaging\").",
       "bench_coupling"};
-  common::cli::standard(app);
+  thinfsi::common::cli::standard(app);
   app.add_option("--case", a.case_path, "The coupled case")
       ->required()
       ->type_name("CASE.textproto");
@@ -63,19 +63,19 @@ Args parse(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_option("--held", a.held, "Held steps (default: the case's hold.max_steps, else 200)")
       ->type_name("N")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--coupled", a.coupled, "Coupled steps (default: the case's max_steps, else 200)")
       ->type_name("M")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--skip", a.skip, "Leave out the first K steps of each phase (default 10)")
       ->type_name("K")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--threads", a.threads, "Fluid threads (0: all cores; default: the case's)")
       ->type_name("T")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--history", a.history, "Write phase, step, dt, step_seconds per step here")
       ->type_name("FILE");
-  common::cli::parse(app, argc, argv);
+  thinfsi::common::cli::parse(app, argc, argv);
   return a;
 }
 
@@ -109,31 +109,31 @@ void report(const std::vector<Row>& rows, const char* phase, long skip) {
 
 int run(const Args& a) {
   thinfsi::CoupledCase c;
-  common::load_text_proto(a.case_path, c);
+  thinfsi::common::load_text_proto(a.case_path, c);
   for (const std::string& o : a.overrides)
-    common::apply_override(c, o);
-  fluid_app::FluidSetup setup = fluid_app::fluid_setup_from(c, a.case_path);
+    thinfsi::common::apply_override(c, o);
+  thinfsi::fluid_app::FluidSetup setup = thinfsi::fluid_app::fluid_setup_from(c, a.case_path);
   if (a.threads >= 0) setup.options.threads = a.threads;
-  fluid_service::CoupledFluid fluid(setup);
-  structure_service::CoupledRod rod(
-      structure_service::rod_params_of(c, a.case_path + " (structure)"));
-  const cosim::FluidGridInfo grid = *fluid.info().fluid;
+  thinfsi::fluid_service::CoupledFluid fluid(setup);
+  thinfsi::structure_service::CoupledRod rod(
+      thinfsi::structure_service::rod_params_of(c, a.case_path + " (structure)"));
+  const coupling::FluidGridInfo grid = *fluid.info().fluid;
   auto state = [&] {
-    return cosim::InterfaceState{rod.interface(), rod.quadrature(), rod.dt_limit()};
+    return coupling::InterfaceState{rod.interface(), rod.quadrature(), rod.dt_limit()};
   };
-  cosim::InterfaceState interface = state();
+  coupling::InterfaceState interface = state();
   std::vector<Row> rows;
 
   // Held phase (CoupledRun::held_step): the rod at rest where it is; SET_INTERFACE,
   // REQUEST_PRESSURE (the held rod's load, for the history), ADVANCE.
   double dt_fluid = 0.0, t_held = 0.0;
-  const double t_hold_end = c.hold().max_time() > 0.0 ? c.hold().max_time() : cosim::kInfinity;
+  const double t_hold_end = c.hold().max_time() > 0.0 ? c.hold().max_time() : coupling::kInfinity;
   const auto or_default = [](long given, long from_case) {
     return given >= 0 ? given : from_case > 0 ? from_case : 200;
   };
   const long held = c.hold().enabled() ? or_default(a.held, long(c.hold().max_steps())) : 0;
   const long coupled = or_default(a.coupled, long(c.max_steps()));
-  cosim::InterfaceGeometry at_rest = interface.geometry;
+  coupling::InterfaceGeometry at_rest = interface.geometry;
   std::fill(at_rest.velocities.begin(), at_rest.velocities.end(), 0.0);
   for (long n = 0; n < held && t_held < t_hold_end; ++n) {
     const auto t0 = Clock::now();
@@ -142,7 +142,7 @@ int run(const Args& a) {
                                 fluid.pressures(coord::pressure_query(interface)));
     if (!(dt_fluid > 0.0)) dt_fluid = fluid.stable_dt();
     const double dt = std::min(dt_fluid, t_hold_end - t_held);
-    const cosim::StepInfo s = fluid.advance(dt);
+    const coupling::StepInfo s = fluid.advance(dt);
     dt_fluid = s.stable_dt;
     t_held += dt;
     rows.push_back({"held", n + 1, dt, seconds_since(t0)});
@@ -159,7 +159,7 @@ int run(const Args& a) {
       t_stop = std::min(t_stop, (std::floor((time + eps) / interval) + 1.0) * interval);
     const auto t0 = Clock::now();
     fluid.set_interface(interface.geometry);  // 1. boundary conditions
-    const cosim::Pressures p = fluid.pressures(coord::pressure_query(interface));
+    const coupling::Pressures p = fluid.pressures(coord::pressure_query(interface));
     if (!(dt_fluid > 0.0)) dt_fluid = fluid.stable_dt();
     const double dt = std::min({dt_fluid, coord::boundary_dt(interface.geometry, grid.dx, grid.dy),
                                 interface.dt_limit, t_stop - time});  // 2. time step
@@ -194,7 +194,7 @@ int run(const Args& a) {
 int main(int argc, char** argv) {
   try {
     return run(parse(argc, argv));
-  } catch (const common::CaseError& e) {  // a case file that does not parse
+  } catch (const thinfsi::common::CaseError& e) {  // a case file that does not parse
     std::cerr << "bench_coupling: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {  // a case the models refuse

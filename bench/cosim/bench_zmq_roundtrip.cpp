@@ -38,16 +38,16 @@ Args parse(int argc, char** argv) {
       "What one ZeroMQ round trip costs: a DEALER client and a REP server in two "
       "processes, no thinfsi code in the loop (docs/performance.md \"Messaging\").",
       "bench_zmq_roundtrip"};
-  common::cli::standard(app);
+  thinfsi::common::cli::standard(app);
   app.option_defaults()->always_capture_default();
   app.add_option("--round-trips", a.round_trips, "How many round trips to time")
       ->type_name("N")
-      ->check(common::cli::at_least(1));
+      ->check(thinfsi::common::cli::at_least(1));
   app.add_option("--bytes", a.bytes, "Bytes of each request and each reply")
       ->type_name("B")
-      ->check(common::cli::at_least(1));
+      ->check(thinfsi::common::cli::at_least(1));
   app.add_option("--endpoint", a.endpoint, "Where the server binds")->type_name("E");
-  common::cli::parse(app, argc, argv);
+  thinfsi::common::cli::parse(app, argc, argv);
   return a;
 }
 

@@ -16,7 +16,7 @@
 
 namespace {
 
-using namespace fluid;
+using namespace thinfsi::fluid;
 
 Primitive quadrants(double x, double y) {
   if (x > 0.5 && y > 0.5) return {1.5, 0.0, 0.0, 1.5};

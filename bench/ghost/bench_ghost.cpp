@@ -19,39 +19,41 @@
 namespace {
 
 struct Case {
-  std::unique_ptr<fluid::Solver> solver;
-  ghost::Rod rod;
-  fluid::PlateExact exact;
+  std::unique_ptr<thinfsi::fluid::Solver> solver;
+  thinfsi::ghost::Rod rod;
+  thinfsi::fluid::PlateExact exact;
 };
 
 Case make_case() {
-  ghost::PlateSetup s;
+  thinfsi::ghost::PlateSetup s;
   s.nx = 340, s.ny = 200;
-  fluid::Grid grid;
+  thinfsi::fluid::Grid grid;
   grid.nx = s.nx, grid.ny = s.ny, grid.dx = 1.7 / s.nx, grid.dy = 1.0 / s.ny;
   const double p_inf = 1.0 / 1.4;
-  fluid::Boundaries bc;
-  bc.left.kind = fluid::BcKind::kInflow, bc.left.inflow = {1.0, 1.8, 0.0, p_inf};
-  fluid::SolverOptions opt;
+  thinfsi::fluid::Boundaries bc;
+  bc.left.kind = thinfsi::fluid::BcKind::kInflow, bc.left.inflow = {1.0, 1.8, 0.0, p_inf};
+  thinfsi::fluid::SolverOptions opt;
   opt.threads = 1;
-  Case c{std::make_unique<fluid::Solver>(grid, fluid::Gas{}, bc, opt), ghost::plate_rod(s), {}};
-  c.exact = fluid::plate_exact(1.8, 18.0 * 3.141592653589793 / 180, 1.4, c.rod.points[0].x,
-                               c.rod.points[0].y, c.rod.points[1].x, c.rod.points[1].y);
+  Case c{std::make_unique<thinfsi::fluid::Solver>(grid, thinfsi::fluid::Gas{}, bc, opt),
+         thinfsi::ghost::plate_rod(s),
+         {}};
+  c.exact = thinfsi::fluid::plate_exact(1.8, 18.0 * 3.141592653589793 / 180, 1.4, c.rod.points[0].x,
+                                        c.rod.points[0].y, c.rod.points[1].x, c.rod.points[1].y);
   c.solver->set_initial([&](double x, double y) {
     const auto q = c.exact.state(x, y);
-    return fluid::Primitive{q.rho, q.u, q.v, q.p};
+    return thinfsi::fluid::Primitive{q.rho, q.u, q.v, q.p};
   });
   return c;
 }
 
-fluid::Field4 primitives(const fluid::Solver& s) {
-  fluid::Field4 W(s.state().ext);
-  const fluid::Extent& e = W.ext;
+thinfsi::fluid::Field4 primitives(const thinfsi::fluid::Solver& s) {
+  thinfsi::fluid::Field4 W(s.state().ext);
+  const thinfsi::fluid::Extent& e = W.ext;
   for (int j = -e.ng; j < e.ny + e.ng; ++j)
     for (int i = -e.ng; i < e.nx + e.ng; ++i)
       W.set_prim(
           i, j,
-          fluid::to_primitive(
+          thinfsi::fluid::to_primitive(
               s.state().cons(std::clamp(i, 0, e.nx - 1), std::clamp(j, 0, e.ny - 1)), s.gas()));
   return W;
 }
@@ -66,7 +68,7 @@ BENCHMARK(BM_StepPlain)->Unit(benchmark::kMillisecond);
 
 void BM_StepGhost(benchmark::State& st) {
   Case c = make_case();
-  ghost::GhostFluid gf(*c.solver, c.rod);
+  thinfsi::ghost::GhostFluid gf(*c.solver, c.rod);
   c.solver->set_stage_hook(&gf);
   const double dt = c.solver->stable_dt();
   gf.reset_timers();
@@ -85,7 +87,7 @@ BENCHMARK(BM_StepGhost)->Unit(benchmark::kMillisecond);
 
 void BM_BandBuild(benchmark::State& st) {
   Case c = make_case();
-  ghost::GhostFluid gf(*c.solver, c.rod);
+  thinfsi::ghost::GhostFluid gf(*c.solver, c.rod);
   for (auto _ : st)
     gf.move_rod(c.rod, c.solver->state());
 }
@@ -93,8 +95,8 @@ BENCHMARK(BM_BandBuild)->Unit(benchmark::kMicrosecond);
 
 void BM_Extrapolate(benchmark::State& st) {
   Case c = make_case();
-  ghost::GhostFluid gf(*c.solver, c.rod);
-  const fluid::Field4 W = primitives(*c.solver);
+  thinfsi::ghost::GhostFluid gf(*c.solver, c.rod);
+  const thinfsi::fluid::Field4 W = primitives(*c.solver);
   for (auto _ : st)
     gf.before_fluxes(c.solver->grid(), W);
 }
@@ -102,9 +104,9 @@ BENCHMARK(BM_Extrapolate)->Unit(benchmark::kMicrosecond);
 
 void BM_GhostFluxes(benchmark::State& st) {
   Case c = make_case();
-  ghost::GhostFluid gf(*c.solver, c.rod);
-  const fluid::Field4 W = primitives(*c.solver);
-  fluid::Field4 R(W.ext);
+  thinfsi::ghost::GhostFluid gf(*c.solver, c.rod);
+  const thinfsi::fluid::Field4 W = primitives(*c.solver);
+  thinfsi::fluid::Field4 R(W.ext);
   gf.before_fluxes(c.solver->grid(), W);
   for (auto _ : st)
     gf.correct_residual(c.solver->grid(), W, R);

@@ -17,7 +17,8 @@ namespace thinfsi_bench {
 inline int main(const char* name, int argc, char** argv) {
   for (int k = 1; k < argc; ++k) {
     if (std::strcmp(argv[k], "--version") == 0) {
-      std::printf("%s %s %s\n", name, common::kProjectName, common::kProjectVersion);
+      std::printf("%s %s %s\n", name, thinfsi::common::kProjectName,
+                  thinfsi::common::kProjectVersion);
       return 0;
     }
   }

@@ -15,18 +15,18 @@
 
 namespace {
 
-rod::Rod paper_rod() {
-  rod::RodParams p;
+thinfsi::rod::Rod paper_rod() {
+  thinfsi::rod::RodParams p;
   p.material = {6.0e9, 1000.0};
   p.section = {1.0e-3, 2.25e-9, 3.0e-3};
-  p.nodes = rod::straight_nodes({0, -0.5}, {0, 0.5}, 50);
+  p.nodes = thinfsi::rod::straight_nodes({0, -0.5}, {0, 0.5}, 50);
   p.supports = {{0, true, false, false}, {50, true, false, false}};
   p.newmark = {0.5, 1.0, 1e-10, 25};
-  return rod::Rod(p);
+  return thinfsi::rod::Rod(p);
 }
 
 void BM_NewmarkStepPaperRod(benchmark::State& state) {
-  rod::Rod rod = paper_rod();
+  thinfsi::rod::Rod rod = paper_rod();
   const int nq = rod.num_quadrature_points();
   std::vector<double> pp(nq, 5 * 101325.0), pm(nq, 101325.0);
   rod.set_face_pressures(pp, pm);
@@ -45,12 +45,12 @@ void BM_NewmarkStepPaperRod(benchmark::State& state) {
 BENCHMARK(BM_NewmarkStepPaperRod)->Unit(benchmark::kMicrosecond);
 
 void BM_ElementForceTangent(benchmark::State& state) {
-  const rod::ElementRef r{6e6, 13.5, 0.02, 0.0, 1.0};
-  rod::Vec6 q, f;
-  rod::Mat6 K;
+  const thinfsi::rod::ElementRef r{6e6, 13.5, 0.02, 0.0, 1.0};
+  thinfsi::rod::Vec6 q, f;
+  thinfsi::rod::Mat6 K;
   q << 0.0, 0.0, 0.3, 0.005, 0.0195, 0.25;
   for (auto _ : state) {
-    rod::element_force_tangent(r, q, f, K);
+    thinfsi::rod::element_force_tangent(r, q, f, K);
     benchmark::DoNotOptimize(K.data());
     benchmark::ClobberMemory();
   }
@@ -61,11 +61,11 @@ BENCHMARK(BM_ElementForceTangent)->Unit(benchmark::kNanosecond);
 // of the paper's rod; the time includes copying the assembled matrix in (about 0.2 us).
 void BM_BandedFactorSolve153(benchmark::State& state) {
   const int n = 153;
-  rod::BandedMatrix A0(n, 5, 5);
+  thinfsi::rod::BandedMatrix A0(n, 5, 5);
   for (int i = 0; i < n; ++i)
     for (int j = std::max(0, i - 5); j <= std::min(n - 1, i + 5); ++j)
       A0(i, j) = i == j ? 20.0 : 1.0 / (1 + std::abs(i - j));
-  rod::BandedMatrix A = A0;
+  thinfsi::rod::BandedMatrix A = A0;
   std::vector<double> b(n, 1.0);
   for (auto _ : state) {
     A = A0;
@@ -79,12 +79,12 @@ BENCHMARK(BM_BandedFactorSolve153)->Unit(benchmark::kMicrosecond);
 // The same matrix through the 3x3 block-tridiagonal LDL^T that the rod uses for SPD systems.
 void BM_BlockTridiagonalFactorSolve153(benchmark::State& state) {
   const int n = 153;
-  rod::BandedMatrix A(n, 5, 5);
+  thinfsi::rod::BandedMatrix A(n, 5, 5);
   for (int i = 0; i < n; ++i)
     for (int j = std::max(0, i - 5); j <= std::min(n - 1, i + 5); ++j)
       if (i / 3 - j / 3 <= 1 && j / 3 - i / 3 <= 1)
         A(i, j) = i == j ? 20.0 : 1.0 / (1 + std::abs(i - j));
-  rod::BlockTridiagonal3 T;
+  thinfsi::rod::BlockTridiagonal3 T;
   std::vector<double> b(n, 1.0);
   for (auto _ : state) {
     T.factor(A);

@@ -11,7 +11,7 @@
 
 #include "common/case_file.hpp"
 
-namespace common {
+namespace thinfsi::common {
 namespace {
 
 namespace pb = google::protobuf;
@@ -106,4 +106,4 @@ void require_memory(const std::vector<MemoryPart>& parts, std::optional<double> 
   throw CaseError(text);
 }
 
-}  // namespace common
+}  // namespace thinfsi::common

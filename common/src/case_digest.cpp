@@ -7,7 +7,7 @@
 
 #include <cstdio>
 
-namespace common {
+namespace thinfsi::common {
 
 std::uint64_t fnv1a64(std::string_view bytes) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -31,4 +31,4 @@ std::string case_digest(const google::protobuf::Message& msg) {
   return std::string("fnv1a64:") + hex;
 }
 
-}  // namespace common
+}  // namespace thinfsi::common

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <vector>
 
-namespace common {
+namespace thinfsi::common {
 namespace {
 
 namespace pb = google::protobuf;
@@ -150,4 +150,4 @@ std::string to_text(const pb::Message& msg) {
   return out;
 }
 
-}  // namespace common
+}  // namespace thinfsi::common

@@ -11,7 +11,7 @@
 #include <functional>
 #include <numeric>
 
-namespace common {
+namespace thinfsi::common {
 namespace {
 
 // Closes an HDF5 handle on scope exit.
@@ -222,4 +222,4 @@ std::string H5Reader::read_attr_string(const std::string& object, const std::str
   return v;
 }
 
-}  // namespace common
+}  // namespace thinfsi::common

@@ -19,7 +19,7 @@ namespace thinfsi::coordinator {
 namespace {
 
 namespace fs = std::filesystem;
-using common::CaseError;
+using thinfsi::common::CaseError;
 
 // The rod's interface as the coordinator and the fluid hold it (messages, the polyline, the
 // quadrature); measured 1.5 kB per node for both together.
@@ -138,8 +138,8 @@ void check_inside(Problems& p, const thinfsi::CoupledCase& c) {
 void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin,
                         std::optional<double> available_memory) {
   // First every number finite: the range checks would misread nan and inf.
-  common::require_finite(c, origin);
-  if (!available_memory) available_memory = common::available_memory_bytes();
+  thinfsi::common::require_finite(c, origin);
+  if (!available_memory) available_memory = thinfsi::common::available_memory_bytes();
 
   Problems p(origin);
   check_own_keys(p, c);
@@ -152,9 +152,10 @@ void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin
   const long rod_nodes =
       g.has_straight() ? g.straight().n_elements() + 1L : long(g.polyline().points_size());
   if (c.grid().nx() >= 1 && c.grid().ny() >= 1) {
-    std::vector<common::MemoryPart> parts{fluid_app::fluid_memory(c.grid().nx(), c.grid().ny())};
+    std::vector<thinfsi::common::MemoryPart> parts{
+        thinfsi::fluid_app::fluid_memory(c.grid().nx(), c.grid().ny())};
     if (rod && rod_nodes >= 2) {
-      parts.push_back(rod_app::rod_memory(rod_nodes));
+      parts.push_back(thinfsi::rod_app::rod_memory(rod_nodes));
       parts.push_back({"the interface's copies in the coordinator and the fluid: " +
                            std::to_string(kInterfaceBytesPerNode) + " bytes per node x " +
                            std::to_string(rod_nodes) + " nodes",
@@ -163,16 +164,16 @@ void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin
     bool fits = true;
     p.part([&] {
       fits = false;
-      common::require_memory(parts, available_memory, origin);
+      thinfsi::common::require_memory(parts, available_memory, origin);
       fits = true;
     });
     if (!fits) p.finish();
   }
 
-  p.part([&] { fluid_app::fluid_setup_from(c, origin); });
+  p.part([&] { thinfsi::fluid_app::fluid_setup_from(c, origin); });
   if (c.grid().lx() > 0 && c.grid().ly() > 0) check_inside(p, c);
   if (rod)
-    p.part([&] { rod_app::rod_params_of(c, origin); });
+    p.part([&] { thinfsi::rod_app::rod_params_of(c, origin); });
   else if (solver == "rigid" || solver == "python")
     check_geometry(p, c.structure());
   else

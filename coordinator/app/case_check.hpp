@@ -14,8 +14,8 @@ class CoupledCase;
 
 namespace thinfsi::coordinator {
 
-// Throws common::CaseError("origin: invalid case:" and one line per problem: the key, the value
-// and what is allowed). `available_memory` in bytes; empty: read it from the system.
+// Throws thinfsi::common::CaseError("origin: invalid case:" and one line per problem: the key, the
+// value and what is allowed). `available_memory` in bytes; empty: read it from the system.
 void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin,
                         std::optional<double> available_memory = std::nullopt);
 

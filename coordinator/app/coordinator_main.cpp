@@ -44,7 +44,7 @@
 
 namespace {
 
-namespace cosim = thinfsi::cosim;
+namespace coupling = thinfsi::coupling;
 namespace coord = thinfsi::coordinator;
 
 std::atomic<bool> g_stop{false};
@@ -71,7 +71,7 @@ Args parse(int argc, char** argv) {
       "Drives a coupled case over the coupling protocol: the fluid and structure services "
       "must already serve their endpoints (deploy/launch.sh starts everything).",
       "coordinator"};
-  common::cli::standard(app);
+  thinfsi::common::cli::standard(app);
   app.add_option("--case", a.case_path, "The coupled case (thinfsi.CoupledCase, text format)")
       ->required()
       ->type_name("CASE.textproto");
@@ -85,7 +85,7 @@ Args parse(int argc, char** argv) {
       ->type_name("DIR");
   app.add_option("--max-steps", a.max_steps, "Stop the coupled phase after N steps")
       ->type_name("N")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.add_flag("--resume", a.resume, "Continue from the last checkpoint in the output folder");
   app.add_flag("--overwrite", a.overwrite,
                "Remove a previous run's files from the output folder first (other files stay)");
@@ -118,12 +118,13 @@ Args parse(int argc, char** argv) {
       "and checkpoints.\nExit status: 0 done, 2 bad input, 3 a service failed or went away, 4 a "
       "result file could not be written, 130 "
       "interrupted.");
-  common::cli::parse(app, argc, argv);
+  thinfsi::common::cli::parse(app, argc, argv);
   if (a.resume && a.overwrite)
-    common::cli::fail(app,
-                      "--resume continues the run in the folder, --overwrite removes it: give one");
+    thinfsi::common::cli::fail(
+        app, "--resume continues the run in the folder, --overwrite removes it: give one");
   if (!a.describe && !a.prepare_out && (a.fluid.empty() || a.structure.empty()))
-    common::cli::fail(app, "--fluid and --structure endpoints are required (or --describe)");
+    thinfsi::common::cli::fail(app,
+                               "--fluid and --structure endpoints are required (or --describe)");
   return a;
 }
 
@@ -163,16 +164,18 @@ void write_case(const thinfsi::CoupledCase& c, const Args& args, const std::stri
   file << "# The case as run: " << args.case_path;
   for (const auto& o : args.overrides)
     file << " --set " << o;
-  file << "\n# digest " << common::case_digest(c) << " (docs/protocol.md, \"The case digest\")\n"
-       << common::to_text(c);
+  file << "\n# digest " << thinfsi::common::case_digest(c)
+       << " (docs/protocol.md, \"The case digest\")\n"
+       << thinfsi::common::to_text(c);
   if (!file) throw std::runtime_error("cannot write the case as run to " + path);
 }
 
 // After an error: says it, lets the services go (they exit; a service that is gone or hung is
 // not waited for beyond the call deadline) and returns `status`.
-int stop_services(cosim::Peer& fluid, cosim::Peer& structure, const std::string& what, int status) {
+int stop_services(coupling::Peer& fluid, coupling::Peer& structure, const std::string& what,
+                  int status) {
   std::cerr << "coordinator: " << what << "\n";
-  for (cosim::Peer* peer : {&fluid, &structure}) {
+  for (coupling::Peer* peer : {&fluid, &structure}) {
     try {
       peer->abandon_outstanding();
       peer->shutdown("the coordinator stops: " + what);
@@ -188,9 +191,9 @@ int main(int argc, char** argv) {
   const Args args = parse(argc, argv);
   thinfsi::CoupledCase c;
   try {
-    common::load_text_proto(args.case_path, c);
+    thinfsi::common::load_text_proto(args.case_path, c);
     for (const auto& o : args.overrides)
-      common::apply_override(c, o);
+      thinfsi::common::apply_override(c, o);
     coord::check_coupled_case(c, args.case_path);
   } catch (const std::exception& e) {
     std::cerr << "coordinator: " << e.what() << "\n";
@@ -219,7 +222,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (args.prepare_out) return 0;
-  const std::string digest = common::case_digest(c);
+  const std::string digest = thinfsi::common::case_digest(c);
   try {
     write_case(c, args, out + "/case.textproto");
   } catch (const std::exception& e) {
@@ -236,10 +239,10 @@ int main(int argc, char** argv) {
 
   const auto wall0 = std::chrono::steady_clock::now();
   zmq::context_t context;
-  cosim::PeerOptions peer_options;
+  coupling::PeerOptions peer_options;
   peer_options.case_digest = digest;  // a service that parsed another case refuses it
-  cosim::FluidPeer fluid(context, args.fluid, peer_options);
-  cosim::StructurePeer structure(context, args.structure, peer_options);
+  coupling::FluidPeer fluid(context, args.fluid, peer_options);
+  coupling::StructurePeer structure(context, args.structure, peer_options);
   try {
     coord::ExplicitStaggered coupled(fluid, structure);
     coupled.use_protocol_extensions(!args.basic_protocol);
@@ -264,13 +267,13 @@ int main(int argc, char** argv) {
     coord::write_history_h5(o.history_path, out + "/history.h5");
 
     // The case's own figures: the load on the structure from the flow at the end.
-    const cosim::InterfaceState& rod = coupled.interface();
+    const coupling::InterfaceState& rod = coupled.interface();
     fluid.set_interface(rod.geometry);  // the protocol's order: the interface, then pressures
-    const cosim::Pressures p = fluid.pressures(coord::pressure_query(rod));
+    const coupling::Pressures p = fluid.pressures(coord::pressure_query(rod));
     const coord::Load load = coord::integrate_load(rod.quadrature, p);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    common::Json js;
+    thinfsi::common::Json js;
     js["case"] = name;
     js["case_file"] = args.case_path;
     js["case_digest"] = digest;  // of the merged case, case.textproto in this folder
@@ -305,7 +308,7 @@ int main(int argc, char** argv) {
             f.alpha_deg, f.mach, f.lift, f.lift_exact, f.lift_error_percent, f.p_windward,
             f.p_windward_exact, f.p_leeward, f.p_leeward_exact);
     }
-    common::write_json_file(out + "/summary.json", js);
+    thinfsi::common::write_json_file(out + "/summary.json", js);
     fluid.shutdown("run complete");
     structure.shutdown("run complete");
     if (!args.quiet)
@@ -314,13 +317,13 @@ int main(int argc, char** argv) {
                 << 100 * s.messaging_fraction() << " % of the step time); results in " << out
                 << std::endl;
     return s.stopped ? 130 : 0;
-  } catch (const cosim::CouplingError& e) {
+  } catch (const coupling::CouplingError& e) {
     // A service that parsed another case is bad input (exit 2), like a damaged checkpoint.
-    const bool bad_input = e.code() == cosim::ErrorCode::case_mismatch;
+    const bool bad_input = e.code() == coupling::ErrorCode::case_mismatch;
     return stop_services(fluid, structure, e.what(), bad_input ? 2 : 3);
   } catch (const coord::WriteError& e) {
     return stop_services(fluid, structure, e.what(), 4);
-  } catch (const common::JsonFileError& e) {  // summary.json
+  } catch (const thinfsi::common::JsonFileError& e) {  // summary.json
     return stop_services(fluid, structure, e.what(), 4);
   } catch (const coord::CheckpointError& e) {
     return stop_services(fluid, structure, e.what(), 2);

@@ -6,10 +6,10 @@
 
 namespace thinfsi::coordinator {
 
-PlateFigures plate_figures(const cosim::InterfaceState& plate, const cosim::Pressures& p,
+PlateFigures plate_figures(const coupling::InterfaceState& plate, const coupling::Pressures& p,
                            double rho_inf, double u_inf, double p_inf, double gamma) {
   PlateFigures f;
-  const cosim::Quadrature& q = plate.quadrature;
+  const coupling::Quadrature& q = plate.quadrature;
   const std::vector<double>& nodes = plate.geometry.points;
   const std::size_t n = q.points.size() / 2, m = nodes.size() / 2;
   if (n < 1 || m < 2) return f;
@@ -30,16 +30,16 @@ PlateFigures plate_figures(const cosim::InterfaceState& plate, const cosim::Pres
   }
   f.p_windward = count ? sw / count / p_inf : NAN;
   f.p_leeward = count ? sl / count / p_inf : NAN;
-  const fluid::PlateExact exact =
-      fluid::plate_exact(f.mach, f.alpha_deg * M_PI / 180.0, gamma, x0, y0, x1, y1);
+  const thinfsi::fluid::PlateExact exact =
+      thinfsi::fluid::plate_exact(f.mach, f.alpha_deg * M_PI / 180.0, gamma, x0, y0, x1, y1);
   f.p_windward_exact = exact.p_windward, f.p_leeward_exact = exact.p_leeward;
   f.lift_exact = exact.lift();
   f.lift_error_percent = 100.0 * (f.lift - f.lift_exact) / f.lift_exact;
   return f;
 }
 
-common::Json plate_figures_json(const PlateFigures& f) {
-  common::Json j;
+thinfsi::common::Json plate_figures_json(const PlateFigures& f) {
+  thinfsi::common::Json j;
   j["alpha_deg"] = f.alpha_deg;
   j["mach"] = f.mach;
   j["lift"] = f.lift;

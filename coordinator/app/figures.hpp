@@ -21,11 +21,11 @@ struct PlateFigures {
 // The plate's figures from its quadrature, the face pressures and the free stream; plateau
 // pressures are averaged over the middle half of the chord. The windward face is the - face for
 // a plate from its leading edge (node 0) to its trailing edge, nose up.
-PlateFigures plate_figures(const cosim::InterfaceState& plate, const cosim::Pressures& p,
+PlateFigures plate_figures(const coupling::InterfaceState& plate, const coupling::Pressures& p,
                            double rho_inf, double u_inf, double p_inf, double gamma);
 
 // The figures as summary.json's "plate" object (a NaN, e.g. no face point in the middle half,
 // is written as null).
-common::Json plate_figures_json(const PlateFigures& f);
+thinfsi::common::Json plate_figures_json(const PlateFigures& f);
 
 }  // namespace thinfsi::coordinator

@@ -48,7 +48,7 @@ void write_history_h5(const std::string& csv, const std::string& h5) {
       columns[c].push_back(v);
     }
   }
-  common::H5Writer out(h5);
+  thinfsi::common::H5Writer out(h5);
   for (std::size_t c = 0; c < names.size(); ++c) {
     out.write("history/" + names[c], columns[c], {columns[c].size()});
     if (const auto it = codes.find(names[c]); it != codes.end()) {

@@ -66,7 +66,7 @@ void verify_files(const std::string& dir, const CheckpointRecord& record) {
 }
 
 void write_record(const std::string& dir, const CheckpointRecord& r) {
-  common::Json j;
+  thinfsi::common::Json j;
   j["prefix"] = r.prefix;
   j["previous"] = r.previous;
   j["phase"] = r.phase;
@@ -78,14 +78,14 @@ void write_record(const std::string& dir, const CheckpointRecord& r) {
   j["history_lines"] = r.history_lines;
   j["middle0_x"] = r.middle0_x;
   j["middle0_y"] = r.middle0_y;
-  common::Json files = common::Json::array();
+  thinfsi::common::Json files = thinfsi::common::Json::array();
   for (const CheckpointFile& f : r.files)
     files.push_back({{"name", f.name}, {"bytes", f.bytes}, {"fnv1a64", hex(f.fnv1a64)}});
   j["files"] = files;
   const fs::path path = fs::path(dir) / "checkpoint.json";
   try {
-    common::write_json_file(path.string(), j);
-  } catch (const common::JsonFileError& e) {
+    thinfsi::common::write_json_file(path.string(), j);
+  } catch (const thinfsi::common::JsonFileError& e) {
     throw std::runtime_error(std::string(e.what()) + "; the previous record " + path.string() +
                              " is kept");
   }
@@ -97,31 +97,34 @@ std::optional<CheckpointRecord> read_record(const std::string& dir) {
   const std::string name = path.string();
   CheckpointRecord r;
   try {
-    const common::Json j = common::read_json_file(name);
-    r.prefix = common::json_member<std::string>(j, "prefix", name);
-    if (j.contains("previous")) r.previous = common::json_member<std::string>(j, "previous", name);
-    r.phase = common::json_member<std::string>(j, "phase", name);
-    r.held_steps = common::json_member<std::int64_t>(j, "held_steps", name);
-    r.held_time = common::json_member<double>(j, "held_time", name);
-    r.steps = common::json_member<std::int64_t>(j, "steps", name);
-    r.time = common::json_member<double>(j, "time", name);
-    r.output_index = common::json_member<int>(j, "output_index", name);
-    r.history_lines = common::json_member<std::int64_t>(j, "history_lines", name);
-    r.middle0_x = common::json_member<double>(j, "middle0_x", name);
-    r.middle0_y = common::json_member<double>(j, "middle0_y", name);
+    const thinfsi::common::Json j = thinfsi::common::read_json_file(name);
+    r.prefix = thinfsi::common::json_member<std::string>(j, "prefix", name);
+    if (j.contains("previous"))
+      r.previous = thinfsi::common::json_member<std::string>(j, "previous", name);
+    r.phase = thinfsi::common::json_member<std::string>(j, "phase", name);
+    r.held_steps = thinfsi::common::json_member<std::int64_t>(j, "held_steps", name);
+    r.held_time = thinfsi::common::json_member<double>(j, "held_time", name);
+    r.steps = thinfsi::common::json_member<std::int64_t>(j, "steps", name);
+    r.time = thinfsi::common::json_member<double>(j, "time", name);
+    r.output_index = thinfsi::common::json_member<int>(j, "output_index", name);
+    r.history_lines = thinfsi::common::json_member<std::int64_t>(j, "history_lines", name);
+    r.middle0_x = thinfsi::common::json_member<double>(j, "middle0_x", name);
+    r.middle0_y = thinfsi::common::json_member<double>(j, "middle0_y", name);
     if (j.contains("files")) {
-      if (!j["files"].is_array()) throw common::JsonFileError(name + ": 'files' is not a list");
-      for (const common::Json& f : j["files"]) {
-        const std::string h = common::json_member<std::string>(f, "fnv1a64", name);
+      if (!j["files"].is_array())
+        throw thinfsi::common::JsonFileError(name + ": 'files' is not a list");
+      for (const thinfsi::common::Json& f : j["files"]) {
+        const std::string h = thinfsi::common::json_member<std::string>(f, "fnv1a64", name);
         static const std::regex hex_re("[0-9a-f]{16}");
         if (!std::regex_match(h, hex_re))
-          throw common::JsonFileError(name + ": checksum '" + h + "' is not 16 hex digits");
-        r.files.push_back({common::json_member<std::string>(f, "name", name),
-                           common::json_member<std::uint64_t>(f, "bytes", name),
+          throw thinfsi::common::JsonFileError(name + ": checksum '" + h +
+                                               "' is not 16 hex digits");
+        r.files.push_back({thinfsi::common::json_member<std::string>(f, "name", name),
+                           thinfsi::common::json_member<std::uint64_t>(f, "bytes", name),
                            std::stoull(h, nullptr, 16)});
       }
     }
-  } catch (const common::JsonFileError& e) {
+  } catch (const thinfsi::common::JsonFileError& e) {
     throw CheckpointError(std::string(e.what()) +
                           "; the checkpoint record is damaged (start the run over with "
                           "--overwrite)");

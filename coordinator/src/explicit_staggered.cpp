@@ -30,19 +30,19 @@ void ExplicitStaggered::start() {
   }
   interface_ = structure_.interface();
   middle0_ = middle_point(interface_.geometry);
-  pipelined_ = extensions_ && fluid_.offers(cosim::kPipelinedStep);
-  load_with_advance_ = extensions_ && structure_.offers(cosim::kAdvanceWithPressures);
+  pipelined_ = extensions_ && fluid_.offers(coupling::kPipelinedStep);
+  load_with_advance_ = extensions_ && structure_.offers(coupling::kAdvanceWithPressures);
 }
 
 StepRecord ExplicitStaggered::step(double t_stop, const NextStepFollows& next_follows) {
   const bool posted = sent_ahead(Ahead::coupled, t_stop, "ExplicitStaggered::step");
   const bool advance_posted = posted && ahead_advance_;
   const auto start = posted ? last_end_ : Clock::now();
-  const cosim::CallStats f0 = fluid_.stats(), s0 = structure_.stats();
+  const coupling::CallStats f0 = fluid_.stats(), s0 = structure_.stats();
   StepRecord r;
-  cosim::StepInfo fluid_step;
-  cosim::Advanced rod;
-  std::optional<cosim::Pressures> load;
+  coupling::StepInfo fluid_step;
+  coupling::Advanced rod;
+  std::optional<coupling::Pressures> load;
   double t_next = 0.0;
   try {
     // 1. Boundary conditions from the solution at t_n: the fluid builds its level set and ghost
@@ -93,7 +93,7 @@ StepRecord ExplicitStaggered::step(double t_stop, const NextStepFollows& next_fo
   const std::array<double, 2> middle = middle_point(interface_.geometry);
   r.deflection_x = middle[0] - middle0_[0], r.deflection_y = middle[1] - middle0_[1];
   r.residual = fluid_step.residual;
-  r.energies = rod.energies.value_or(cosim::Energies{});
+  r.energies = rod.energies.value_or(coupling::Energies{});
   time_step(r, start, f0, s0);
   return r;
 }
@@ -101,8 +101,8 @@ StepRecord ExplicitStaggered::step(double t_stop, const NextStepFollows& next_fo
 // The step's wall time from `start`, and the part of it outside the solvers: the fluid's and the
 // structure's ADVANCE run at the same time, so only the longer of the two counts.
 void ExplicitStaggered::time_step(StepRecord& r, Clock::time_point start,
-                                  const cosim::CallStats& fluid0,
-                                  const cosim::CallStats& structure0) {
+                                  const coupling::CallStats& fluid0,
+                                  const coupling::CallStats& structure0) {
   last_end_ = Clock::now();
   r.step_seconds = std::chrono::duration<double>(last_end_ - start).count();
   const double fluid_advance = fluid_.stats().last_service_seconds;
@@ -123,7 +123,7 @@ StepRecord ExplicitStaggered::held_step(double t_stop, double t_held,
   StepRecord r;
   InterfaceGeometry held = interface_.geometry;
   std::fill(held.velocities.begin(), held.velocities.end(), 0.0);  // held: at rest
-  cosim::StepInfo s;
+  coupling::StepInfo s;
   try {
     // One round trip: SET_INTERFACE with REQUEST_PRESSURE (the load the held rod carries, for the
     // history) and ADVANCE together (dt_CFL came with the last reply), and with them the next
@@ -132,14 +132,14 @@ StepRecord ExplicitStaggered::held_step(double t_stop, double t_held,
     ahead_ = Ahead::none;
     ahead_advance_ = false;
     const bool ask = !(dt_fluid_ > 0.0);
-    std::optional<cosim::Pressures> load;
+    std::optional<coupling::Pressures> load;
     if (ask) {
       fluid_.post_stable_dt();
       load = finish_interface();
       dt_fluid_ = fluid_.finish_stable_dt();
     }
     r.dt_fluid = dt_fluid_;
-    r.dt_b = r.dt_structure = cosim::kInfinity;
+    r.dt_b = r.dt_structure = coupling::kInfinity;
     const TimeStep ts = choose_dt(r.dt_fluid, r.dt_b, r.dt_structure, t_held, t_stop);
     r.dt = ts.dt, r.limiter = ts.limiter;
     if (!advance_posted) fluid_.post_advance(r.dt, t_held, 0);
@@ -167,10 +167,10 @@ StepRecord ExplicitStaggered::held_step(double t_stop, double t_held,
   return r;
 }
 
-void ExplicitStaggered::check_fluid_step(const cosim::StepInfo& s, double dt) const {
+void ExplicitStaggered::check_fluid_step(const coupling::StepInfo& s, double dt) const {
   auto violation = [&](const std::string& what) {
-    throw cosim::ProtocolViolation(cosim::ErrorInfo{
-        .code = cosim::ErrorCode::protocol_violation,
+    throw coupling::ProtocolViolation(coupling::ErrorInfo{
+        .code = coupling::ErrorCode::protocol_violation,
         .message =
             fluid_.name() + " answering ADVANCE at t = " + std::to_string(time_) + ": " + what,
         .origin = fluid_.name()});
@@ -198,7 +198,7 @@ void ExplicitStaggered::checkpoint(const std::string& prefix) {
 void ExplicitStaggered::restore(const std::string& prefix) {
   settle();
   dt_fluid_ = fluid_.restore(prefix + ".fluid").stable_dt;
-  cosim::Advanced rod = structure_.restore(prefix + ".structure");
+  coupling::Advanced rod = structure_.restore(prefix + ".structure");
   interface_ = std::move(*rod.interface);
   time_ = rod.step.time;
   steps_ = rod.step.step;

@@ -22,28 +22,29 @@ void ExplicitStaggered::post_interface(const InterfaceState& rod,
   }
 }
 
-cosim::Pressures ExplicitStaggered::finish_interface() {
+coupling::Pressures ExplicitStaggered::finish_interface() {
   if (!pipelined_) fluid_.finish_set_interface();
   return fluid_.finish_pressures();
 }
 
 void ExplicitStaggered::post_advance_ahead(double bound, double t_next, double hold_tolerance) {
-  cosim::Advance a{.dt = bound, .time = t_next, .step = steps_ + 1, .cfl_bounded = true};
+  coupling::Advance a{.dt = bound, .time = t_next, .step = steps_ + 1, .cfl_bounded = true};
   a.skip_below_residual = hold_tolerance;
   fluid_.post_advance(std::move(a));
   ahead_advance_ = true;
 }
 
-void ExplicitStaggered::post_structure_advance(const cosim::Pressures& load, double dt) {
+void ExplicitStaggered::post_structure_advance(const coupling::Pressures& load, double dt) {
   if (load_with_advance_) {
-    structure_.post_advance(cosim::Advance{.dt = dt, .time = time_, .step = steps_, .load = load});
+    structure_.post_advance(
+        coupling::Advance{.dt = dt, .time = time_, .step = steps_, .load = load});
   } else {
     structure_.post_set_pressures(load);
     structure_.post_advance(dt, time_, steps_);
   }
 }
 
-cosim::Advanced ExplicitStaggered::finish_structure_advance() {
+coupling::Advanced ExplicitStaggered::finish_structure_advance() {
   if (!load_with_advance_) structure_.finish_set_pressures();
   return structure_.finish_advance();
 }
@@ -54,13 +55,15 @@ cosim::Advanced ExplicitStaggered::finish_structure_advance() {
 // the structure's reply (the short step) is taken first and the next step's requests, with the
 // rod at t_n+1, go to the fluid at once, to queue behind its ADVANCE. The caller abandons the
 // outstanding replies if this throws.
-cosim::Advanced ExplicitStaggered::advance_together(std::optional<cosim::Pressures>& load,
-                                                    double dt, const std::optional<NextStep>& next,
-                                                    double t_next, cosim::StepInfo& fluid_step) {
+coupling::Advanced ExplicitStaggered::advance_together(std::optional<coupling::Pressures>& load,
+                                                       double dt,
+                                                       const std::optional<NextStep>& next,
+                                                       double t_next,
+                                                       coupling::StepInfo& fluid_step) {
   if (!load) load = finish_interface();
   post_structure_advance(*load, dt);
   if (next) {
-    cosim::Advanced rod = finish_structure_advance();
+    coupling::Advanced rod = finish_structure_advance();
     post_interface(*rod.interface, rod.interface->geometry);
     ahead_ = Ahead::coupled;
     ahead_t_stop_ = next->t_stop;
@@ -70,10 +73,10 @@ cosim::Advanced ExplicitStaggered::advance_together(std::optional<cosim::Pressur
     fluid_step = fluid_.finish_advance();
     return rod;
   }
-  const std::array<cosim::Connection*, 2> both{&fluid_.connection(), &structure_.connection()};
-  cosim::await_replies(
+  const std::array<coupling::Connection*, 2> both{&fluid_.connection(), &structure_.connection()};
+  coupling::await_replies(
       both, std::max(fluid_.options().advance_timeout, structure_.options().advance_timeout));
-  cosim::Advanced rod = finish_structure_advance();
+  coupling::Advanced rod = finish_structure_advance();
   fluid_step = fluid_.finish_advance();
   return rod;
 }

@@ -134,16 +134,17 @@ RunSummary run(CouplingScheme& coupled, const RunOptions& options, std::ostream&
           "the held phase has no end: give it a maximum time, a maximum number of steps or a "
           "residual tolerance (HoldOptions max_time, max_steps, tolerance)");
     }
-    Progress held_progress(progress, "held", state.held_time,
-                           options.hold.max_time > 0.0 ? options.hold.max_time : cosim::kInfinity,
-                           summary.held_steps);
+    Progress held_progress(
+        progress, "held", state.held_time,
+        options.hold.max_time > 0.0 ? options.hold.max_time : coupling::kInfinity,
+        summary.held_steps);
     // The next held step follows unless the phase ends by its time or step limit, a stop or its
     // residual tolerance. The residual of a step is only known from its reply, so the next held
     // requests go ahead while the last residual is still far (2x) from the tolerance; if the phase
     // ends anyway, settle() takes their replies (the fluid skips an ADVANCE sent ahead once the
     // residual is below the tolerance, and the repeated held rod changes nothing).
-    const double t_stop = options.hold.max_time > 0.0 ? options.hold.max_time : cosim::kInfinity;
-    double last_residual = cosim::kInfinity;
+    const double t_stop = options.hold.max_time > 0.0 ? options.hold.max_time : coupling::kInfinity;
+    double last_residual = coupling::kInfinity;
     auto held_follows = [&](double t_next) -> std::optional<NextStep> {
       const bool follows =
           options.lookahead && !stop_requested(options) &&
@@ -181,8 +182,8 @@ RunSummary run(CouplingScheme& coupled, const RunOptions& options, std::ostream&
   auto write_output = [&] {
     if (options.output_prefix.empty()) return;
     const auto start = std::chrono::steady_clock::now();
-    const cosim::Output o{output_name(options.output_prefix, state.output_index++), coupled.time(),
-                          coupled.steps()};
+    const coupling::Output o{output_name(options.output_prefix, state.output_index++),
+                             coupled.time(), coupled.steps()};
     coupled.fluid().output(o);
     coupled.structure().output(o);
     summary.outputs = state.output_index;  // of the whole run, a resumed one included
@@ -201,7 +202,7 @@ RunSummary run(CouplingScheme& coupled, const RunOptions& options, std::ostream&
   };
   double next_checkpoint = options.checkpoint_interval > 0.0
                                ? next_multiple(coupled.time(), options.checkpoint_interval)
-                               : cosim::kInfinity;
+                               : coupling::kInfinity;
   // A step from t aims at the end or the next output, whichever is first.
   auto stop_after = [&](double t) {
     return options.output_interval > 0.0

@@ -25,10 +25,10 @@ double max_speed(const InterfaceGeometry& rod) {
 
 double boundary_dt(const InterfaceGeometry& rod, double dx, double dy) {
   const double v = max_speed(rod);
-  return v > 0.0 ? std::min(dx, dy) / v : cosim::kInfinity;
+  return v > 0.0 ? std::min(dx, dy) / v : coupling::kInfinity;
 }
 
-Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p) {
+Load integrate_load(const coupling::Quadrature& q, const coupling::Pressures& p) {
   const std::size_t n = q.points.size() / 2;
   Load load;
   for (std::size_t k = 0; k < n; ++k) {
@@ -50,7 +50,7 @@ Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p) {
   return load;
 }
 
-cosim::PressureQuery pressure_query(const InterfaceState& rod) {
+coupling::PressureQuery pressure_query(const InterfaceState& rod) {
   const std::size_t n = rod.quadrature.points.size() / 2;
   return {rod.quadrature.points, rod.quadrature.normals,
           std::vector<double>(n, 0.5 * rod.geometry.thickness)};

@@ -9,10 +9,10 @@
 #include "coupling.pb.h"
 #include "coupling/errors.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
-namespace pb = ::thinfsi::coupling;  // the generated types live in the same namespace
+namespace pb = ::thinfsi::wire;  // the generated wire messages (proto/coupling.proto)
 using PbEnvelope = pb::Envelope;
 
 static_assert(kProtocolVersion == pb::PROTOCOL_VERSION_CURRENT);
@@ -334,4 +334,4 @@ Message decode(std::string_view bytes) {
   return m;
 }
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -5,7 +5,7 @@
 #include "coupling/errors.hpp"
 #include "coupling/messages.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 std::string_view kind_name(Kind kind) {
   switch (kind) {
@@ -138,4 +138,4 @@ void throw_error(ErrorInfo info) {
   }
 }
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -7,7 +7,7 @@
 
 #include "coupling/codec.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 std::string default_name(Role role, const std::string& endpoint) {
@@ -291,4 +291,4 @@ Advanced StructurePeer::restore(const std::string& path) {
   return checked(std::get<Advanced>(std::move(r.body)), name());
 }
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

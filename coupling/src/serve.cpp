@@ -19,7 +19,7 @@
 
 #include "coupling/codec.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -333,4 +333,4 @@ ServeResult serve(StructureModel& model, ServerSocket& socket, const ServeOption
   return serve_loop(session, socket, options);
 }
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -13,7 +13,7 @@
 #include "coupling/serve.hpp"
 #include "coupling/transport.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 std::atomic<bool> g_stop{false};
@@ -103,7 +103,7 @@ void add_service_options(CLI::App& app, ServiceCommandLine& args) {
       ->add_option("--idle-timeout", args.idle_timeout_s,
                    "Exit after S seconds without a request (0: never)")
       ->type_name("S")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   group
       ->add_option("--parent-pid", args.parent_pid,
                    "The process that started this one (a launcher): once it is gone, exit after "
@@ -155,9 +155,9 @@ std::string service_args_problem(const ServiceCommandLine& args) {
 ServiceCommandLine parse_service_command_line(CLI::App& app, int argc, char** argv) {
   ServiceCommandLine args;
   add_service_options(app, args);
-  common::cli::parse(app, argc, argv);
+  thinfsi::common::cli::parse(app, argc, argv);
   if (const std::string problem = service_args_problem(args); !problem.empty())
-    common::cli::fail(app, problem);
+    thinfsi::common::cli::fail(app, problem);
   return args;
 }
 
@@ -178,4 +178,4 @@ int run_service(StructureModel& model, const ServiceCommandLine& args) {
   return run(model, args);
 }
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

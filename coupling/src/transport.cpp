@@ -12,7 +12,7 @@
 
 #include "coupling/errors.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -195,4 +195,4 @@ void ServerSocket::send(std::string_view bytes) {
   socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::none);
 }
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

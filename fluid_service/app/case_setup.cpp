@@ -9,10 +9,10 @@
 #include "fluid/exact_plate.hpp"
 #include "fluid_case.pb.h"
 
-namespace fluid_app {
+namespace thinfsi::fluid_app {
 namespace {
 
-using common::CaseError;
+using thinfsi::common::CaseError;
 
 // Collects the checks of one case so that the user sees every problem at once.
 class Checker {
@@ -36,7 +36,7 @@ std::string num(double v) {
   return s.str();
 }
 
-fluid::Primitive state(const thinfsi::FlowState& s) {
+thinfsi::fluid::Primitive state(const thinfsi::FlowState& s) {
   return {s.rho(), s.u(), s.v(), s.p()};
 }
 
@@ -48,18 +48,18 @@ void check_state(Checker& ck, const thinfsi::FlowState& s, const std::string& ke
   ck.require(std::isfinite(s.u()) && std::isfinite(s.v()), key, "the velocity must be finite");
 }
 
-fluid::SideBc side(Checker& ck, const thinfsi::BoundarySpec& b, const std::string& key) {
+thinfsi::fluid::SideBc side(Checker& ck, const thinfsi::BoundarySpec& b, const std::string& key) {
   using K = thinfsi::BoundarySpec;
   switch (b.kind()) {
     case K::INFLOW:
       check_state(ck, b.state(), key + ".state");
-      return {fluid::BcKind::kInflow, state(b.state())};
+      return {thinfsi::fluid::BcKind::kInflow, state(b.state())};
     case K::OUTFLOW:
-      return {fluid::BcKind::kOutflow, {}};
+      return {thinfsi::fluid::BcKind::kOutflow, {}};
     case K::WALL:
-      return {fluid::BcKind::kWall, {}};
+      return {thinfsi::fluid::BcKind::kWall, {}};
     case K::PERIODIC:
-      return {fluid::BcKind::kPeriodic, {}};
+      return {thinfsi::fluid::BcKind::kPeriodic, {}};
     default:
       ck.require(false, key + ".kind", "missing; give one of INFLOW, OUTFLOW, WALL, PERIODIC");
       return {};
@@ -68,9 +68,9 @@ fluid::SideBc side(Checker& ck, const thinfsi::BoundarySpec& b, const std::strin
 
 // The isentropic vortex (Yee et al.): perturbations of a uniform state, exact solution of the
 // Euler equations advected with the background velocity.
-std::function<fluid::Primitive(double, double)> vortex(const thinfsi::InitialSpec::Vortex& v,
-                                                       double gamma) {
-  const fluid::Primitive bg = state(v.background());
+std::function<thinfsi::fluid::Primitive(double, double)> vortex(
+    const thinfsi::InitialSpec::Vortex& v, double gamma) {
+  const thinfsi::fluid::Primitive bg = state(v.background());
   const double xc = v.center().x(), yc = v.center().y(), beta = v.beta();
   return [=](double x, double y) {
     const double dx = x - xc, dy = y - yc, r2 = dx * dx + dy * dy;
@@ -79,7 +79,7 @@ std::function<fluid::Primitive(double, double)> vortex(const thinfsi::InitialSpe
     const double T0 = bg.p / bg.rho;
     const double T = T0 - (gamma - 1) * beta * beta / (8 * gamma * M_PI * M_PI) * std::exp(1 - r2);
     const double rho = bg.rho * std::pow(T / T0, 1 / (gamma - 1));
-    return fluid::Primitive{rho, bg.u - f * dy, bg.v + f * dx, rho * T};
+    return thinfsi::fluid::Primitive{rho, bg.u - f * dy, bg.v + f * dx, rho * T};
   };
 }
 
@@ -96,8 +96,8 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
   ck.require(g.lx() > 0, "grid.lx", "the domain length must be positive (got " + num(g.lx()) + ")");
   ck.require(g.ly() > 0, "grid.ly", "the domain height must be positive (got " + num(g.ly()) + ")");
   if (g.nx() >= 1 && g.ny() >= 1)
-    common::require_memory({fluid_memory(g.nx(), g.ny())}, common::available_memory_bytes(),
-                           ck.origin());
+    thinfsi::common::require_memory({fluid_memory(g.nx(), g.ny())},
+                                    thinfsi::common::available_memory_bytes(), ck.origin());
   s.grid = {g.nx(),
             g.ny(),
             g.origin().x(),
@@ -110,13 +110,14 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
                   side(ck, b.bottom(), "boundaries.bottom"), side(ck, b.top(), "boundaries.top")};
   for (auto [lo, hi, name] : {std::tuple{&s.boundaries.left, &s.boundaries.right, "left/right"},
                               std::tuple{&s.boundaries.bottom, &s.boundaries.top, "bottom/top"}})
-    ck.require((lo->kind == fluid::BcKind::kPeriodic) == (hi->kind == fluid::BcKind::kPeriodic),
+    ck.require((lo->kind == thinfsi::fluid::BcKind::kPeriodic) ==
+                   (hi->kind == thinfsi::fluid::BcKind::kPeriodic),
                std::string("boundaries.") + name,
                "periodic sides come in pairs: make both PERIODIC or neither");
 
   const auto& n = numerics;
   try {
-    if (!n.flux().empty()) s.options.flux = fluid::parse_flux_kind(n.flux());
+    if (!n.flux().empty()) s.options.flux = thinfsi::fluid::parse_flux_kind(n.flux());
   } catch (const std::invalid_argument& e) {
     ck.require(false, "numerics.flux", e.what());
   }
@@ -124,19 +125,20 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
   ck.require(s.options.cfl > 0 && s.options.cfl <= 1, "numerics.cfl",
              "must be in (0, 1] (got " + num(s.options.cfl) + ")");
   if (n.cfl_form().empty() || n.cfl_form() == "sum")
-    s.options.cfl_form = fluid::CflForm::kSum;
+    s.options.cfl_form = thinfsi::fluid::CflForm::kSum;
   else if (n.cfl_form() == "max")
-    s.options.cfl_form = fluid::CflForm::kMax;
+    s.options.cfl_form = thinfsi::fluid::CflForm::kMax;
   else
     ck.require(false, "numerics.cfl_form", "'" + n.cfl_form() + "' is not one of: sum, max");
-  ck.require(n.threads() >= 0, "numerics.threads", "must be >= 0 (0: the CPUs other programs leave free)");
+  ck.require(n.threads() >= 0, "numerics.threads",
+             "must be >= 0 (0: the CPUs other programs leave free)");
   s.options.threads = n.threads();
 
   const auto& ic = initial;
   switch (ic.kind_case()) {
     case thinfsi::InitialSpec::kUniform: {
       check_state(ck, ic.uniform(), "initial.uniform");
-      const fluid::Primitive w = state(ic.uniform());
+      const thinfsi::fluid::Primitive w = state(ic.uniform());
       s.initial = [w](double, double) { return w; };
       break;
     }
@@ -149,7 +151,7 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
                  "'" + dir + "' is not one of: x, y");
       const bool along_x = dir == "x";
       const double x0 = r.position();
-      const fluid::Primitive L = state(r.left()), R = state(r.right());
+      const thinfsi::fluid::Primitive L = state(r.left()), R = state(r.right());
       s.initial = [=](double x, double y) { return (along_x ? x : y) < x0 ? L : R; };
       s.riemann = RiemannProblem{along_x, x0, L, R};
       break;
@@ -169,13 +171,13 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
       const double le_x = pw.leading_edge().x(), le_y = pw.leading_edge().y();
       const double te_x = pw.trailing_edge().x(), te_y = pw.trailing_edge().y();
       const double alpha = std::atan2(le_y - te_y, te_x - le_x);
-      if (mach > 1 && alpha > 0 && alpha < fluid::max_deflection(mach, s.gas.gamma)) {
-        const fluid::PlateExact exact =
-            fluid::plate_exact(mach, alpha, s.gas.gamma, le_x, le_y, te_x, te_y);
+      if (mach > 1 && alpha > 0 && alpha < thinfsi::fluid::max_deflection(mach, s.gas.gamma)) {
+        const thinfsi::fluid::PlateExact exact =
+            thinfsi::fluid::plate_exact(mach, alpha, s.gas.gamma, le_x, le_y, te_x, te_y);
         // The exact solution is in units of rho_inf and a_inf.
         s.initial = [=](double x, double y) {
-          const fluid::PlateExact::State q = exact.state(x, y);
-          return fluid::Primitive{rho * q.rho, a * q.u, a * q.v, rho * a * a * q.p};
+          const thinfsi::fluid::PlateExact::State q = exact.state(x, y);
+          return thinfsi::fluid::Primitive{rho * q.rho, a * q.u, a * q.v, rho * a * a * q.p};
         };
       } else {
         ck.require(false, "initial.plate_waves",
@@ -191,16 +193,18 @@ void fill_flow(Checker& ck, const thinfsi::GasSpec& gas, const thinfsi::GridSpec
 
 }  // namespace
 
-common::MemoryPart fluid_memory(int nx, int ny) {
-  const double cells = double(nx + 2 * fluid::kHalo) * double(ny + 2 * fluid::kHalo);
+thinfsi::common::MemoryPart fluid_memory(int nx, int ny) {
+  const double cells =
+      double(nx + 2 * thinfsi::fluid::kHalo) * double(ny + 2 * thinfsi::fluid::kHalo);
   return {"fluid: " + std::to_string(kFluidBytesPerCell) + " bytes per cell x " +
-              std::to_string(nx + 2 * fluid::kHalo) + " x " +
-              std::to_string(ny + 2 * fluid::kHalo) + " cells (halo included)",
+              std::to_string(nx + 2 * thinfsi::fluid::kHalo) + " x " +
+              std::to_string(ny + 2 * thinfsi::fluid::kHalo) + " cells (halo included)",
           double(kFluidBytesPerCell) * cells};
 }
 
 FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& origin) {
-  common::require_finite(c, origin);  // first: the range checks below would misread nan and inf
+  thinfsi::common::require_finite(
+      c, origin);  // first: the range checks below would misread nan and inf
   Checker ck(origin);
   FluidSetup s;
   s.name = c.name().empty() ? "fluid" : c.name();
@@ -243,14 +247,14 @@ FluidSetup fluid_setup_from(const thinfsi::FluidCase& c, const std::string& orig
 
 FluidSetup load_fluid_case(const std::string& path, const std::vector<std::string>& overrides) {
   thinfsi::FluidCase c;
-  common::load_text_proto(path, c);
+  thinfsi::common::load_text_proto(path, c);
   for (const auto& o : overrides)
-    common::apply_override(c, o);
+    thinfsi::common::apply_override(c, o);
   return fluid_setup_from(c, path);
 }
 
 FluidSetup fluid_setup_from(const thinfsi::CoupledCase& c, const std::string& origin) {
-  common::require_finite(c, origin);
+  thinfsi::common::require_finite(c, origin);
   Checker ck(origin);
   FluidSetup s;
   s.name = c.name().empty() ? "coupled" : c.name();
@@ -263,10 +267,10 @@ FluidSetup fluid_setup_from(const thinfsi::CoupledCase& c, const std::string& or
 
 std::string fluid_case_text(const std::string& path, const std::vector<std::string>& overrides) {
   thinfsi::FluidCase c;
-  common::load_text_proto(path, c);
+  thinfsi::common::load_text_proto(path, c);
   for (const auto& o : overrides)
-    common::apply_override(c, o);
-  return common::to_text(c);
+    thinfsi::common::apply_override(c, o);
+  return thinfsi::common::to_text(c);
 }
 
-}  // namespace fluid_app
+}  // namespace thinfsi::fluid_app

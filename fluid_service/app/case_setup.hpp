@@ -17,7 +17,7 @@ class FluidCase;
 class CoupledCase;
 }  // namespace thinfsi
 
-namespace fluid_app {
+namespace thinfsi::fluid_app {
 
 struct Body {  // a thin rigid body (BodySpec)
   std::vector<std::array<double, 2>> points;
@@ -28,7 +28,7 @@ struct Body {  // a thin rigid body (BodySpec)
 struct RiemannProblem {  // initial.riemann, kept for the comparison with the exact solution
   bool along_x = true;
   double position = 0;
-  fluid::Primitive left, right;
+  thinfsi::fluid::Primitive left, right;
 };
 
 struct StopRule {
@@ -39,11 +39,11 @@ struct StopRule {
 
 struct FluidSetup {
   std::string name;
-  fluid::Grid grid;
-  fluid::Gas gas;
-  fluid::Boundaries boundaries;
-  fluid::SolverOptions options;
-  std::function<fluid::Primitive(double, double)> initial;
+  thinfsi::fluid::Grid grid;
+  thinfsi::fluid::Gas gas;
+  thinfsi::fluid::Boundaries boundaries;
+  thinfsi::fluid::SolverOptions options;
+  std::function<thinfsi::fluid::Primitive(double, double)> initial;
   std::optional<RiemannProblem> riemann;  // set when the initial condition is a Riemann problem
   std::optional<Body> body;
   StopRule stop;
@@ -52,7 +52,7 @@ struct FluidSetup {
 };
 
 // Reads and checks a case file; `overrides` are "key=value" assignments applied in order.
-// Throws common::CaseError naming the file and the key.
+// Throws thinfsi::common::CaseError naming the file and the key.
 FluidSetup load_fluid_case(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // The same from an already parsed message; `origin` names it in errors.
@@ -66,9 +66,9 @@ FluidSetup fluid_setup_from(const thinfsi::CoupledCase& c, const std::string& or
 // ghost fluid's dense cell index, and the snapshot buffers, all per cell with the halo; measured
 // 192 bytes per cell.
 inline constexpr int kFluidBytesPerCell = 250;
-common::MemoryPart fluid_memory(int nx, int ny);
+thinfsi::common::MemoryPart fluid_memory(int nx, int ny);
 
 // The case a run used, in text format, for the run's folder.
 std::string fluid_case_text(const std::string& path, const std::vector<std::string>& overrides);
 
-}  // namespace fluid_app
+}  // namespace thinfsi::fluid_app

@@ -7,7 +7,7 @@
 
 #include "common/h5.hpp"
 
-namespace fluid_app {
+namespace thinfsi::fluid_app {
 namespace {
 const char* kNames[4] = {"state/rho", "state/rho_u", "state/rho_v", "state/rho_E"};
 
@@ -32,11 +32,11 @@ struct Checksum {
 
 }  // namespace
 
-void write_checkpoint(const fluid::Solver& solver, const std::string& path,
+void write_checkpoint(const thinfsi::fluid::Solver& solver, const std::string& path,
                       const std::vector<std::pair<std::string, std::vector<double>>>& extra) {
-  const fluid::Grid& g = solver.grid();
-  const fluid::Field4& U = solver.state();
-  common::H5Writer h5(path);
+  const thinfsi::fluid::Grid& g = solver.grid();
+  const thinfsi::fluid::Field4& U = solver.state();
+  thinfsi::common::H5Writer h5(path);
   Checksum sum;
   std::vector<double> a(std::size_t(g.nx) * std::size_t(g.ny));
   for (int k = 0; k < 4; ++k) {
@@ -63,10 +63,11 @@ void write_checkpoint(const fluid::Solver& solver, const std::string& path,
 
 // Everything is read and checked before the solver is touched: a checkpoint that cannot be used
 // leaves the solver as it was.
-std::vector<std::vector<double>> read_checkpoint(fluid::Solver& solver, const std::string& path,
+std::vector<std::vector<double>> read_checkpoint(thinfsi::fluid::Solver& solver,
+                                                 const std::string& path,
                                                  const std::vector<std::string>& extra) {
-  const common::H5Reader h5(path);
-  const fluid::Grid& g = solver.grid();
+  const thinfsi::common::H5Reader h5(path);
+  const thinfsi::fluid::Grid& g = solver.grid();
   auto mismatch = [&](const std::string& what) {
     return std::runtime_error(path + ": checkpoint of another case: " + what +
                               "; resume with the case that wrote it");
@@ -99,7 +100,7 @@ std::vector<std::vector<double>> read_checkpoint(fluid::Solver& solver, const st
     throw std::runtime_error(path + ": the numbers' checksum is " + sum.hex() + ", but " +
                              h5.read_attr_string("/", "checksum") +
                              " was stored when the checkpoint was written; the file is damaged");
-  fluid::Field4& U = solver.state();
+  thinfsi::fluid::Field4& U = solver.state();
   for (int k = 0; k < 4; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i)
@@ -108,4 +109,4 @@ std::vector<std::vector<double>> read_checkpoint(fluid::Solver& solver, const st
   return out;
 }
 
-}  // namespace fluid_app
+}  // namespace thinfsi::fluid_app

@@ -10,15 +10,16 @@
 
 #include "fluid/solver.hpp"
 
-namespace fluid_app {
+namespace thinfsi::fluid_app {
 
 // `extra` datasets (name, values) are stored beside the flow, for the caller's own state.
-void write_checkpoint(const fluid::Solver& solver, const std::string& path,
+void write_checkpoint(const thinfsi::fluid::Solver& solver, const std::string& path,
                       const std::vector<std::pair<std::string, std::vector<double>>>& extra = {});
 
 // Throws std::runtime_error naming the file and the mismatch when the checkpoint is of another
 // grid or gas than `solver`'s. Returns the `extra` datasets asked for, in that order.
-std::vector<std::vector<double>> read_checkpoint(fluid::Solver& solver, const std::string& path,
+std::vector<std::vector<double>> read_checkpoint(thinfsi::fluid::Solver& solver,
+                                                 const std::string& path,
                                                  const std::vector<std::string>& extra = {});
 
-}  // namespace fluid_app
+}  // namespace thinfsi::fluid_app

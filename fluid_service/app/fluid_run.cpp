@@ -41,7 +41,7 @@ Args parse(int argc, char** argv) {
       "A standalone fluid run from a case file (thinfsi.FluidCase, text format). A coupled "
       "case (thinfsi.CoupledCase) runs with deploy/launch.sh.",
       "fluid_run"};
-  common::cli::standard(app);
+  thinfsi::common::cli::standard(app);
   app.add_option("case", a.case_path, "The case file")->required()->type_name("CASE.textproto");
   app.add_option("--set", a.overrides, "Override a case key (repeatable)")
       ->type_name("KEY=VALUE")
@@ -51,12 +51,12 @@ Args parse(int argc, char** argv) {
   app.add_option("--threads", a.threads,
                  "OpenMP threads (default: the case's; 0: the CPUs other programs leave free)")
       ->type_name("N")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.add_flag("--quiet", a.quiet, "No progress lines");
   app.footer(
       "Writes DIR/fields_NNNNNN.h5 + DIR/fields.xmf, DIR/case.textproto and DIR/summary.json.\n"
       "Exit status: 0 done, 2 bad input, 3 the flow went non-physical, 130 interrupted.");
-  common::cli::parse(app, argc, argv);
+  thinfsi::common::cli::parse(app, argc, argv);
   return a;
 }
 
@@ -64,7 +64,7 @@ Args parse(int argc, char** argv) {
 bool is_coupled_case(const std::string& path) {
   thinfsi::CoupledCase c;
   try {
-    common::load_text_proto(path, c);
+    thinfsi::common::load_text_proto(path, c);
   } catch (const std::exception&) {
     return false;
   }
@@ -73,11 +73,12 @@ bool is_coupled_case(const std::string& path) {
 
 // L1 norm of the density error against the exact solution of the case's Riemann problem,
 // averaged over the domain: meaningful while no wave has reached a boundary.
-double riemann_l1_error(const fluid_app::RiemannProblem& r, const fluid::Solver& s) {
-  const fluid::Grid& g = s.grid();
-  const fluid::Primitive L = r.along_x ? r.left : fluid::swap_uv(r.left);
-  const fluid::Primitive R = r.along_x ? r.right : fluid::swap_uv(r.right);
-  const fluid::ExactRiemann exact(L, R, s.gas());
+double riemann_l1_error(const thinfsi::fluid_app::RiemannProblem& r,
+                        const thinfsi::fluid::Solver& s) {
+  const thinfsi::fluid::Grid& g = s.grid();
+  const thinfsi::fluid::Primitive L = r.along_x ? r.left : thinfsi::fluid::swap_uv(r.left);
+  const thinfsi::fluid::Primitive R = r.along_x ? r.right : thinfsi::fluid::swap_uv(r.right);
+  const thinfsi::fluid::ExactRiemann exact(L, R, s.gas());
   double sum = 0;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
@@ -93,9 +94,9 @@ int main(int argc, char** argv) {
   // Idle OpenMP threads sleep unless the environment says otherwise (docs/running.md "Threads").
   thinfsi::common::wait_passively_unless_set(argv);
   const Args args = parse(argc, argv);
-  fluid_app::FluidSetup setup;
+  thinfsi::fluid_app::FluidSetup setup;
   try {
-    setup = fluid_app::load_fluid_case(args.case_path, args.overrides);
+    setup = thinfsi::fluid_app::load_fluid_case(args.case_path, args.overrides);
   } catch (const std::exception& e) {
     if (is_coupled_case(args.case_path)) {
       std::cerr << "fluid_run: " << args.case_path
@@ -127,14 +128,15 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   const auto wall0 = std::chrono::steady_clock::now();
   try {
-    fluid::Solver solver(setup.grid, setup.gas, setup.boundaries, setup.options);
+    thinfsi::fluid::Solver solver(setup.grid, setup.gas, setup.boundaries, setup.options);
     solver.set_initial(setup.initial);
     std::filesystem::create_directories(setup.output_directory);
-    fluid_app::write_file_atomic(setup.output_directory + "/case.textproto",
-                                 fluid_app::fluid_case_text(args.case_path, args.overrides));
-    fluid_app::SnapshotSeries snapshots(setup.output_directory);
+    thinfsi::fluid_app::write_file_atomic(
+        setup.output_directory + "/case.textproto",
+        thinfsi::fluid_app::fluid_case_text(args.case_path, args.overrides));
+    thinfsi::fluid_app::SnapshotSeries snapshots(setup.output_directory);
     snapshots.write(solver, {}, 0);  // a new series, whatever the folder held
-    const fluid::Conserved total0 = solver.totals();
+    const thinfsi::fluid::Conserved total0 = solver.totals();
 
     const double t_end = setup.stop.end_time > 0 ? setup.stop.end_time : INFINITY;
     const long max_steps = setup.stop.max_steps > 0 ? setup.stop.max_steps : -1;
@@ -168,8 +170,8 @@ int main(int argc, char** argv) {
       snapshots.write(solver);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const fluid::Conserved total = solver.totals();
-    common::Json js;
+    const thinfsi::fluid::Conserved total = solver.totals();
+    thinfsi::common::Json js;
     js["case"] = setup.name;
     js["case_file"] = args.case_path;
     js["ended_by"] = ended;
@@ -177,7 +179,7 @@ int main(int argc, char** argv) {
     js["time"] = solver.time();
     js["wall_seconds"] = wall;
     js["cells"] = long(setup.grid.nx) * setup.grid.ny;
-    js["flux"] = std::string(fluid::flux_name(setup.options.flux));
+    js["flux"] = std::string(thinfsi::fluid::flux_name(setup.options.flux));
     js["snapshots"] = snapshots.count();
     js["mass_change"] = total.rho - total0.rho;
     js["energy_change"] = total.E - total0.E;
@@ -186,7 +188,7 @@ int main(int argc, char** argv) {
       l1 = riemann_l1_error(*setup.riemann, solver);
       js["riemann_l1_density_error"] = l1;
     }
-    common::write_json_file(setup.output_directory + "/summary.json", js);
+    thinfsi::common::write_json_file(setup.output_directory + "/summary.json", js);
     if (!args.quiet)
       std::printf("done: %ld steps to t = %.6g in %.2f s (%.3g cell-updates/s); results in %s\n",
                   solver.steps(), solver.time(), wall,
@@ -196,7 +198,7 @@ int main(int argc, char** argv) {
       std::printf("L1 density error against the exact Riemann solution: %.4g (mean over cells)\n",
                   l1);
     return ended == "interrupted" ? 130 : 0;
-  } catch (const fluid::NonPhysicalState& e) {
+  } catch (const thinfsi::fluid::NonPhysicalState& e) {
     std::cerr << "fluid_run: " << e.what() << "\n";
     return 3;
   } catch (const std::exception& e) {

@@ -10,7 +10,7 @@
 
 #include "common/h5.hpp"
 
-namespace fluid_app {
+namespace thinfsi::fluid_app {
 
 void write_file_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".partial";
@@ -45,23 +45,24 @@ SnapshotSeries::SnapshotSeries(std::string directory) : directory_(std::move(dir
   }
 }
 
-std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector<Extra>& extra,
-                                  int index, const std::vector<double>& rod) {
+std::string SnapshotSeries::write(const thinfsi::fluid::Solver& solver,
+                                  const std::vector<Extra>& extra, int index,
+                                  const std::vector<double>& rod) {
   if (index >= 0 && std::size_t(index) < entries_.size()) entries_.resize(std::size_t(index));
-  const fluid::Grid& g = solver.grid();
+  const thinfsi::fluid::Grid& g = solver.grid();
   const std::size_t n = std::size_t(g.nx) * std::size_t(g.ny);
   std::vector<double> rho(n), u(n), v(n), p(n), mach(n);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const std::size_t k = std::size_t(j) * std::size_t(g.nx) + std::size_t(i);
-      const fluid::Primitive w = solver.primitive(i, j);
+      const thinfsi::fluid::Primitive w = solver.primitive(i, j);
       rho[k] = w.rho, u[k] = w.u, v[k] = w.v, p[k] = w.p;
       mach[k] = std::sqrt(w.u * w.u + w.v * w.v) / solver.gas().sound_speed(w.rho, w.p);
     }
   std::ostringstream name;
   name << "fields_" << std::setw(6) << std::setfill('0') << entries_.size() << ".h5";
   const std::string path = directory_ + "/" + name.str();
-  common::H5Writer h5(path);
+  thinfsi::common::H5Writer h5(path);
   std::vector<double> xn(std::size_t(g.nx) + 1), yn(std::size_t(g.ny) + 1);
   for (int i = 0; i <= g.nx; ++i)
     xn[std::size_t(i)] = g.x0 + i * g.dx;
@@ -97,7 +98,7 @@ std::string SnapshotSeries::write(const fluid::Solver& solver, const std::vector
   return path;
 }
 
-void SnapshotSeries::write_index(const fluid::Grid& g) const {
+void SnapshotSeries::write_index(const thinfsi::fluid::Grid& g) const {
   std::ostringstream list;
   list << std::setprecision(17);
   for (const Entry& e : entries_) {
@@ -147,4 +148,4 @@ void SnapshotSeries::write_index(const fluid::Grid& g) const {
   write_file_atomic(directory_ + "/fields.xmf", x.str());
 }
 
-}  // namespace fluid_app
+}  // namespace thinfsi::fluid_app

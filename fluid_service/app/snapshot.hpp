@@ -7,7 +7,7 @@
 
 #include "fluid/solver.hpp"
 
-namespace fluid_app {
+namespace thinfsi::fluid_app {
 
 class SnapshotSeries {
  public:
@@ -26,7 +26,7 @@ class SnapshotSeries {
   // (after a restart they belong to the abandoned part of the run).
   // `rod`: a polyline (x0, y0, x1, y1, ...) drawn with the fluid in the XDMF (the structure as
   // the fluid sees it); empty: none.
-  std::string write(const fluid::Solver& solver, const std::vector<Extra>& extra = {},
+  std::string write(const thinfsi::fluid::Solver& solver, const std::vector<Extra>& extra = {},
                     int index = -1, const std::vector<double>& rod = {});
 
   int count() const { return int(entries_.size()); }
@@ -38,7 +38,7 @@ class SnapshotSeries {
     std::vector<std::string> fields;
     std::size_t rod_points = 0;
   };
-  void write_index(const fluid::Grid& grid) const;
+  void write_index(const thinfsi::fluid::Grid& grid) const;
   std::string directory_;
   std::vector<Entry> entries_;
 };
@@ -46,4 +46,4 @@ class SnapshotSeries {
 // Writes `text` to `path` atomically (temp file + rename).
 void write_file_atomic(const std::string& path, const std::string& text);
 
-}  // namespace fluid_app
+}  // namespace thinfsi::fluid_app

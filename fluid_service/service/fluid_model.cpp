@@ -6,41 +6,44 @@
 
 #include "checkpoint.hpp"
 
-namespace fluid_service {
-namespace cosim = thinfsi::cosim;
+namespace thinfsi::fluid_service {
+namespace coupling = thinfsi::coupling;
 
 namespace {
 
-bool same_points(const std::vector<ghost::Vec2>& a, const std::vector<ghost::Vec2>& b) {
-  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
-                    [](ghost::Vec2 p, ghost::Vec2 q) { return p.x == q.x && p.y == q.y; });
+bool same_points(const std::vector<thinfsi::ghost::Vec2>& a,
+                 const std::vector<thinfsi::ghost::Vec2>& b) {
+  return std::equal(
+      a.begin(), a.end(), b.begin(), b.end(),
+      [](thinfsi::ghost::Vec2 p, thinfsi::ghost::Vec2 q) { return p.x == q.x && p.y == q.y; });
 }
 
-bool same_rod(const ghost::Rod& a, const ghost::Rod& b) {
+bool same_rod(const thinfsi::ghost::Rod& a, const thinfsi::ghost::Rod& b) {
   return same_points(a.points, b.points) && same_points(a.velocity, b.velocity) &&
          a.thickness == b.thickness;
 }
 
-ghost::Rod to_rod(const cosim::InterfaceGeometry& g) {
+thinfsi::ghost::Rod to_rod(const coupling::InterfaceGeometry& g) {
   if (g.points.size() % 2 != 0 || g.points.size() < 4)
-    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
-                            "interface: points must hold x, y pairs of at least two points (got " +
-                                std::to_string(g.points.size()) + " numbers)");
+    throw coupling::ModelError(
+        coupling::ErrorCode::invalid_argument,
+        "interface: points must hold x, y pairs of at least two points (got " +
+            std::to_string(g.points.size()) + " numbers)");
   if (!g.velocities.empty() && g.velocities.size() != g.points.size())
-    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
-                            "interface: velocities must be empty or one (vx, vy) per point");
+    throw coupling::ModelError(coupling::ErrorCode::invalid_argument,
+                               "interface: velocities must be empty or one (vx, vy) per point");
   for (const std::vector<double>* v : {&g.points, &g.velocities})
     for (std::size_t k = 0; k < v->size(); ++k)
       if (!std::isfinite((*v)[k]))
-        throw cosim::ModelError(
-            cosim::ErrorCode::invalid_argument,
+        throw coupling::ModelError(
+            coupling::ErrorCode::invalid_argument,
             "interface: " + std::string(v == &g.points ? "point" : "velocity") + " value " +
                 std::to_string(k) + " is " + std::to_string((*v)[k]) +
                 "; every coordinate and velocity must be finite (the fluid is unchanged)");
   if (!std::isfinite(g.thickness))
-    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
-                            "interface: the thickness is not finite (the fluid is unchanged)");
-  ghost::Rod rod;
+    throw coupling::ModelError(coupling::ErrorCode::invalid_argument,
+                               "interface: the thickness is not finite (the fluid is unchanged)");
+  thinfsi::ghost::Rod rod;
   for (std::size_t k = 0; k + 1 < g.points.size(); k += 2)
     rod.points.push_back({g.points[k], g.points[k + 1]});
   for (std::size_t k = 0; k + 1 < g.velocities.size(); k += 2)
@@ -49,35 +52,36 @@ ghost::Rod to_rod(const cosim::InterfaceGeometry& g) {
   try {
     rod.check();
   } catch (const std::invalid_argument& e) {
-    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
-                            std::string("interface: ") + e.what());
+    throw coupling::ModelError(coupling::ErrorCode::invalid_argument,
+                               std::string("interface: ") + e.what());
   }
   return rod;
 }
 
 }  // namespace
 
-CoupledFluid::CoupledFluid(const fluid_app::FluidSetup& setup)
+CoupledFluid::CoupledFluid(const thinfsi::fluid_app::FluidSetup& setup)
     : setup_(setup), solver_(setup.grid, setup.gas, setup.boundaries, setup.options) {
   solver_.set_initial(setup.initial);
 }
 
-cosim::SolverInfo CoupledFluid::info() const {
-  cosim::SolverInfo i;
-  i.role = cosim::Role::fluid;
+coupling::SolverInfo CoupledFluid::info() const {
+  coupling::SolverInfo i;
+  i.role = coupling::Role::fluid;
   i.name = "thinfsi-fluid";
   i.version = "0.1.0";
-  i.capabilities = {"ghost_fluid", "output", "checkpoint",
-                    std::string("flux:") + std::string(fluid::flux_name(setup_.options.flux))};
-  const fluid::Grid& g = solver_.grid();
-  i.fluid = cosim::FluidGridInfo{g.dx, g.dy, g.nx, g.ny, g.x0, g.y0};
+  i.capabilities = {
+      "ghost_fluid", "output", "checkpoint",
+      std::string("flux:") + std::string(thinfsi::fluid::flux_name(setup_.options.flux))};
+  const thinfsi::fluid::Grid& g = solver_.grid();
+  i.fluid = coupling::FluidGridInfo{g.dx, g.dy, g.nx, g.ny, g.x0, g.y0};
   return i;
 }
 
-void CoupledFluid::set_interface(const cosim::InterfaceGeometry& geometry) {
-  const ghost::Rod rod = to_rod(geometry);
+void CoupledFluid::set_interface(const coupling::InterfaceGeometry& geometry) {
+  const thinfsi::ghost::Rod rod = to_rod(geometry);
   if (!ghost_) {
-    ghost_ = std::make_unique<ghost::GhostFluid>(solver_, rod);
+    ghost_ = std::make_unique<thinfsi::ghost::GhostFluid>(solver_, rod);
     solver_.set_stage_hook(ghost_.get());
   } else if (!same_rod(rod, ghost_->rod())) {
     ghost_->move_rod(rod, solver_.state());  // a rod at rest where it was keeps its band
@@ -89,54 +93,55 @@ double CoupledFluid::stable_dt() {
   return solver_.stable_dt();
 }
 
-cosim::Pressures CoupledFluid::pressures(const cosim::PressureQuery& q) {
+coupling::Pressures CoupledFluid::pressures(const coupling::PressureQuery& q) {
   if (!ghost_)
-    throw cosim::ModelError(cosim::ErrorCode::protocol_violation,
-                            "pressure requested before any SET_INTERFACE: the fluid has no rod");
+    throw coupling::ModelError(coupling::ErrorCode::protocol_violation,
+                               "pressure requested before any SET_INTERFACE: the fluid has no rod");
   if (q.points.size() != q.normals.size() || q.points.size() % 2 != 0)
-    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
-                            "pressure request: points and normals must be (x, y) pairs of equal "
-                            "count");
-  cosim::Pressures p;
+    throw coupling::ModelError(coupling::ErrorCode::invalid_argument,
+                               "pressure request: points and normals must be (x, y) pairs of equal "
+                               "count");
+  coupling::Pressures p;
   const std::size_t n = q.points.size() / 2;
   p.p_plus.resize(n), p.p_minus.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const ghost::FacePressures f = ghost_->face_pressures({q.points[2 * k], q.points[2 * k + 1]},
-                                                          {q.normals[2 * k], q.normals[2 * k + 1]});
+    const thinfsi::ghost::FacePressures f = ghost_->face_pressures(
+        {q.points[2 * k], q.points[2 * k + 1]}, {q.normals[2 * k], q.normals[2 * k + 1]});
     p.p_plus[k] = f.p_plus, p.p_minus[k] = f.p_minus;
   }
   return p;
 }
 
-cosim::StepInfo CoupledFluid::advance(double dt) {
+coupling::StepInfo CoupledFluid::advance(double dt) {
   try {
     solver_.step(dt);
-  } catch (const fluid::NonPhysicalState& e) {  // the solver is back at the step's start
-    throw cosim::ModelError(
-        cosim::ErrorCode::model_failure,
+  } catch (const thinfsi::fluid::NonPhysicalState& e) {  // the solver is back at the step's start
+    throw coupling::ModelError(
+        coupling::ErrorCode::model_failure,
         std::string(e.what()) + " (the step is refused; the flow is unchanged)");
   }
   // dt_CFL of the new state rides along (the coordinator then needs no separate query), with the
   // totals and what crossed the domain boundary, for the run's conservation record.
-  cosim::StepInfo info{solver_.time(), solver_.steps(), solver_.last_relative_change(),
-                       solver_.stable_dt()};
-  const fluid::Conserved total = solver_.totals(), out = solver_.last_boundary_outflow();
+  coupling::StepInfo info{solver_.time(), solver_.steps(), solver_.last_relative_change(),
+                          solver_.stable_dt()};
+  const thinfsi::fluid::Conserved total = solver_.totals(), out = solver_.last_boundary_outflow();
   info.totals = {total.rho, total.mu, total.mv, total.E};
   info.boundary_flux = {out.rho, out.mu, out.mv, out.E};
   return info;
 }
 
-std::vector<double> level_set_field(const fluid::Grid& grid, const ghost::GhostFluid* ghost) {
+std::vector<double> level_set_field(const thinfsi::fluid::Grid& grid,
+                                    const thinfsi::ghost::GhostFluid* ghost) {
   std::vector<double> phi(std::size_t(grid.nx) * std::size_t(grid.ny),
                           ghost ? ghost->band().radius() : 1.0);
   if (!ghost) return phi;
-  for (const ghost::BandCell& c : ghost->band().cells())
+  for (const thinfsi::ghost::BandCell& c : ghost->band().cells())
     if (c.i >= 0 && c.i < grid.nx && c.j >= 0 && c.j < grid.ny)
       phi[std::size_t(c.j) * std::size_t(grid.nx) + std::size_t(c.i)] = c.sign * c.phi;
   return phi;
 }
 
-void CoupledFluid::output(const cosim::Output& request) {
+void CoupledFluid::output(const coupling::Output& request) {
   // request.path is a prefix "<dir>/<name>_<index>": the snapshots go into <dir>, numbered.
   if (!snapshots_) {
     const std::filesystem::path prefix(request.path);
@@ -156,7 +161,7 @@ void CoupledFluid::output(const cosim::Output& request) {
   }
   std::vector<double> rod;
   if (ghost_)
-    for (const ghost::Vec2& p : ghost_->rod().points)
+    for (const thinfsi::ghost::Vec2& p : ghost_->rod().points)
       rod.push_back(p.x), rod.push_back(p.y);
   snapshots_->write(solver_, {{"phi", level_set_field(solver_.grid(), ghost_.get())}}, index, rod);
 }
@@ -167,40 +172,40 @@ void CoupledFluid::checkpoint(const std::string& path) {
   std::vector<double> points, velocities;
   double thickness = 0;
   if (ghost_) {
-    for (const ghost::Vec2& p : ghost_->rod().points)
+    for (const thinfsi::ghost::Vec2& p : ghost_->rod().points)
       points.push_back(p.x), points.push_back(p.y);
-    for (const ghost::Vec2& v : ghost_->rod().velocity)
+    for (const thinfsi::ghost::Vec2& v : ghost_->rod().velocity)
       velocities.push_back(v.x), velocities.push_back(v.y);
     thickness = ghost_->rod().thickness;
   }
-  fluid_app::write_checkpoint(
+  thinfsi::fluid_app::write_checkpoint(
       solver_, path,
       {{"rod/points", points}, {"rod/velocities", velocities}, {"rod/thickness", {thickness}}});
 }
 
 // A checkpoint that cannot be used leaves the fluid as it was (read_checkpoint checks the file,
 // its sizes and its checksum before it changes the flow; the rod is checked here, after).
-cosim::StepInfo CoupledFluid::restore(const std::string& path) {
-  const fluid::Field4 flow = solver_.state();
+coupling::StepInfo CoupledFluid::restore(const std::string& path) {
+  const thinfsi::fluid::Field4 flow = solver_.state();
   const double time = solver_.time();
   const long steps = solver_.steps();
   try {
-    const std::vector<std::vector<double>> rod = fluid_app::read_checkpoint(
+    const std::vector<std::vector<double>> rod = thinfsi::fluid_app::read_checkpoint(
         solver_, path, {"rod/points", "rod/velocities", "rod/thickness"});
     if (!rod[0].empty()) {
       if (rod[2].size() != 1)
         throw std::runtime_error(path + ": extra/rod/thickness holds " +
                                  std::to_string(rod[2].size()) + " numbers, not 1");
-      const ghost::Rod r = to_rod({rod[0], rod[1], rod[2][0]});
-      ghost_ = std::make_unique<ghost::GhostFluid>(solver_, r);
+      const thinfsi::ghost::Rod r = to_rod({rod[0], rod[1], rod[2][0]});
+      ghost_ = std::make_unique<thinfsi::ghost::GhostFluid>(solver_, r);
       solver_.set_stage_hook(ghost_.get());
     }
   } catch (const std::exception& e) {
     solver_.state() = flow;
     solver_.set_time(time, steps);
-    throw cosim::ModelError(cosim::ErrorCode::invalid_argument, e.what());
+    throw coupling::ModelError(coupling::ErrorCode::invalid_argument, e.what());
   }
   return {solver_.time(), solver_.steps(), 0.0, solver_.stable_dt()};
 }
 
-}  // namespace fluid_service
+}  // namespace thinfsi::fluid_service

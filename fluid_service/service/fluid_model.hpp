@@ -1,5 +1,6 @@
-// The fluid as a coupling participant: cosim::FluidModel over fluid::Solver and the ghost fluid
-// method. No socket and no protobuf here; fluid_service.cpp puts it behind the protocol.
+// The fluid as a coupling participant: coupling::FluidModel over thinfsi::fluid::Solver and the
+// ghost fluid method. No socket and no protobuf here; fluid_service.cpp puts it behind the
+// protocol.
 #pragma once
 
 #include <memory>
@@ -12,32 +13,33 @@
 #include "ghost/ghost_fluid.hpp"
 #include "snapshot.hpp"
 
-namespace fluid_service {
+namespace thinfsi::fluid_service {
 
-class CoupledFluid final : public thinfsi::cosim::FluidModel {
+class CoupledFluid final : public thinfsi::coupling::FluidModel {
  public:
-  explicit CoupledFluid(const fluid_app::FluidSetup& setup);
+  explicit CoupledFluid(const thinfsi::fluid_app::FluidSetup& setup);
 
-  thinfsi::cosim::SolverInfo info() const override;
-  void set_interface(const thinfsi::cosim::InterfaceGeometry& geometry) override;
+  thinfsi::coupling::SolverInfo info() const override;
+  void set_interface(const thinfsi::coupling::InterfaceGeometry& geometry) override;
   double stable_dt() override;
-  thinfsi::cosim::Pressures pressures(const thinfsi::cosim::PressureQuery& query) override;
-  thinfsi::cosim::StepInfo advance(double dt) override;
-  void output(const thinfsi::cosim::Output& request) override;
+  thinfsi::coupling::Pressures pressures(const thinfsi::coupling::PressureQuery& query) override;
+  thinfsi::coupling::StepInfo advance(double dt) override;
+  void output(const thinfsi::coupling::Output& request) override;
   void checkpoint(const std::string& path) override;
-  thinfsi::cosim::StepInfo restore(const std::string& path) override;
+  thinfsi::coupling::StepInfo restore(const std::string& path) override;
 
-  const fluid::Solver& solver() const { return solver_; }
-  const ghost::GhostFluid* ghost() const { return ghost_.get(); }
+  const thinfsi::fluid::Solver& solver() const { return solver_; }
+  const thinfsi::ghost::GhostFluid* ghost() const { return ghost_.get(); }
 
  private:
-  fluid_app::FluidSetup setup_;
-  fluid::Solver solver_;
-  std::unique_ptr<ghost::GhostFluid> ghost_;
-  std::optional<fluid_app::SnapshotSeries> snapshots_;
+  thinfsi::fluid_app::FluidSetup setup_;
+  thinfsi::fluid::Solver solver_;
+  std::unique_ptr<thinfsi::ghost::GhostFluid> ghost_;
+  std::optional<thinfsi::fluid_app::SnapshotSeries> snapshots_;
 };
 
 // The level set of the current band for output: phi in band cells, +band radius elsewhere.
-std::vector<double> level_set_field(const fluid::Grid& grid, const ghost::GhostFluid* ghost);
+std::vector<double> level_set_field(const thinfsi::fluid::Grid& grid,
+                                    const thinfsi::ghost::GhostFluid* ghost);
 
-}  // namespace fluid_service
+}  // namespace thinfsi::fluid_service

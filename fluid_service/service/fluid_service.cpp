@@ -22,12 +22,12 @@ int main(int argc, char** argv) {
   // Idle OpenMP threads sleep unless the environment says otherwise (a new execution when it
   // does not: libgomp reads its settings before main()).
   thinfsi::common::wait_passively_unless_set(argv);
-  namespace cosim = thinfsi::cosim;
+  namespace coupling = thinfsi::coupling;
   CLI::App app{
       "The fluid of a coupled case (thinfsi.CoupledCase) behind the coupling protocol "
       "(docs/protocol.md): binds the endpoint, serves until SHUTDOWN, SIGINT or SIGTERM.",
       "fluid_service"};
-  common::cli::standard(app);
+  thinfsi::common::cli::standard(app);
   std::string case_path;
   std::vector<std::string> overrides;
   int threads = -1;
@@ -38,17 +38,17 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads,
                  "OpenMP threads (default: the case's; 0: the CPUs other programs leave free)")
       ->type_name("N")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
-  cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
-  std::unique_ptr<fluid_service::CoupledFluid> model;
+  coupling::ServiceCommandLine args = coupling::parse_service_command_line(app, argc, argv);
+  std::unique_ptr<thinfsi::fluid_service::CoupledFluid> model;
   try {
     thinfsi::CoupledCase c;
-    common::load_text_proto(case_path, c);
+    thinfsi::common::load_text_proto(case_path, c);
     for (const auto& o : overrides)
-      common::apply_override(c, o);
-    args.case_digest = common::case_digest(c);  // compared in the handshake
-    fluid_app::FluidSetup setup = fluid_app::fluid_setup_from(c, case_path);
+      thinfsi::common::apply_override(c, o);
+    args.case_digest = thinfsi::common::case_digest(c);  // compared in the handshake
+    thinfsi::fluid_app::FluidSetup setup = thinfsi::fluid_app::fluid_setup_from(c, case_path);
     if (threads >= 0) setup.options.threads = threads;
     if (setup.options.threads == 0) {
       const thinfsi::common::ThreadChoice choice = thinfsi::common::default_threads();
@@ -57,10 +57,10 @@ int main(int argc, char** argv) {
                 << (choice.threads == 1 ? "" : "s") << " (" << choice.reason
                 << "; --threads N or OMP_NUM_THREADS=N to choose)\n";
     }
-    model = std::make_unique<fluid_service::CoupledFluid>(setup);
+    model = std::make_unique<thinfsi::fluid_service::CoupledFluid>(setup);
   } catch (const std::exception& e) {
     std::cerr << "fluid_service: " << e.what() << "\n";
     return 2;
   }
-  return cosim::run_service(*model, args);
+  return coupling::run_service(*model, args);
 }

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 const char* side_name(int side) {
@@ -94,4 +94,4 @@ void fill_halo(const Boundaries& bc, const Gas& gas, Field4& U) {
   }
 }
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 // theta(beta) of the theta-beta-M relation.
@@ -200,4 +200,4 @@ double piston_shock_speed(double up, double c0, double gamma) {
   return a + std::sqrt(a * a + c0 * c0);
 }
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 std::string describe(const Primitive& w) {
@@ -38,4 +38,4 @@ ExactRiemann::ExactRiemann(const Primitive& left, const Primitive& right, const 
   }
 }
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

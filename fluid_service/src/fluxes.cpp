@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 std::string_view flux_name(FluxKind kind) {
   const auto i = static_cast<std::size_t>(kind);
@@ -31,4 +31,4 @@ std::string flux_names() {
   return s;
 }
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

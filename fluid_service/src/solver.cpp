@@ -20,7 +20,7 @@
 #include "fluid/fluxes.hpp"
 #include "fluid/muscl.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 using Row4 = std::array<std::vector<double>, 4>;
@@ -414,4 +414,4 @@ Conserved Solver::stencil_flux(const Primitive& s0, const Primitive& s1, const P
   return face_flux(f.left, f.right);
 }
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

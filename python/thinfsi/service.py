@@ -145,7 +145,7 @@ class StructureService:
                     request.ParseFromString(frames[0])
             except Exception:  # DecodeError, that warning, ...
                 return self.error(pb.ERROR_MALFORMED, f"{len(frames[0])} bytes that do not parse "
-                                  "as a thinfsi.coupling.Envelope")
+                                  "as a thinfsi.wire.Envelope")
             return self.checked(request)
         except Exception as e:  # a fault in this service: reported, and the service goes on
             return self.error(pb.ERROR_MODEL_FAILURE, f"{self.origin()} failed on this request: "

@@ -1,4 +1,4 @@
-// Case messages -> rod::RodParams and the run's settings, with every check (rod_case.hpp).
+// Case messages -> thinfsi::rod::RodParams and the run's settings, with every check (rod_case.hpp).
 #include "rod_case.hpp"
 
 #include <cmath>
@@ -8,11 +8,11 @@
 #include "coupled_case.pb.h"
 #include "rod_case.pb.h"
 
-namespace rod_app {
+namespace thinfsi::rod_app {
 
 namespace {
 
-using common::CaseError;
+using thinfsi::common::CaseError;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -46,7 +46,7 @@ class Checker {
   std::string origin_, prefix_;
 };
 
-rod::Vec2 point(const thinfsi::RodCase::Point& p) {
+thinfsi::rod::Vec2 point(const thinfsi::RodCase::Point& p) {
   return {p.x(), p.y()};
 }
 
@@ -55,9 +55,9 @@ rod::Vec2 point(const thinfsi::RodCase::Point& p) {
 // geometry, supports, newmark (all but dt and end_time) and quadrature_points_per_element.
 // `records`: how many records a standalone run keeps in memory (0 in a coupled run).
 template <class Message>
-rod::RodParams rod_params_from(const Message& c, const Checker& check, double records) {
-  common::require_finite(c, check.origin(), check.prefix());
-  rod::RodParams params;
+thinfsi::rod::RodParams rod_params_from(const Message& c, const Checker& check, double records) {
+  thinfsi::common::require_finite(c, check.origin(), check.prefix());
+  thinfsi::rod::RodParams params;
   check.positive(c.material().youngs_modulus(), "material.youngs_modulus",
                  "Young's modulus in Pa, e.g. 6.0e9");
   check.positive(c.material().density(), "material.density", "density in kg/m^3, e.g. 1000");
@@ -71,28 +71,29 @@ rod::RodParams rod_params_from(const Message& c, const Checker& check, double re
 
   // The memory before the nodes are made: the rod and, in a standalone run, its records.
   auto memory = [&](long nodes) {
-    std::vector<common::MemoryPart> parts{rod_memory(nodes)};
+    std::vector<thinfsi::common::MemoryPart> parts{rod_memory(nodes)};
     if (records > 0) parts.push_back(rod_records_memory(nodes, records));
-    common::require_memory(parts, common::available_memory_bytes(), check.origin());
+    thinfsi::common::require_memory(parts, thinfsi::common::available_memory_bytes(),
+                                    check.origin());
   };
   const auto& g = c.geometry();
   if (g.has_straight()) {
     const auto& st = g.straight();
     check.require(st.n_elements() >= 1, "geometry.straight.n_elements",
                   std::to_string(st.n_elements()), "must be >= 1");
-    const rod::Vec2 a = point(st.start()), b = point(st.end());
+    const thinfsi::rod::Vec2 a = point(st.start()), b = point(st.end());
     check.require(std::hypot(b.x - a.x, b.y - a.y) > 0, "geometry.straight.end", pair(b.x, b.y),
                   "must differ from geometry.straight.start");
     memory(st.n_elements() + 1L);
-    params.nodes = rod::straight_nodes(a, b, st.n_elements());
+    params.nodes = thinfsi::rod::straight_nodes(a, b, st.n_elements());
   } else if (g.has_polyline()) {
     const auto& pl = g.polyline();
     check.require(pl.points_size() >= 2, "geometry.polyline.points",
                   std::to_string(pl.points_size()) + " points", "give at least 2 points");
     for (int i = 0; i < pl.points_size(); ++i) {
-      const rod::Vec2 p = point(pl.points(i));
+      const thinfsi::rod::Vec2 p = point(pl.points(i));
       if (i > 0) {
-        const rod::Vec2 q = params.nodes.back();
+        const thinfsi::rod::Vec2 q = params.nodes.back();
         check.require(std::hypot(p.x - q.x, p.y - q.y) > 0,
                       "geometry.polyline.points[" + std::to_string(i) + "]", pair(p.x, p.y),
                       "repeats the previous point; remove it");
@@ -141,8 +142,8 @@ rod::RodParams rod_params_from(const Message& c, const Checker& check, double re
   params.quadrature_points_per_element = qp > 0 ? qp : 2;
 
   try {
-    rod::Rod probe(params);  // the library's own checks (coincident nodes, ...)
-  } catch (const rod::Error& e) {
+    thinfsi::rod::Rod probe(params);  // the library's own checks (coincident nodes, ...)
+  } catch (const thinfsi::rod::Error& e) {
     throw CaseError(check.origin() + ": " + e.what());
   }
   return params;
@@ -151,11 +152,11 @@ rod::RodParams rod_params_from(const Message& c, const Checker& check, double re
 RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
                  const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides)
-    common::apply_override(c, o);
+    thinfsi::common::apply_override(c, o);
   const Checker check(origin, "");
   RodSetup s;
   s.name = c.name();
-  s.case_text = common::to_text(c);
+  s.case_text = thinfsi::common::to_text(c);
 
   const auto& nw = c.newmark();
   const bool records_known = c.output().interval() >= 1 && nw.dt() > 0 && nw.end_time() >= nw.dt();
@@ -191,33 +192,33 @@ RodSetup convert(thinfsi::RodCase& c, const std::string& origin,
 
 }  // namespace
 
-common::MemoryPart rod_memory(long nodes) {
+thinfsi::common::MemoryPart rod_memory(long nodes) {
   return {"rod: " + std::to_string(kRodBytesPerNode) + " bytes per node x " +
               std::to_string(nodes) + " nodes",
           double(kRodBytesPerNode) * double(nodes)};
 }
 
-common::MemoryPart rod_records_memory(long nodes, double records) {
+thinfsi::common::MemoryPart rod_records_memory(long nodes, double records) {
   std::ostringstream what;
   what << "records: 48 bytes per node x " << nodes << " nodes x " << records << " records";
   return {what.str(), 48.0 * double(nodes) * records};
 }
 
-rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin) {
+thinfsi::rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin) {
   return rod_params_from(c.structure(), Checker(origin, "structure."), 0);
 }
 
 RodSetup load_rod_case(const std::string& path, const std::vector<std::string>& overrides) {
   thinfsi::RodCase c;
-  common::load_text_proto(path, c);
+  thinfsi::common::load_text_proto(path, c);
   return convert(c, path, overrides);
 }
 
 RodSetup parse_rod_case(const std::string& text, const std::string& origin,
                         const std::vector<std::string>& overrides) {
   thinfsi::RodCase c;
-  common::parse_text_proto(text, origin, c);
+  thinfsi::common::parse_text_proto(text, origin, c);
   return convert(c, origin, overrides);
 }
 
-}  // namespace rod_app
+}  // namespace thinfsi::rod_app

@@ -2,7 +2,7 @@
 // (proto/coupled_case.proto), to the values the rod library takes.
 //
 // Everything is checked here, before anything runs: a value out of range is refused with the case
-// file, the key, the value and what would be accepted (common::CaseError).
+// file, the key, the value and what would be accepted (thinfsi::common::CaseError).
 #pragma once
 
 #include <string>
@@ -15,11 +15,11 @@ namespace thinfsi {
 class CoupledCase;
 }
 
-namespace rod_app {
+namespace thinfsi::rod_app {
 
 struct PrescribedLoad {
   double pressure_difference = 0;  // p_minus - p_plus [Pa]
-  rod::Vec2 tip_force;             // [N]
+  thinfsi::rod::Vec2 tip_force;    // [N]
   double tip_moment = 0;           // [N m]
   double ramp_time = 0;            // [s]
   double factor(double t) const { return ramp_time > 0 ? std::min(1.0, t / ramp_time) : 1.0; }
@@ -27,7 +27,7 @@ struct PrescribedLoad {
 
 struct RodSetup {
   std::string name;
-  rod::RodParams params;
+  thinfsi::rod::RodParams params;
   double dt = 0, end_time = 0;
   PrescribedLoad load;
   std::string output_path;
@@ -45,15 +45,15 @@ RodSetup parse_rod_case(const std::string& text, const std::string& origin,
 // The rod of a coupled case (its `structure` part), built from its messages by the same checks
 // with the same messages, its keys named from the coupled case ("structure.material.density").
 // The time step and the end come from the coordinator.
-rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin);
+thinfsi::rod::RodParams rod_params_of(const thinfsi::CoupledCase& c, const std::string& origin);
 
 // The memory a rod of `nodes` nodes takes in a run (docs/reliability.md, "Bad inputs"): its
 // state, the work vectors of the Newton solve and the banded tangent with its factors, all
 // proportional to the number of dofs (3 per node); measured 1.4 kB per node.
 inline constexpr long kRodBytesPerNode = 2000;
-common::MemoryPart rod_memory(long nodes);
+thinfsi::common::MemoryPart rod_memory(long nodes);
 // A standalone run keeps every record (positions and velocities, 6 doubles per node) until the
 // end.
-common::MemoryPart rod_records_memory(long nodes, double records);
+thinfsi::common::MemoryPart rod_records_memory(long nodes, double records);
 
-}  // namespace rod_app
+}  // namespace thinfsi::rod_app

@@ -30,7 +30,7 @@ Args parse(int argc, char** argv) {
       "The standalone rod: runs a case (thinfsi.RodCase, text format) with its prescribed "
       "load and writes HDF5 (docs/rod.md, \"Standalone run\").",
       "structure_run"};
-  common::cli::standard(app);
+  thinfsi::common::cli::standard(app);
   app.add_option("case", a.case_path, "The case file")->required()->type_name("CASE.textproto");
   app.add_option("--set", a.overrides, "Override a case key (repeatable)")
       ->type_name("KEY=VALUE")
@@ -40,14 +40,14 @@ Args parse(int argc, char** argv) {
   app.footer(
       "Exit status: 0 done, 2 bad input, 3 Newton-Raphson failed (the file then holds the steps so "
       "far and the attribute status = \"failed: ...\").");
-  common::cli::parse(app, argc, argv);
+  thinfsi::common::cli::parse(app, argc, argv);
   return a;
 }
 
 struct Record {
   std::vector<double> time, x, v, kinetic, membrane, bending;
   std::vector<long long> iterations;
-  void add(const rod::Rod& rod, int its) {
+  void add(const thinfsi::rod::Rod& rod, int its) {
     time.push_back(rod.time());
     x.insert(x.end(), rod.positions().begin(), rod.positions().end());
     v.insert(v.end(), rod.velocities().begin(), rod.velocities().end());
@@ -58,9 +58,9 @@ struct Record {
   }
 };
 
-void write(const rod_app::RodSetup& s, const rod::Rod& rod, const Record& r,
+void write(const thinfsi::rod_app::RodSetup& s, const thinfsi::rod::Rod& rod, const Record& r,
            const std::string& status) {
-  common::H5Writer h5(s.output_path);
+  thinfsi::common::H5Writer h5(s.output_path);
   const size_t n = r.time.size(), nodes = size_t(rod.num_nodes());
   h5.write("time", r.time, {n});
   h5.write("positions", r.x, {n, nodes, 3});  // x, y, theta of each node
@@ -70,7 +70,7 @@ void write(const rod_app::RodSetup& s, const rod::Rod& rod, const Record& r,
   h5.write("energy/bending", r.bending, {n});
   h5.write_int("newton_iterations", r.iterations, {n});
   std::vector<double> ref;
-  for (const rod::Vec2& p : s.params.nodes)
+  for (const thinfsi::rod::Vec2& p : s.params.nodes)
     ref.push_back(p.x), ref.push_back(p.y);
   h5.write("reference", ref, {nodes, 2});
   h5.write_attr("/", "case", s.case_text);
@@ -91,15 +91,15 @@ int main(int argc, char** argv) {
     a.overrides.push_back("output.path=\"" + quoted + "\"");
   }
 
-  rod_app::RodSetup s;
+  thinfsi::rod_app::RodSetup s;
   try {
-    s = rod_app::load_rod_case(a.case_path, a.overrides);
+    s = thinfsi::rod_app::load_rod_case(a.case_path, a.overrides);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "structure_run: %s\n", e.what());
     return 2;
   }
 
-  rod::Rod rod(s.params);
+  thinfsi::rod::Rod rod(s.params);
   const int nq = rod.num_quadrature_points(), nd = rod.num_dofs();
   std::vector<double> p_plus(nq, 0.0), p_minus(nq, 0.0), nodal(nd, 0.0);
   auto apply_load = [&](double t) {  // the load at the start of the step, held over it
@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
     int its = 0;
     try {
       its = rod.advance(std::min(s.dt, s.end_time - rod.time())).iterations;
-    } catch (const rod::ConvergenceError& e) {
+    } catch (const thinfsi::rod::ConvergenceError& e) {
       status = std::string("failed: ") + e.what();
       std::fprintf(stderr, "structure_run: %s\n", e.what());
       break;

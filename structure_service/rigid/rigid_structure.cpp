@@ -12,7 +12,7 @@
 #include <thread>
 #include <utility>
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 // Two-point Gauss-Legendre on [0, 1]: nodes 1/2 -+ 1/(2 sqrt 3), weights 1/2.
@@ -180,4 +180,4 @@ StepInfo RigidStructure::restore(const std::string& path) {
   return {time_, step_, 0.0};
 }
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -9,7 +9,7 @@
 
 #include "coupling/models.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 struct RigidStructureSpec {
   std::vector<double> points;        // the polyline x0, y0, x1, y1, ... [m]
@@ -48,4 +48,4 @@ class RigidStructure : public StructureModel {
   double external_work_ = 0.0;
 };
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

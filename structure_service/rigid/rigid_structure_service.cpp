@@ -13,13 +13,13 @@
 #include "rigid_structure.hpp"
 
 int main(int argc, char** argv) {
-  namespace cosim = thinfsi::cosim;
+  namespace coupling = thinfsi::coupling;
   CLI::App app{
       "A rigid polyline with a prescribed constant velocity behind the coupling protocol "
       "(docs/protocol.md).",
       "rigid_structure_service"};
-  common::cli::standard(app);
-  cosim::RigidStructureSpec spec;
+  thinfsi::common::cli::standard(app);
+  coupling::RigidStructureSpec spec;
   std::vector<double> line, velocity;
   int nodes = 2;
   app.add_option("--points", spec.points, "The polyline's nodes [m]")
@@ -34,32 +34,34 @@ int main(int argc, char** argv) {
                           ->excludes("--points");
   app.add_option("--nodes", nodes, "Nodes on the --line")
       ->needs(line_option)
-      ->check(common::cli::at_least(2));
+      ->check(thinfsi::common::cli::at_least(2));
   app.add_option("--velocity", velocity, "Constant velocity [m/s]")
       ->type_name("vx,vy")
       ->delimiter(',')
       ->expected(2)
       ->allow_extra_args(false);
-  app.add_option("--thickness", spec.thickness, "h_s [m]")->check(common::cli::at_least(0));
+  app.add_option("--thickness", spec.thickness, "h_s [m]")
+      ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--mass-per-length", spec.mass_per_length, "For the kinetic energy [kg/m]")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--name", spec.name, "The name the service gives in its HELLO");
   app.add_option("--advance-delay", spec.advance_delay, "Seconds of sleep per advance (tests)")
-      ->check(common::cli::at_least(0));
+      ->check(thinfsi::common::cli::at_least(0));
   app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
-  const cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
-  if (!line.empty()) spec.points = cosim::straight_line(line[0], line[1], line[2], line[3], nodes);
+  const coupling::ServiceCommandLine args = coupling::parse_service_command_line(app, argc, argv);
+  if (!line.empty())
+    spec.points = coupling::straight_line(line[0], line[1], line[2], line[3], nodes);
   if (spec.points.empty())
-    common::cli::fail(app,
-                      "give the structure with --points x0,y0,x1,y1,... or --line "
-                      "x0,y0,x1,y1 --nodes N");
+    thinfsi::common::cli::fail(app,
+                               "give the structure with --points x0,y0,x1,y1,... or --line "
+                               "x0,y0,x1,y1 --nodes N");
   if (spec.points.size() < 4 || spec.points.size() % 2 != 0)
-    common::cli::fail(app, "--points needs pairs x,y of at least two nodes; got " +
-                               std::to_string(spec.points.size()) + " numbers");
+    thinfsi::common::cli::fail(app, "--points needs pairs x,y of at least two nodes; got " +
+                                        std::to_string(spec.points.size()) + " numbers");
   if (!velocity.empty()) spec.velocity = {velocity[0], velocity[1]};
   try {
-    cosim::RigidStructure model(spec);
-    return cosim::run_service(model, args);
+    coupling::RigidStructure model(spec);
+    return coupling::run_service(model, args);
   } catch (const std::exception& e) {
     std::cerr << "rigid_structure_service: " << e.what() << std::endl;
     return 2;

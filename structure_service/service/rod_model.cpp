@@ -9,36 +9,36 @@
 
 #include "common/h5.hpp"
 
-namespace structure_service {
-namespace cosim = thinfsi::cosim;
+namespace thinfsi::structure_service {
+namespace coupling = thinfsi::coupling;
 
-CoupledRod::CoupledRod(rod::RodParams params)
+CoupledRod::CoupledRod(thinfsi::rod::RodParams params)
     : rod_(std::move(params)), previous_load_(Eigen::VectorXd::Zero(3 * rod_.num_nodes())) {}
 
-cosim::SolverInfo CoupledRod::info() const {
-  cosim::SolverInfo i;
-  i.role = cosim::Role::structure;
+coupling::SolverInfo CoupledRod::info() const {
+  coupling::SolverInfo i;
+  i.role = coupling::Role::structure;
   i.name = "thinfsi-rod";
   i.version = "0.1.0";
   i.capabilities = {"newmark", "output", "checkpoint"};
-  i.structure = cosim::StructureInfo{rod_.num_nodes(), rod_.params().section.thickness};
+  i.structure = coupling::StructureInfo{rod_.num_nodes(), rod_.params().section.thickness};
   return i;
 }
 
-cosim::InterfaceGeometry CoupledRod::interface() const {
-  const rod::InterfaceGeometry g = rod_.interface();
-  cosim::InterfaceGeometry out;
-  for (const rod::Vec2& p : g.points)
+coupling::InterfaceGeometry CoupledRod::interface() const {
+  const thinfsi::rod::InterfaceGeometry g = rod_.interface();
+  coupling::InterfaceGeometry out;
+  for (const thinfsi::rod::Vec2& p : g.points)
     out.points.push_back(p.x), out.points.push_back(p.y);
-  for (const rod::Vec2& v : g.velocities)
+  for (const thinfsi::rod::Vec2& v : g.velocities)
     out.velocities.push_back(v.x), out.velocities.push_back(v.y);
   out.thickness = g.thickness;
   return out;
 }
 
-cosim::Quadrature CoupledRod::quadrature() const {
-  cosim::Quadrature q;
-  for (const rod::QuadraturePoint& p : rod_.quadrature_points()) {
+coupling::Quadrature CoupledRod::quadrature() const {
+  coupling::Quadrature q;
+  for (const thinfsi::rod::QuadraturePoint& p : rod_.quadrature_points()) {
     q.points.push_back(p.x.x), q.points.push_back(p.x.y);
     q.normals.push_back(p.n.x), q.normals.push_back(p.n.y);
     q.weights.push_back(p.weight);
@@ -46,19 +46,19 @@ cosim::Quadrature CoupledRod::quadrature() const {
   return q;
 }
 
-void CoupledRod::set_pressures(const cosim::Pressures& p) {
+void CoupledRod::set_pressures(const coupling::Pressures& p) {
   if (p.p_plus.size() != std::size_t(rod_.num_quadrature_points()) ||
       p.p_minus.size() != p.p_plus.size())
-    throw cosim::ModelError(cosim::ErrorCode::invalid_argument,
-                            "pressures: the rod has " +
-                                std::to_string(rod_.num_quadrature_points()) +
-                                " quadrature points, got " + std::to_string(p.p_plus.size()) +
-                                " p_plus and " + std::to_string(p.p_minus.size()) + " p_minus");
+    throw coupling::ModelError(coupling::ErrorCode::invalid_argument,
+                               "pressures: the rod has " +
+                                   std::to_string(rod_.num_quadrature_points()) +
+                                   " quadrature points, got " + std::to_string(p.p_plus.size()) +
+                                   " p_plus and " + std::to_string(p.p_minus.size()) + " p_minus");
   rod_.set_face_pressures(p.p_plus, p.p_minus);
   pressures_ = p;
 }
 
-cosim::StepInfo CoupledRod::advance(double dt) {
+coupling::StepInfo CoupledRod::advance(double dt) {
   // Work of the load over the step as the Newmark scheme applies it: a_n balances the previous
   // step's load F_n-1 and a_n+1 this step's F_n (both on the configuration where the pressures
   // were sampled), weighted as the velocity update weighs a_n and a_n+1:
@@ -71,7 +71,7 @@ cosim::StepInfo CoupledRod::advance(double dt) {
   try {
     rod_.advance(dt);
   } catch (const std::exception& e) {
-    throw cosim::ModelError(cosim::ErrorCode::model_failure, e.what());
+    throw coupling::ModelError(coupling::ErrorCode::model_failure, e.what());
   }
   const auto x1 = rod_.positions();
   for (std::size_t k = 0; k < x0.size(); ++k) {
@@ -80,17 +80,17 @@ cosim::StepInfo CoupledRod::advance(double dt) {
   }
   previous_load_ = f;
   ++steps_;
-  cosim::StepInfo info{rod_.time(), steps_};
+  coupling::StepInfo info{rod_.time(), steps_};
   info.iterations = rod_.last_report().iterations;
   return info;
 }
 
-cosim::Energies CoupledRod::energies() const {
+coupling::Energies CoupledRod::energies() const {
   const double membrane = rod_.membrane_energy(), bending = rod_.bending_energy();
   return {rod_.kinetic_energy(), membrane + bending, external_work_, membrane, bending};
 }
 
-void CoupledRod::output(const cosim::Output& request) {
+void CoupledRod::output(const coupling::Output& request) {
   const auto x = rod_.positions(), v = rod_.velocities();
   const int nodes = rod_.num_nodes();
   // CSV, one row per node: x, y, theta, vx, vy, omega (read by scripts/plot_run.py).
@@ -116,7 +116,7 @@ void CoupledRod::output(const cosim::Output& request) {
   std::filesystem::rename(csv + ".partial", csv);
   // HDF5: the same plus the axial force of each element, N = E A ln(l / L), and the two face
   // pressures at the quadrature points of the last load (docs/output.md).
-  common::H5Writer h5(request.path + ".structure.h5");
+  thinfsi::common::H5Writer h5(request.path + ".structure.h5");
   std::vector<double> pos, rot, vel, omega;
   for (int a = 0; a < nodes; ++a) {
     const std::size_t k = 3 * std::size_t(a);
@@ -135,7 +135,7 @@ void CoupledRod::output(const cosim::Output& request) {
   h5.write("rod/velocities", vel, {n, 2});
   h5.write("rod/angular_velocities", omega, {n});
   h5.write("rod/axial_force", axial, {axial.size()});
-  const cosim::Quadrature q = quadrature();
+  const coupling::Quadrature q = quadrature();
   h5.write("rod/quadrature_points", q.points, {q.points.size() / 2, 2});
   h5.write("rod/p_plus", pressures_.p_plus, {pressures_.p_plus.size()});
   h5.write("rod/p_minus", pressures_.p_minus, {pressures_.p_minus.size()});
@@ -145,7 +145,7 @@ void CoupledRod::output(const cosim::Output& request) {
 }
 
 void CoupledRod::checkpoint(const std::string& path) {
-  common::H5Writer h5(path);
+  thinfsi::common::H5Writer h5(path);
   const std::vector<double> s = rod_.save_state();
   h5.write("rod/state", s, {s.size()});
   h5.write_int("rod/step", {steps_}, {1});
@@ -159,9 +159,9 @@ void CoupledRod::checkpoint(const std::string& path) {
 
 // Everything is read and checked before anything changes: a refused RESTORE leaves the rod as
 // it was.
-cosim::StepInfo CoupledRod::restore(const std::string& path) {
+coupling::StepInfo CoupledRod::restore(const std::string& path) {
   try {
-    const common::H5Reader h5(path);
+    const thinfsi::common::H5Reader h5(path);
     const std::vector<double> state = h5.read("rod/state");
     const std::vector<long long> step = h5.read_int("rod/step");
     const std::vector<double> work = h5.read("rod/external_work");
@@ -181,16 +181,16 @@ cosim::StepInfo CoupledRod::restore(const std::string& path) {
         if (!std::isfinite(x))
           throw std::runtime_error(path + ": a value is not finite (" + std::to_string(x) +
                                    "); the checkpoint is damaged");
-    rod::Rod restored = rod_;
+    thinfsi::rod::Rod restored = rod_;
     restored.restore_state(state);  // checks the state's size against the rod's
     rod_ = std::move(restored);
     steps_ = step[0];
     external_work_ = work[0];
     previous_load_ = Eigen::Map<const Eigen::VectorXd>(load.data(), Eigen::Index(load.size()));
   } catch (const std::exception& e) {
-    throw cosim::ModelError(cosim::ErrorCode::invalid_argument, e.what());
+    throw coupling::ModelError(coupling::ErrorCode::invalid_argument, e.what());
   }
   return {rod_.time(), steps_, 0.0};
 }
 
-}  // namespace structure_service
+}  // namespace thinfsi::structure_service

@@ -1,5 +1,5 @@
-// The rod as a coupling participant: cosim::StructureModel over rod::Rod. No socket and no
-// protobuf here; structure_service.cpp puts it behind the protocol.
+// The rod as a coupling participant: coupling::StructureModel over thinfsi::rod::Rod. No socket and
+// no protobuf here; structure_service.cpp puts it behind the protocol.
 #pragma once
 
 #include <string>
@@ -9,33 +9,33 @@
 #include "rod/rod.hpp"
 #include "rod_case.hpp"
 
-namespace structure_service {
+namespace thinfsi::structure_service {
 
 // The rod of a coupled case (rod_case.hpp, the one place that converts case messages).
-using rod_app::rod_params_of;
+using thinfsi::rod_app::rod_params_of;
 
-class CoupledRod final : public thinfsi::cosim::StructureModel {
+class CoupledRod final : public thinfsi::coupling::StructureModel {
  public:
-  explicit CoupledRod(rod::RodParams params);
+  explicit CoupledRod(thinfsi::rod::RodParams params);
 
-  thinfsi::cosim::SolverInfo info() const override;
-  thinfsi::cosim::InterfaceGeometry interface() const override;
-  thinfsi::cosim::Quadrature quadrature() const override;
-  void set_pressures(const thinfsi::cosim::Pressures& pressures) override;
-  thinfsi::cosim::StepInfo advance(double dt) override;
-  thinfsi::cosim::Energies energies() const override;
-  void output(const thinfsi::cosim::Output& request) override;
+  thinfsi::coupling::SolverInfo info() const override;
+  thinfsi::coupling::InterfaceGeometry interface() const override;
+  thinfsi::coupling::Quadrature quadrature() const override;
+  void set_pressures(const thinfsi::coupling::Pressures& pressures) override;
+  thinfsi::coupling::StepInfo advance(double dt) override;
+  thinfsi::coupling::Energies energies() const override;
+  void output(const thinfsi::coupling::Output& request) override;
   void checkpoint(const std::string& path) override;
-  thinfsi::cosim::StepInfo restore(const std::string& path) override;
+  thinfsi::coupling::StepInfo restore(const std::string& path) override;
 
-  const rod::Rod& rod() const { return rod_; }
+  const thinfsi::rod::Rod& rod() const { return rod_; }
 
  private:
-  rod::Rod rod_;
+  thinfsi::rod::Rod rod_;
   std::int64_t steps_ = 0;
   double external_work_ = 0;       // work of the face pressures on the rod, summed over the steps
   Eigen::VectorXd previous_load_;  // the load of the last step (zero before the first)
-  thinfsi::cosim::Pressures pressures_;  // the last load
+  thinfsi::coupling::Pressures pressures_;  // the last load
 };
 
-}  // namespace structure_service
+}  // namespace thinfsi::structure_service

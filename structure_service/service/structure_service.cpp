@@ -17,12 +17,12 @@
 #include "rod_model.hpp"
 
 int main(int argc, char** argv) {
-  namespace cosim = thinfsi::cosim;
+  namespace coupling = thinfsi::coupling;
   CLI::App app{
       "The rod of a coupled case (thinfsi.CoupledCase) behind the coupling protocol "
       "(docs/protocol.md): binds the endpoint, serves until SHUTDOWN, SIGINT or SIGTERM.",
       "structure_service"};
-  common::cli::standard(app);
+  thinfsi::common::cli::standard(app);
   std::string case_path;
   std::vector<std::string> overrides;
   app.add_option("--case", case_path, "The coupled case")->required()->type_name("CASE.textproto");
@@ -30,19 +30,19 @@ int main(int argc, char** argv) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   app.footer("Exit status: 0 stopped cleanly, 1 failed while serving, 2 bad input.");
-  cosim::ServiceCommandLine args = cosim::parse_service_command_line(app, argc, argv);
-  std::unique_ptr<structure_service::CoupledRod> model;
+  coupling::ServiceCommandLine args = coupling::parse_service_command_line(app, argc, argv);
+  std::unique_ptr<thinfsi::structure_service::CoupledRod> model;
   try {
     thinfsi::CoupledCase c;
-    common::load_text_proto(case_path, c);
+    thinfsi::common::load_text_proto(case_path, c);
     for (const auto& o : overrides)
-      common::apply_override(c, o);
-    args.case_digest = common::case_digest(c);  // compared in the handshake
-    model = std::make_unique<structure_service::CoupledRod>(
-        structure_service::rod_params_of(c, case_path));
+      thinfsi::common::apply_override(c, o);
+    args.case_digest = thinfsi::common::case_digest(c);  // compared in the handshake
+    model = std::make_unique<thinfsi::structure_service::CoupledRod>(
+        thinfsi::structure_service::rod_params_of(c, case_path));
   } catch (const std::exception& e) {
     std::cerr << "structure_service: " << e.what() << "\n";
     return 2;
   }
-  return cosim::run_service(*model, args);
+  return coupling::run_service(*model, args);
 }

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <utility>
 
-namespace rod {
+namespace thinfsi::rod {
 
 BandedMatrix::BandedMatrix(int n, int kl, int ku)
     : n_(n),
@@ -139,9 +139,8 @@ void BandedMatrix::solve(std::span<double> b) const {
   }
 }
 
-}  // namespace rod
-
-namespace rod {
+}  // namespace thinfsi::rod
+namespace thinfsi::rod {
 
 namespace {
 
@@ -219,4 +218,4 @@ void BlockTridiagonal3::solve(std::span<double> b) const {
   }
 }
 
-}  // namespace rod
+}  // namespace thinfsi::rod

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace rod {
+namespace thinfsi::rod {
 
 ElementKinematics element_kinematics(const ElementRef& ref, const Vec6& q) {
   ElementKinematics k;
@@ -107,4 +107,4 @@ ElementKinematics element_force_tangent(const ElementRef& ref, const Vec6& q, Ve
   return k;
 }
 
-}  // namespace rod
+}  // namespace thinfsi::rod

@@ -1,7 +1,7 @@
 // The interface reported to the fluid (see interface.hpp).
 #include "rod/interface.hpp"
 
-namespace rod {
+namespace thinfsi::rod {
 
 InterfaceGeometry interface_geometry(std::span<const ElementRef> elements,
                                      std::span<const double> q, std::span<const double> v,
@@ -34,4 +34,4 @@ InterfaceGeometry interface_geometry(std::span<const ElementRef> elements,
   return g;
 }
 
-}  // namespace rod
+}  // namespace thinfsi::rod

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-namespace rod {
+namespace thinfsi::rod {
 
 GaussRule gauss_rule(int points) {
   GaussRule r;
@@ -81,4 +81,4 @@ void add_pressure_forces(const ElementKinematics& k, const GaussRule& rule,
   f[5] += m2;
 }
 
-}  // namespace rod
+}  // namespace thinfsi::rod

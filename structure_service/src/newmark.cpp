@@ -8,7 +8,7 @@
 
 #include "rod/rod.hpp"
 
-namespace rod {
+namespace thinfsi::rod {
 
 namespace {
 
@@ -227,4 +227,4 @@ const StepReport& Rod::solve_static(int load_steps) {
   return report_;
 }
 
-}  // namespace rod
+}  // namespace thinfsi::rod

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-namespace rod {
+namespace thinfsi::rod {
 
 namespace {
 
@@ -313,4 +313,4 @@ void Rod::restore_state(std::span<const double> s) {
   }
 }
 
-}  // namespace rod
+}  // namespace thinfsi::rod

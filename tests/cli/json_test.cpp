@@ -34,31 +34,32 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 TEST(JsonFile, WritesANanOrAnInfinityAsNull) {
-  common::Json j;
+  thinfsi::common::Json j;
   j["nan"] = NAN;
   j["inf"] = -INFINITY;
   j["one"] = 1.0;
-  EXPECT_EQ(common::json_text(j), "{\n  \"nan\": null,\n  \"inf\": null,\n  \"one\": 1.0\n}\n");
+  EXPECT_EQ(thinfsi::common::json_text(j),
+            "{\n  \"nan\": null,\n  \"inf\": null,\n  \"one\": 1.0\n}\n");
   // And reads null back as a NaN where a double is asked for.
-  EXPECT_TRUE(std::isnan(common::json_member<double>(j, "nan", "t")));
+  EXPECT_TRUE(std::isnan(thinfsi::common::json_member<double>(j, "nan", "t")));
 }
 
 TEST(JsonFile, EscapesQuotesBackslashesAndControlCharacters) {
-  common::Json j;
+  thinfsi::common::Json j;
   j["path"] = "a \"b\" \\c\nd";
   EXPECT_EQ(j.dump(), R"({"path":"a \"b\" \\c\nd"})");
-  EXPECT_EQ(common::parse_json(j.dump(), "t")["path"], "a \"b\" \\c\nd");
+  EXPECT_EQ(thinfsi::common::parse_json(j.dump(), "t")["path"], "a \"b\" \\c\nd");
 }
 
 TEST(JsonFile, KeepsEveryBitOfADoubleAndTheKeysInOrder) {
   const fs::path d = scratch("bits");
-  common::Json j;
+  thinfsi::common::Json j;
   j["z"] = 0.1 + 0.2;
   j["a"] = std::numeric_limits<double>::denorm_min();
   j["m"] = std::int64_t{1} << 60;
-  common::write_json_file((d / "x.json").string(), j);
+  thinfsi::common::write_json_file((d / "x.json").string(), j);
   EXPECT_FALSE(fs::exists(d / "x.json.partial"));
-  const common::Json back = common::read_json_file((d / "x.json").string());
+  const thinfsi::common::Json back = thinfsi::common::read_json_file((d / "x.json").string());
   EXPECT_EQ(back["z"].get<double>(), 0.1 + 0.2);
   EXPECT_EQ(back["a"].get<double>(), std::numeric_limits<double>::denorm_min());
   EXPECT_EQ(back["m"].get<std::int64_t>(), std::int64_t{1} << 60);
@@ -70,16 +71,17 @@ TEST(JsonFile, RefusesADamagedFileNamingItAndTheProblem) {
   const fs::path d = scratch("damaged");
   const std::string path = (d / "x.json").string();
   std::ofstream(path) << "{ \"prefix\": \"checkpoint_0000";
-  const std::string e = error_of([&] { common::read_json_file(path); });
+  const std::string e = error_of([&] { thinfsi::common::read_json_file(path); });
   EXPECT_EQ(e.rfind(path + ": not valid JSON (", 0), 0u) << e;
-  EXPECT_EQ(error_of([&] { common::read_json_file((d / "none.json").string()); }),
+  EXPECT_EQ(error_of([&] { thinfsi::common::read_json_file((d / "none.json").string()); }),
             (d / "none.json").string() + ": cannot open");
-  const common::Json j = common::parse_json(R"({"steps": 1.5, "name": 3})", "f.json");
-  EXPECT_EQ(error_of([&] { common::json_member<long>(j, "steps", "f.json"); }),
+  const thinfsi::common::Json j =
+      thinfsi::common::parse_json(R"({"steps": 1.5, "name": 3})", "f.json");
+  EXPECT_EQ(error_of([&] { thinfsi::common::json_member<long>(j, "steps", "f.json"); }),
             "f.json: 'steps' is 1.5, not a whole number");
-  EXPECT_EQ(error_of([&] { common::json_member<std::string>(j, "name", "f.json"); }),
+  EXPECT_EQ(error_of([&] { thinfsi::common::json_member<std::string>(j, "name", "f.json"); }),
             "f.json: 'name' is 3, not a string");
-  EXPECT_EQ(error_of([&] { common::json_member<double>(j, "time", "f.json"); }),
+  EXPECT_EQ(error_of([&] { thinfsi::common::json_member<double>(j, "time", "f.json"); }),
             "f.json: no 'time'");
   fs::remove_all(d);
 }

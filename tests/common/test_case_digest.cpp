@@ -28,39 +28,40 @@ end_time: 0.0025
 
 thinfsi::CoupledCase parsed(const std::string& text) {
   thinfsi::CoupledCase c;
-  common::parse_text_proto(text, "digest.textproto", c);
+  thinfsi::common::parse_text_proto(text, "digest.textproto", c);
   return c;
 }
 
 TEST(CaseDigest, FnvOneAHasItsPublishedValues) {
-  EXPECT_EQ(common::fnv1a64(""), 0xcbf29ce484222325ull);
-  EXPECT_EQ(common::fnv1a64("a"), 0xaf63dc4c8601ec8cull);
-  EXPECT_EQ(common::fnv1a64("foobar"), 0x85944171f73967e8ull);
+  EXPECT_EQ(thinfsi::common::fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(thinfsi::common::fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(thinfsi::common::fnv1a64("foobar"), 0x85944171f73967e8ull);
 }
 
 TEST(CaseDigest, IsNamedAndSixteenHexDigits) {
-  const std::string d = common::case_digest(parsed(kCase));
+  const std::string d = thinfsi::common::case_digest(parsed(kCase));
   EXPECT_TRUE(std::regex_match(d, std::regex("fnv1a64:[0-9a-f]{16}"))) << d;
 }
 
 TEST(CaseDigest, TheMergedCaseWrittenAndReadBackHasTheSameDigest) {
   thinfsi::CoupledCase c = parsed(kCase);
-  common::apply_override(c, "numerics.cfl=0.3");
-  common::apply_override(c, "hold.max_time=0.002");
-  const thinfsi::CoupledCase back = parsed(common::to_text(c));
-  EXPECT_EQ(common::case_digest(back), common::case_digest(c)) << common::to_text(c);
+  thinfsi::common::apply_override(c, "numerics.cfl=0.3");
+  thinfsi::common::apply_override(c, "hold.max_time=0.002");
+  const thinfsi::CoupledCase back = parsed(thinfsi::common::to_text(c));
+  EXPECT_EQ(thinfsi::common::case_digest(back), thinfsi::common::case_digest(c))
+      << thinfsi::common::to_text(c);
   EXPECT_EQ(back.boundaries().left().state().p(), c.boundaries().left().state().p());
 }
 
 TEST(CaseDigest, AnyChangedValueChangesIt) {
   const thinfsi::CoupledCase c = parsed(kCase);
-  const std::string d = common::case_digest(c);
-  EXPECT_EQ(common::case_digest(parsed(kCase)), d);  // the same text twice
+  const std::string d = thinfsi::common::case_digest(c);
+  EXPECT_EQ(thinfsi::common::case_digest(parsed(kCase)), d);  // the same text twice
   for (const char* set : {"numerics.cfl=0.4", "end_time=0.0026", "structure.solver=rigid",
                           "grid.nx=86", "gas.gamma=1.4000000000000001"}) {
     thinfsi::CoupledCase changed = c;
-    common::apply_override(changed, set);
-    EXPECT_NE(common::case_digest(changed), d) << set;
+    thinfsi::common::apply_override(changed, set);
+    EXPECT_NE(thinfsi::common::case_digest(changed), d) << set;
   }
 }
 

@@ -9,8 +9,8 @@ namespace {
 std::string error_of(const std::string& text) {
   thinfsi::FluidCase c;
   try {
-    common::parse_text_proto(text, "case.textproto", c);
-  } catch (const common::CaseError& e) {
+    thinfsi::common::parse_text_proto(text, "case.textproto", c);
+  } catch (const thinfsi::common::CaseError& e) {
     return e.what();
   }
   return "";
@@ -18,7 +18,7 @@ std::string error_of(const std::string& text) {
 
 TEST(CaseFile, ParsesAValidCase) {
   thinfsi::FluidCase c;
-  common::parse_text_proto("name: 'sod' grid { nx: 100 ny: 4 lx: 1 ly: 0.04 }", "x", c);
+  thinfsi::common::parse_text_proto("name: 'sod' grid { nx: 100 ny: 4 lx: 1 ly: 0.04 }", "x", c);
   EXPECT_EQ(c.name(), "sod");
   EXPECT_EQ(c.grid().nx(), 100);
   EXPECT_DOUBLE_EQ(c.grid().ly(), 0.04);
@@ -39,19 +39,19 @@ TEST(CaseFile, AWrongTypeIsRefused) {
 TEST(CaseFile, AMissingFileIsNamed) {
   thinfsi::FluidCase c;
   try {
-    common::load_text_proto("/nonexistent/case.textproto", c);
+    thinfsi::common::load_text_proto("/nonexistent/case.textproto", c);
     FAIL();
-  } catch (const common::CaseError& e) {
+  } catch (const thinfsi::common::CaseError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/case.textproto"), std::string::npos);
   }
 }
 
 TEST(CaseFile, OverridesSetNestedKeysAndStrings) {
   thinfsi::FluidCase c;
-  common::parse_text_proto("grid { nx: 10 ny: 5 } numerics { flux: 'roe' }", "x", c);
-  common::apply_override(c, "grid.nx=200");
-  common::apply_override(c, "numerics.flux=hllc");
-  common::apply_override(c, "stop.end_time=0.25");
+  thinfsi::common::parse_text_proto("grid { nx: 10 ny: 5 } numerics { flux: 'roe' }", "x", c);
+  thinfsi::common::apply_override(c, "grid.nx=200");
+  thinfsi::common::apply_override(c, "numerics.flux=hllc");
+  thinfsi::common::apply_override(c, "stop.end_time=0.25");
   EXPECT_EQ(c.grid().nx(), 200);
   EXPECT_EQ(c.grid().ny(), 5);
   EXPECT_EQ(c.numerics().flux(), "hllc");
@@ -61,15 +61,15 @@ TEST(CaseFile, OverridesSetNestedKeysAndStrings) {
 TEST(CaseFile, ABadOverrideNamesTheKeyAndTheFieldsThatExist) {
   thinfsi::FluidCase c;
   try {
-    common::apply_override(c, "grid.nz=3");
+    thinfsi::common::apply_override(c, "grid.nz=3");
     FAIL();
-  } catch (const common::CaseError& e) {
+  } catch (const thinfsi::common::CaseError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("'nz' is not a field of GridSpec"), std::string::npos) << m;
     EXPECT_NE(m.find("nx, ny"), std::string::npos) << m;
   }
-  EXPECT_THROW(common::apply_override(c, "grid.nx=abc"), common::CaseError);
-  EXPECT_THROW(common::apply_override(c, "gridnx"), common::CaseError);
+  EXPECT_THROW(thinfsi::common::apply_override(c, "grid.nx=abc"), thinfsi::common::CaseError);
+  EXPECT_THROW(thinfsi::common::apply_override(c, "gridnx"), thinfsi::common::CaseError);
 }
 
 }  // namespace

@@ -15,14 +15,14 @@ std::string temp_path(const std::string& name) {
 TEST(H5, WritesAndReadsDatasetsAndAttributes) {
   const std::string path = temp_path("roundtrip.h5");
   {
-    common::H5Writer w(path);
+    thinfsi::common::H5Writer w(path);
     w.write("fields/rho", {1, 2, 3, 4, 5, 6}, {2, 3});
     w.write_int("steps", {7, 8}, {2});
     w.write_attr("/", "time", 0.125);
     w.write_attr("fields/rho", "units", std::string("kg/m^3"));
     w.commit();
   }
-  common::H5Reader r(path);
+  thinfsi::common::H5Reader r(path);
   std::vector<std::size_t> dims;
   EXPECT_EQ(r.read("fields/rho", &dims), (std::vector<double>{1, 2, 3, 4, 5, 6}));
   EXPECT_EQ(dims, (std::vector<std::size_t>{2, 3}));
@@ -37,24 +37,24 @@ TEST(H5, WritesAndReadsDatasetsAndAttributes) {
 TEST(H5, AnUncommittedWriteLeavesThePreviousFileIntact) {
   const std::string path = temp_path("keep.h5");
   {
-    common::H5Writer w(path);
+    thinfsi::common::H5Writer w(path);
     w.write("x", {1.0}, {1});
     w.commit();
   }
   {
-    common::H5Writer w(path);
+    thinfsi::common::H5Writer w(path);
     w.write("x", {2.0}, {1});
     // destroyed without commit(): as if the run died mid-write
   }
   EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
-  common::H5Reader r(path);
+  thinfsi::common::H5Reader r(path);
   EXPECT_EQ(r.read("x"), std::vector<double>{1.0});
   std::remove(path.c_str());
 }
 
 TEST(H5, AShapeMismatchIsAnError) {
-  common::H5Writer w(temp_path("bad.h5"));
-  EXPECT_THROW(w.write("x", {1.0, 2.0}, {3}), common::H5Error);
+  thinfsi::common::H5Writer w(temp_path("bad.h5"));
+  EXPECT_THROW(w.write("x", {1.0, 2.0}, {3}), thinfsi::common::H5Error);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include "coupling/peer.hpp"
 #include "fakes.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 using testing::FakeFluid;
@@ -81,4 +81,4 @@ TEST(CaseDigestWithoutCase, AServiceWithoutACaseAcceptsAnyDigest) {
 }
 
 }  // namespace
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -18,7 +18,7 @@
 
 extern char** environ;
 
-namespace thinfsi::cosim::testing {
+namespace thinfsi::coupling::testing {
 
 class ChildProcess {
  public:
@@ -77,4 +77,4 @@ inline std::string wait_for_endpoint(const std::filesystem::path& path, ChildPro
   throw std::runtime_error("the service did not write " + path.string() + " in time");
 }
 
-}  // namespace thinfsi::cosim::testing
+}  // namespace thinfsi::coupling::testing

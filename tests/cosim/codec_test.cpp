@@ -8,7 +8,7 @@
 #include "coupling/serve.hpp"
 #include "fakes.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 Message round_trip(Body body) {
@@ -200,4 +200,4 @@ TEST(Codec, AServiceAnswersMalformedRequestsWithErrors) {
 }
 
 }  // namespace
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

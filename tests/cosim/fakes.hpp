@@ -17,7 +17,7 @@
 #include "coupling/peer.hpp"
 #include "coupling/serve.hpp"
 
-namespace thinfsi::cosim::testing {
+namespace thinfsi::coupling::testing {
 
 // Two parties meet here; arrive() says whether the other one came within the timeout.
 class Rendezvous {
@@ -201,4 +201,4 @@ inline PeerOptions quick() {
   return o;
 }
 
-}  // namespace thinfsi::cosim::testing
+}  // namespace thinfsi::coupling::testing

@@ -23,7 +23,7 @@
 #include "fluid_model.hpp"
 #include "rod_model.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 namespace fs = std::filesystem;
@@ -34,10 +34,11 @@ using testing::StopOnLine;
 // output every 0.1 ms and a checkpoint every 0.25 ms.
 thinfsi::CoupledCase the_case() {
   thinfsi::CoupledCase c;
-  common::load_text_proto(std::string(THINFSI_ROOT) + "/cases/flexible_short.textproto", c);
+  thinfsi::common::load_text_proto(std::string(THINFSI_ROOT) + "/cases/flexible_short.textproto",
+                                   c);
   for (const char* o : {"hold.max_steps=12", "hold.max_time=0", "end_time=0.0006",
                         "output.interval=0.0001", "output.checkpoint_interval=0.00025"})
-    common::apply_override(c, o);
+    thinfsi::common::apply_override(c, o);
   return c;
 }
 
@@ -46,7 +47,7 @@ struct CoupledServices {
   CoupledServices(zmq::context_t& context, const thinfsi::CoupledCase& c, const std::string& name,
                   bool extensions = true)
       : fluid_model(setup(c)),
-        rod_model(structure_service::rod_params_of(c, "flexible_short (structure)")),
+        rod_model(thinfsi::structure_service::rod_params_of(c, "flexible_short (structure)")),
         fluid_service(context, fluid_model, "inproc://fluid-" + name),
         structure_service(context, rod_model, "inproc://structure-" + name),
         fluid(context, fluid_service.endpoint()),
@@ -55,13 +56,13 @@ struct CoupledServices {
     run.use_protocol_extensions(extensions);
     run.start();
   }
-  static fluid_app::FluidSetup setup(const thinfsi::CoupledCase& c) {
-    fluid_app::FluidSetup s = fluid_app::fluid_setup_from(c, "flexible_short");
+  static thinfsi::fluid_app::FluidSetup setup(const thinfsi::CoupledCase& c) {
+    thinfsi::fluid_app::FluidSetup s = thinfsi::fluid_app::fluid_setup_from(c, "flexible_short");
     s.options.threads = 1;
     return s;
   }
-  fluid_service::CoupledFluid fluid_model;
-  structure_service::CoupledRod rod_model;
+  thinfsi::fluid_service::CoupledFluid fluid_model;
+  thinfsi::structure_service::CoupledRod rod_model;
   ServedModel fluid_service, structure_service;
   FluidPeer fluid;
   StructurePeer structure;
@@ -121,7 +122,7 @@ void expect_same_outputs(const fs::path& a, const fs::path& b, int outputs) {
     char name[32];
     std::snprintf(name, sizeof name, "fields_%06d.h5", k);
     ASSERT_TRUE(fs::exists(a / name)) << name;
-    const common::H5Reader ra((a / name).string()), rb((b / name).string());
+    const thinfsi::common::H5Reader ra((a / name).string()), rb((b / name).string());
     for (const char* f :
          {"fields/rho", "fields/u", "fields/v", "fields/p", "fields/phi", "rod/points"})
       EXPECT_TRUE(same_bits(ra.read(f), rb.read(f))) << name << " " << f;
@@ -196,4 +197,4 @@ TEST(LookaheadModels, ARunStoppedWhileAStepWasSentAheadResumesToTheSameBits) {
 }
 
 }  // namespace
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -17,7 +17,7 @@
 #include "coordinator/run.hpp"
 #include "fakes.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 using testing::FakeFluid;
@@ -231,4 +231,4 @@ INSTANTIATE_TEST_SUITE_P(, Lookahead, ::testing::Bool(),
                          [](const auto& p) { return p.param ? "pipelined" : "basic"; });
 
 }  // namespace
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -13,7 +13,7 @@
 #include "coupling/codec.hpp"
 #include "fakes.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 namespace fs = std::filesystem;
@@ -227,4 +227,4 @@ TEST_P(RealServices, ExitCleanlyOnSigterm) {
 INSTANTIATE_TEST_SUITE_P(Cosim, RealServices, ::testing::Values("rigid", "python"));
 
 }  // namespace
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -11,7 +11,7 @@
 #include "coupling/codec.hpp"
 #include "fakes.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 using testing::FakeFluid;
@@ -342,4 +342,4 @@ TEST_F(Protocol, APeerThatStopsAnsweringTimesOutNamingIt) {
 }
 
 }  // namespace
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -7,7 +7,7 @@
 
 #include "coupling/service_main.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 // Parses `args` as a service's command line with one option of its own, --case.
@@ -69,4 +69,4 @@ TEST(ServiceArgs, RefuseABadIoCpuOrARemoteEndpointSayingWhy) {
 }
 
 }  // namespace
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

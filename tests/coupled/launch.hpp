@@ -50,7 +50,7 @@ inline Result launch(const std::string& args, const fs::path& dir) {
 // A top-level value of summary.json's text as JSON text (a number as written, a string quoted);
 // empty when the text is not JSON or has no such key.
 inline std::string json_value(const std::string& json, const std::string& key) {
-  const common::Json j = common::Json::parse(json, nullptr, false);
+  const thinfsi::common::Json j = thinfsi::common::Json::parse(json, nullptr, false);
   return j.is_object() && j.contains(key) ? j[key].dump() : "";
 }
 

@@ -25,7 +25,7 @@
 
 namespace {
 
-namespace cosim = thinfsi::cosim;
+namespace coupling = thinfsi::coupling;
 using namespace thinfsi::testing;
 
 TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOneProcess) {
@@ -40,17 +40,17 @@ TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOnePr
 
   // The same algorithm in one process: the fluid model and the rigid plate called directly.
   thinfsi::CoupledCase c;
-  common::load_text_proto(kRoot + "/cases/plate_18.textproto", c);
-  fluid_app::FluidSetup setup = fluid_app::fluid_setup_from(c, "plate_18");
+  thinfsi::common::load_text_proto(kRoot + "/cases/plate_18.textproto", c);
+  thinfsi::fluid_app::FluidSetup setup = thinfsi::fluid_app::fluid_setup_from(c, "plate_18");
   setup.options.threads = 1;
-  fluid_service::CoupledFluid fluid(setup);
+  thinfsi::fluid_service::CoupledFluid fluid(setup);
   const auto& s = c.structure().geometry().straight();
-  cosim::RigidStructureSpec spec;
-  spec.points = cosim::straight_line(s.start().x(), s.start().y(), s.end().x(), s.end().y(),
-                                     s.n_elements() + 1);
+  coupling::RigidStructureSpec spec;
+  spec.points = coupling::straight_line(s.start().x(), s.start().y(), s.end().x(), s.end().y(),
+                                        s.n_elements() + 1);
   spec.thickness = c.structure().section().thickness();
-  cosim::RigidStructure plate(spec);
-  cosim::InterfaceState rod{plate.interface(), plate.quadrature(), cosim::kInfinity};
+  coupling::RigidStructure plate(spec);
+  coupling::InterfaceState rod{plate.interface(), plate.quadrature(), coupling::kInfinity};
   for (int n = 0; n < steps; ++n) {
     fluid.set_interface(rod.geometry);
     plate.set_pressures(fluid.pressures(thinfsi::coordinator::pressure_query(rod)));
@@ -59,11 +59,11 @@ TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOnePr
     plate.advance(dt);
   }
   fluid.set_interface(rod.geometry);
-  const cosim::Pressures p = fluid.pressures(thinfsi::coordinator::pressure_query(rod));
+  const coupling::Pressures p = fluid.pressures(thinfsi::coordinator::pressure_query(rod));
   const thinfsi::coordinator::Load load = thinfsi::coordinator::integrate_load(rod.quadrature, p);
   // summary.json holds every bit of the double: the two must be equal, not close.
   const auto fy = [](const std::string& text) {
-    return common::parse_json(text, "summary.json")["force"]["fy"].get<double>();
+    return thinfsi::common::parse_json(text, "summary.json")["force"]["fy"].get<double>();
   };
   EXPECT_EQ(fy(summary), load.fy) << "service run and in-process run differ";
 
@@ -79,7 +79,7 @@ TEST(Coupled, ThePlateThroughTheServicesGivesBitwiseTheLiftOfTheSameStepsInOnePr
 
   // What the run leaves for ParaView: snapshots with the level set and the rod as the fluid saw
   // it, one XDMF time series holding both.
-  const common::H5Reader first((dir / "fields_000000.h5").string());
+  const thinfsi::common::H5Reader first((dir / "fields_000000.h5").string());
   std::vector<std::size_t> dims;
   first.read("rod/points", &dims);
   EXPECT_EQ(dims, (std::vector<std::size_t>{51, 2}));
@@ -116,14 +116,14 @@ TEST(Coupled, TheRodServiceRunsTheFlexibleCase) {
   EXPECT_NE(summary.find("\"structure\": \"thinfsi-rod\""), std::string::npos) << summary;
 
   // The rod's snapshots and the run's history in HDF5, read back.
-  const common::H5Reader rod((dir / "out_00001.structure.h5").string());
+  const thinfsi::common::H5Reader rod((dir / "out_00001.structure.h5").string());
   std::vector<std::size_t> dims;
   rod.read("rod/positions", &dims);
   EXPECT_EQ(dims, (std::vector<std::size_t>{51, 2}));
   const std::vector<double> axial = rod.read("rod/axial_force", &dims);
   EXPECT_EQ(dims, std::vector<std::size_t>{50});
   EXPECT_EQ(rod.read("rod/p_plus").size(), 100u);
-  const common::H5Reader history((dir / "history.h5").string());
+  const thinfsi::common::H5Reader history((dir / "history.h5").string());
   const std::vector<double> phase = history.read("history/phase");
   EXPECT_EQ(std::count(phase.begin(), phase.end(), 1.0), 10);  // --max-steps 10 coupled steps
   EXPECT_EQ(json_value(summary, "held_steps"),
@@ -193,15 +193,17 @@ TEST(Coupled, ARunStoppedAndResumedPastAnInterruptedCheckpointEndsBitwiseIdentic
   ASSERT_EQ(r.status, 0) << r.output;
   for (int k = 0; k < 3; ++k) {
     const std::string name = "fields_00000" + std::to_string(k) + ".h5";
-    const common::H5Reader a((straight / name).string()), b((resumed / name).string());
+    const thinfsi::common::H5Reader a((straight / name).string()), b((resumed / name).string());
     EXPECT_EQ(a.read_attr("/", "time"), b.read_attr("/", "time")) << name;
     for (const char* f : {"fields/rho", "fields/u", "fields/v", "fields/p", "fields/phi"})
       EXPECT_EQ(a.read(f), b.read(f)) << name << " " << f;
   }
   EXPECT_EQ(slurp(straight / "out_00002.structure.csv"),
             slurp(resumed / "out_00002.structure.csv"));
-  const common::Json sa = common::read_json_file((straight / "summary.json").string());
-  const common::Json sb = common::read_json_file((resumed / "summary.json").string());
+  const thinfsi::common::Json sa =
+      thinfsi::common::read_json_file((straight / "summary.json").string());
+  const thinfsi::common::Json sb =
+      thinfsi::common::read_json_file((resumed / "summary.json").string());
   EXPECT_EQ(sa["force"], sb["force"]);
 }
 

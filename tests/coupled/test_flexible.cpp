@@ -30,7 +30,7 @@ ShortRun run_short(const std::string& name, const std::string& newmark) {
                           dir);
   EXPECT_EQ(r.status, 0) << r.output;
   ShortRun run;
-  const common::H5Reader h((dir / "history.h5").string());
+  const thinfsi::common::H5Reader h((dir / "history.h5").string());
   run.phase = h.read("history/phase");
   run.time = h.read("history/time");
   run.deflection = h.read("history/deflection_x");
@@ -55,7 +55,7 @@ ShortRun run_short(const std::string& name, const std::string& newmark) {
     ++run.outputs;
     std::vector<std::size_t> dims;
     const std::vector<double> x =
-        common::H5Reader((dir / file).string()).read("rod/positions", &dims);
+        thinfsi::common::H5Reader((dir / file).string()).read("rod/positions", &dims);
     EXPECT_EQ(dims, (std::vector<std::size_t>{51, 2})) << file;
     if (dims.size() != 2 || dims[0] < 2) continue;
     double previous_angle = 0;
@@ -72,7 +72,7 @@ ShortRun run_short(const std::string& name, const std::string& newmark) {
   }
   char last[32];
   std::snprintf(last, sizeof last, "fields_%06d.h5", run.outputs - 1);
-  const common::H5Reader fields((dir / last).string());
+  const thinfsi::common::H5Reader fields((dir / last).string());
   for (const char* f : {"fields/rho", "fields/p"}) {
     const std::vector<double> v = fields.read(f);
     EXPECT_TRUE(std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x > 0; }))

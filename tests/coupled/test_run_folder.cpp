@@ -57,14 +57,14 @@ TEST(RunFolder, ReRunFromItsCaseTextprotoGivesTheSameBits) {
 
   // The digest in summary.json is that of the merged case, and of the file written.
   thinfsi::CoupledCase merged;
-  common::load_text_proto(kShort, merged);
+  thinfsi::common::load_text_proto(kShort, merged);
   for (const char* set :
        {"hold.max_steps=5", "hold.max_time=0", "end_time=0.0001", "output.interval=0"})
-    common::apply_override(merged, set);
+    thinfsi::common::apply_override(merged, set);
   thinfsi::CoupledCase written;
-  common::load_text_proto((first / "case.textproto").string(), written);
-  const std::string digest = common::case_digest(merged);
-  EXPECT_EQ(common::case_digest(written), digest);
+  thinfsi::common::load_text_proto((first / "case.textproto").string(), written);
+  const std::string digest = thinfsi::common::case_digest(merged);
+  EXPECT_EQ(thinfsi::common::case_digest(written), digest);
   EXPECT_EQ(json_value(slurp(first / "summary.json"), "case_digest"), "\"" + digest + "\"");
 
   const Result b = launch((first / "case.textproto").string() +
@@ -76,7 +76,7 @@ TEST(RunFolder, ReRunFromItsCaseTextprotoGivesTheSameBits) {
   const std::string history = history_without_timings(first / "history.csv");
   EXPECT_GT(std::count(history.begin(), history.end(), '\n'), 10);  // held and coupled steps
   EXPECT_EQ(history_without_timings(again / "history.csv"), history);
-  const common::H5Reader x((first / "fields_000001.h5").string()),
+  const thinfsi::common::H5Reader x((first / "fields_000001.h5").string()),
       y((again / "fields_000001.h5").string());
   for (const char* f : {"fields/rho", "fields/u", "fields/v", "fields/p", "fields/phi"})
     EXPECT_EQ(x.read(f), y.read(f)) << f;
@@ -85,17 +85,19 @@ TEST(RunFolder, ReRunFromItsCaseTextprotoGivesTheSameBits) {
 
 TEST(RunFolder, AServiceStartedWithAnotherCaseIsRefusedNamingBothDigests) {
   const fs::path dir = scratch("folder_mismatch");
-  const fs::path endpoint = dir / "fluid.endpoint", pid_file = dir / "fluid.pid";
+  // The hand-started service's files stay out of the run's folder (which must start empty).
+  const fs::path own = scratch("folder_mismatch_service");
+  const fs::path endpoint = own / "fluid.endpoint", pid_file = own / "fluid.pid";
   // A fluid service started by hand with one --set more than the run is given.
   const std::string start = std::string(THINFSI_BUILD) + "/bin/fluid_service --case " + kShort +
                             kSets + " --set numerics.cfl=0.3 --threads 1 --idle-timeout 60" +
                             " --endpoint-file " + endpoint.string() + " > " +
-                            (dir / "fluid.log").string() + " 2>&1 & echo $! > " + pid_file.string();
+                            (own / "fluid.log").string() + " 2>&1 & echo $! > " + pid_file.string();
   ASSERT_EQ(std::system(start.c_str()), 0);
   for (int k = 0; k < 300 && !fs::exists(endpoint); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const pid_t fluid = static_cast<pid_t>(std::stol(slurp(pid_file)));
-  ASSERT_TRUE(fs::exists(endpoint)) << slurp(dir / "fluid.log");
+  ASSERT_TRUE(fs::exists(endpoint)) << slurp(own / "fluid.log");
   std::string ep = slurp(endpoint);
   ep.erase(ep.find_last_not_of("\n") + 1);
 
@@ -105,18 +107,19 @@ TEST(RunFolder, AServiceStartedWithAnotherCaseIsRefusedNamingBothDigests) {
   ::kill(fluid, SIGTERM);
 
   thinfsi::CoupledCase run, service;
-  common::load_text_proto(kShort, run);
+  thinfsi::common::load_text_proto(kShort, run);
   for (const char* set :
        {"hold.max_steps=5", "hold.max_time=0", "end_time=0.0001", "output.interval=0"})
-    common::apply_override(run, set);
+    thinfsi::common::apply_override(run, set);
   service = run;
-  common::apply_override(service, "numerics.cfl=0.3");
+  thinfsi::common::apply_override(service, "numerics.cfl=0.3");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("CASE_MISMATCH"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("the coordinator runs the case with digest " + common::case_digest(run)),
+  EXPECT_NE(r.output.find("the coordinator runs the case with digest " +
+                          thinfsi::common::case_digest(run)),
             std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find("parsed a case with digest " + common::case_digest(service)),
+  EXPECT_NE(r.output.find("parsed a case with digest " + thinfsi::common::case_digest(service)),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("the same --set options"), std::string::npos) << r.output;

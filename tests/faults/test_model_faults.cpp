@@ -24,7 +24,7 @@
 #include "rigid_structure.hpp"
 #include "rod_model.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 namespace {
 
 namespace fs = std::filesystem;
@@ -39,14 +39,15 @@ fs::path scratch(const std::string& name) {
 // cases/flexible_short.textproto on a 40 x 60 grid.
 thinfsi::CoupledCase the_case() {
   thinfsi::CoupledCase c;
-  common::load_text_proto(std::string(THINFSI_ROOT) + "/cases/flexible_short.textproto", c);
+  thinfsi::common::load_text_proto(std::string(THINFSI_ROOT) + "/cases/flexible_short.textproto",
+                                   c);
   for (const char* o : {"grid.nx=40", "grid.ny=60"})
-    common::apply_override(c, o);
+    thinfsi::common::apply_override(c, o);
   return c;
 }
 
-fluid_app::FluidSetup fluid_setup(const thinfsi::CoupledCase& c) {
-  fluid_app::FluidSetup s = fluid_app::fluid_setup_from(c, "flexible_short");
+thinfsi::fluid_app::FluidSetup fluid_setup(const thinfsi::CoupledCase& c) {
+  thinfsi::fluid_app::FluidSetup s = thinfsi::fluid_app::fluid_setup_from(c, "flexible_short");
   s.options.threads = 1;
   return s;
 }
@@ -54,8 +55,9 @@ fluid_app::FluidSetup fluid_setup(const thinfsi::CoupledCase& c) {
 // The fluid and a session in front of it, greeted, with the rod of the case set.
 struct Fluid {
   thinfsi::CoupledCase c = the_case();
-  fluid_service::CoupledFluid model{fluid_setup(c)};
-  structure_service::CoupledRod rod{structure_service::rod_params_of(c, "flexible_short")};
+  thinfsi::fluid_service::CoupledFluid model{fluid_setup(c)};
+  thinfsi::structure_service::CoupledRod rod{
+      thinfsi::structure_service::rod_params_of(c, "flexible_short")};
   FluidSession session{model};
   std::uint64_t sequence = 0;
 
@@ -74,12 +76,12 @@ struct Fluid {
 
 // The state: the conserved variables of every interior cell (the halo is rebuilt from the
 // boundary conditions at every stage), the time and the step count.
-std::vector<double> flow_of(const fluid_service::CoupledFluid& f) {
-  const fluid::Field4& U = f.solver().state();
+std::vector<double> flow_of(const thinfsi::fluid_service::CoupledFluid& f) {
+  const thinfsi::fluid::Field4& U = f.solver().state();
   std::vector<double> v;
   for (int j = 0; j < U.ext.ny; ++j)
     for (int i = 0; i < U.ext.nx; ++i) {
-      const fluid::Conserved q = U.cons(i, j);
+      const thinfsi::fluid::Conserved q = U.cons(i, j);
       v.insert(v.end(), {q.rho, q.mu, q.mv, q.E});
     }
   v.insert(v.end(), {f.solver().time(), double(f.solver().steps())});
@@ -128,8 +130,8 @@ TEST(Faults, AFluidCheckpointWithAChangedValueIsRefusedAndTheFlowIsKept) {
   const std::string good = (dir / "good.fluid").string(), bad = (dir / "bad.fluid").string();
   a.model.checkpoint(good);
   {  // the same file with one density changed in its last bit
-    const common::H5Reader in(good);
-    common::H5Writer out(bad);
+    const thinfsi::common::H5Reader in(good);
+    thinfsi::common::H5Writer out(bad);
     for (const char* n : {"state/rho", "state/rho_u", "state/rho_v", "state/rho_E"}) {
       std::vector<std::size_t> dims;
       std::vector<double> v = in.read(n, &dims);
@@ -163,13 +165,14 @@ TEST(Faults, AFluidCheckpointWithAChangedValueIsRefusedAndTheFlowIsKept) {
 TEST(Faults, ARodCheckpointWithAShortArrayIsRefusedAndTheRodIsKept) {
   const fs::path dir = scratch("rod_checkpoint");
   const thinfsi::CoupledCase c = the_case();
-  structure_service::CoupledRod rod(structure_service::rod_params_of(c, "flexible_short"));
+  thinfsi::structure_service::CoupledRod rod(
+      thinfsi::structure_service::rod_params_of(c, "flexible_short"));
   const std::string good = (dir / "good.structure").string(),
                     bad = (dir / "bad.structure").string();
   rod.checkpoint(good);
   {
-    const common::H5Reader in(good);
-    common::H5Writer out(bad);
+    const thinfsi::common::H5Reader in(good);
+    thinfsi::common::H5Writer out(bad);
     const std::vector<double> s = in.read("rod/state");
     out.write("rod/state", s, {s.size()});
     out.write_int("rod/step", in.read_int("rod/step"), {1});
@@ -209,7 +212,7 @@ TEST(Faults, ARigidCheckpointOfAnotherSizeIsRefusedBeforeAnythingIsRead) {
 }
 
 }  // namespace
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling
 
 namespace thinfsi::coordinator {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "fluid/exact_riemann.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 const Gas kAir{1.4};
@@ -224,4 +224,4 @@ TEST(ExactRiemann, NearVacuumStaysFinite) {
 }
 
 }  // namespace
-}  // namespace fluid
+}  // namespace thinfsi::fluid

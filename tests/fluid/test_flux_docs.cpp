@@ -11,7 +11,7 @@
 #include "fluid/fluxes.hpp"
 #include "fluid/solver.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 // The first line of `path` (relative to the source tree) that contains `key`.
@@ -73,4 +73,4 @@ TEST(FluxDocs, SchemaCommentListsTheRegistry) {
 }
 
 }  // namespace
-}  // namespace fluid
+}  // namespace thinfsi::fluid

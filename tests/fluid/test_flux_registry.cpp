@@ -10,7 +10,7 @@
 
 #include "fluid/fluxes.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 const Gas kAir{1.4};
@@ -93,4 +93,4 @@ TEST(FluxRegistry, ANewFluxNeedsItsFunctorAndOneListEntry) {
 }
 
 }  // namespace
-}  // namespace fluid
+}  // namespace thinfsi::fluid

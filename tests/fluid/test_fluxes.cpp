@@ -14,7 +14,7 @@
 #include "fluid/exact_riemann.hpp"
 #include "fluid/fluxes.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 const Gas kAir{1.4};
@@ -252,4 +252,4 @@ TEST(GodunovFlux, IsThePhysicalFluxOfTheExactSolutionOnTheFace) {
 }
 
 }  // namespace
-}  // namespace fluid
+}  // namespace thinfsi::fluid

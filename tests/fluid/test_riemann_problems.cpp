@@ -21,7 +21,7 @@
 #include "fluid/exact_riemann.hpp"
 #include "fluid/solver.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 const Gas kAir{1.4};
@@ -174,4 +174,4 @@ INSTANTIATE_TEST_SUITE_P(AllTubes, ShockTubes,
                          });
 
 }  // namespace
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -7,7 +7,7 @@
 
 #include "fluid/solver.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 Boundaries all(BcKind kind) {
@@ -218,4 +218,4 @@ TEST(Solver, RefusesBadParametersWithReasons) {
 }
 
 }  // namespace
-}  // namespace fluid
+}  // namespace thinfsi::fluid

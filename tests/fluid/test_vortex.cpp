@@ -16,7 +16,7 @@
 
 #include "fluid/solver.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 namespace {
 
 const Gas kAir{1.4};
@@ -77,4 +77,4 @@ INSTANTIATE_TEST_SUITE_P(EveryFlux, Vortex, ::testing::ValuesIn(kAllFluxKinds),
                          });
 
 }  // namespace
-}  // namespace fluid
+}  // namespace thinfsi::fluid

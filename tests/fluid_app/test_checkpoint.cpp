@@ -9,7 +9,7 @@
 
 namespace {
 
-using namespace fluid;
+using namespace thinfsi::fluid;
 
 std::unique_ptr<Solver> make() {
   const SideBc out{BcKind::kOutflow, {}};
@@ -32,9 +32,9 @@ TEST(Checkpoint, RestartIsBitwiseIdenticalToARunStraightThrough) {
   auto first = make();
   for (int k = 0; k < 12; ++k)
     first->step(first->stable_dt());
-  fluid_app::write_checkpoint(*first, path);
+  thinfsi::fluid_app::write_checkpoint(*first, path);
   auto resumed = make();
-  fluid_app::read_checkpoint(*resumed, path);
+  thinfsi::fluid_app::read_checkpoint(*resumed, path);
   EXPECT_EQ(resumed->steps(), 12);
   EXPECT_EQ(resumed->time(), first->time());
   for (int k = 12; k < 30; ++k)
@@ -55,11 +55,11 @@ TEST(Checkpoint, RestartIsBitwiseIdenticalToARunStraightThrough) {
 TEST(Checkpoint, RefusesACheckpointOfAnotherGrid) {
   const std::string path = (std::filesystem::temp_directory_path() / "thinfsi_ckpt2.h5").string();
   auto a = make();
-  fluid_app::write_checkpoint(*a, path);
+  thinfsi::fluid_app::write_checkpoint(*a, path);
   const SideBc out{BcKind::kOutflow, {}};
   Solver other({40, 32, 0.0, 0.0, 1.0 / 48, 1.0 / 32}, Gas{1.4}, {out, out, out, out}, {});
   try {
-    fluid_app::read_checkpoint(other, path);
+    thinfsi::fluid_app::read_checkpoint(other, path);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("grid size differs"), std::string::npos) << e.what();

@@ -49,7 +49,7 @@ TEST(FluidRun, WritesSnapshotsXdmfCaseAndSummary) {
   for (int k = 0; k < 5; ++k) {
     const fs::path f = out / ("fields_00000" + std::to_string(k) + ".h5");
     ASSERT_TRUE(fs::exists(f)) << f;
-    common::H5Reader h5(f.string());
+    thinfsi::common::H5Reader h5(f.string());
     std::vector<std::size_t> dims;
     h5.read("fields/rho", &dims);
     EXPECT_EQ(dims, (std::vector<std::size_t>{4, 200}));

@@ -8,17 +8,17 @@
 
 namespace {
 
-fluid::Grid unit_grid(int n) {
-  fluid::Grid g;
+thinfsi::fluid::Grid unit_grid(int n) {
+  thinfsi::fluid::Grid g;
   g.nx = g.ny = n, g.dx = g.dy = 1.0 / n;
   return g;
 }
-fluid::Extent extent_of(const fluid::Grid& g) {
-  return {g.nx, g.ny, fluid::kHalo};
+thinfsi::fluid::Extent extent_of(const thinfsi::fluid::Grid& g) {
+  return {g.nx, g.ny, thinfsi::fluid::kHalo};
 }
 
-ghost::Rod bent_rod() {
-  ghost::Rod r;
+thinfsi::ghost::Rod bent_rod() {
+  thinfsi::ghost::Rod r;
   r.points = {{0.2, 0.3}, {0.45, 0.55}, {0.7, 0.5}, {0.8, 0.8}};
   r.thickness = 0.013;
   return r;
@@ -27,32 +27,32 @@ ghost::Rod bent_rod() {
 }  // namespace
 
 TEST(Band, DistanceAndSignMatchBruteForce) {
-  const fluid::Grid g = unit_grid(64);
-  const fluid::Extent e = extent_of(g);
-  const ghost::Rod rod = bent_rod();
-  ghost::Band band;
+  const thinfsi::fluid::Grid g = unit_grid(64);
+  const thinfsi::fluid::Extent e = extent_of(g);
+  const thinfsi::ghost::Rod rod = bent_rod();
+  thinfsi::ghost::Band band;
   band.build(g, e, rod, 4.0);
   int inside = 0;
   for (int j = -e.ng; j < g.ny + e.ng; ++j)
     for (int i = -e.ng; i < g.nx + e.ng; ++i) {
-      const ghost::Vec2 p{g.xc(i), g.yc(j)};
+      const thinfsi::ghost::Vec2 p{g.xc(i), g.yc(j)};
       double best = std::numeric_limits<double>::max();
       std::size_t kb = 0;
       for (std::size_t k = 0; k < rod.segments(); ++k) {
-        const double s = ghost::closest_parameter(p, rod.points[k], rod.points[k + 1]);
-        const double d = ghost::norm(p - rod.point_at(k, s));
+        const double s = thinfsi::ghost::closest_parameter(p, rod.points[k], rod.points[k + 1]);
+        const double d = thinfsi::ghost::norm(p - rod.point_at(k, s));
         if (d < best) best = d, kb = k;
       }
       const int b = band.find(i, j);
       if (best <= band.radius()) {
         ASSERT_GE(b, 0) << i << ' ' << j;
-        const ghost::BandCell& c = band.cells()[std::size_t(b)];
+        const thinfsi::ghost::BandCell& c = band.cells()[std::size_t(b)];
         EXPECT_NEAR(c.dist, best, 1e-14);
         EXPECT_NEAR(c.phi, best - 0.5 * rod.thickness, 1e-14);
-        const ghost::Vec2 cp =
-            rod.point_at(kb, ghost::closest_parameter(p, rod.points[kb], rod.points[kb + 1]));
-        const int sign = ghost::dot(p - cp, rod.normal(kb)) >= 0 ? 1 : -1;  // eq. (25)
-        if (std::abs(ghost::dot(p - cp, rod.normal(kb))) > 1e-12) {
+        const thinfsi::ghost::Vec2 cp = rod.point_at(
+            kb, thinfsi::ghost::closest_parameter(p, rod.points[kb], rod.points[kb + 1]));
+        const int sign = thinfsi::ghost::dot(p - cp, rod.normal(kb)) >= 0 ? 1 : -1;  // eq. (25)
+        if (std::abs(thinfsi::ghost::dot(p - cp, rod.normal(kb))) > 1e-12) {
           EXPECT_EQ(c.sign, sign);
         }
         ++inside;
@@ -66,10 +66,10 @@ TEST(Band, DistanceAndSignMatchBruteForce) {
 TEST(Band, CostIsLinearInBandCells) {
   // a long diagonal segment: its bounding box holds ~n^2 cells, the band ~n
   for (int n : {64, 256, 1024}) {
-    const fluid::Grid g = unit_grid(n);
-    ghost::Rod rod;
+    const thinfsi::fluid::Grid g = unit_grid(n);
+    thinfsi::ghost::Rod rod;
     rod.points = {{0.05, 0.1}, {0.95, 0.9}};
-    ghost::Band band;
+    thinfsi::ghost::Band band;
     band.build(g, extent_of(g), rod, 4.0);
     EXPECT_LT(double(band.visited()), 2.0 * double(band.size())) << n;
     EXPECT_LT(double(band.size()), 12.0 * n) << n;
@@ -77,27 +77,27 @@ TEST(Band, CostIsLinearInBandCells) {
 }
 
 TEST(Band, RebuildResetsOnlyTheOldBand) {
-  const fluid::Grid g = unit_grid(50);
-  ghost::Rod rod;
+  const thinfsi::fluid::Grid g = unit_grid(50);
+  thinfsi::ghost::Rod rod;
   rod.points = {{0.2, 0.5}, {0.8, 0.5}};
-  ghost::Band band;
+  thinfsi::ghost::Band band;
   band.build(g, extent_of(g), rod, 3.0);
-  rod = ghost::translated(rod, {0.0, 0.3});
+  rod = thinfsi::ghost::translated(rod, {0.0, 0.3});
   band.build(g, extent_of(g), rod, 3.0);
   EXPECT_EQ(band.find(25, 25), -1);
   EXPECT_GE(band.find(25, 40), 0);
 }
 
 TEST(Band, SameSideAroundTheTips) {
-  const fluid::Grid g = unit_grid(40);  // h = 0.025
-  ghost::Rod rod;
+  const thinfsi::fluid::Grid g = unit_grid(40);  // h = 0.025
+  thinfsi::ghost::Rod rod;
   rod.points = {{0.3, 0.5}, {0.7, 0.5}};  // n = +y: + above
   rod.thickness = 0.01;
-  ghost::Band band;
+  thinfsi::ghost::Band band;
   band.build(g, extent_of(g), rod, 4.0);
   // centres y = 0.4875 (j = 19) and 0.5125 (j = 20); x = 0.5125 (i = 20)
-  const ghost::BandCell& above = band.cells()[std::size_t(band.find(20, 20))];
-  const ghost::BandCell& below = band.cells()[std::size_t(band.find(20, 19))];
+  const thinfsi::ghost::BandCell& above = band.cells()[std::size_t(band.find(20, 20))];
+  const thinfsi::ghost::BandCell& below = band.cells()[std::size_t(band.find(20, 19))];
   EXPECT_EQ(above.sign, 1);
   EXPECT_EQ(below.sign, -1);
   EXPECT_FALSE(band.same_side(20, 20, 20, 19));  // across the plate
@@ -105,8 +105,8 @@ TEST(Band, SameSideAroundTheTips) {
   EXPECT_TRUE(band.same_side(20, 20, 22, 20));  // along one face
   // past the trailing tip (x = 0.7): i = 28 has x = 0.7125, beyond it; opposite pseudo-signs,
   // but nothing separates them: the flow passes around the tip
-  const ghost::BandCell& pa = band.cells()[std::size_t(band.find(28, 20))];
-  const ghost::BandCell& pb = band.cells()[std::size_t(band.find(28, 19))];
+  const thinfsi::ghost::BandCell& pa = band.cells()[std::size_t(band.find(28, 20))];
+  const thinfsi::ghost::BandCell& pb = band.cells()[std::size_t(band.find(28, 19))];
   EXPECT_EQ(pa.sign, 1);
   EXPECT_EQ(pb.sign, -1);
   EXPECT_TRUE(band.same_side(28, 20, 28, 19));
@@ -119,11 +119,11 @@ TEST(Band, SameSideAroundTheTips) {
 }
 
 TEST(Band, CoveredCellsLieInsideTheThickness) {
-  const fluid::Grid g = unit_grid(40);
-  ghost::Rod rod;
+  const thinfsi::fluid::Grid g = unit_grid(40);
+  thinfsi::ghost::Rod rod;
   rod.points = {{0.3, 0.5125}, {0.7, 0.5125}};  // through the centres of row 20
   rod.thickness = 0.02;
-  ghost::Band band;
+  thinfsi::ghost::Band band;
   band.build(g, extent_of(g), rod, 4.0);
   EXPECT_TRUE(band.cells()[std::size_t(band.find(20, 20))].covered());
   EXPECT_FALSE(band.cells()[std::size_t(band.find(20, 21))].covered());
@@ -131,7 +131,7 @@ TEST(Band, CoveredCellsLieInsideTheThickness) {
 }
 
 TEST(Band, RejectsBadRods) {
-  ghost::Rod rod;
+  thinfsi::ghost::Rod rod;
   rod.points = {{0.3, 0.5}};
   EXPECT_THROW(rod.check(), std::invalid_argument);
   rod.points = {{0.3, 0.5}, {0.3, 0.5}};

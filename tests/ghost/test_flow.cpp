@@ -13,13 +13,13 @@
 
 namespace {
 
-fluid::Grid unit_grid(int n) {
-  fluid::Grid g;
+thinfsi::fluid::Grid unit_grid(int n) {
+  thinfsi::fluid::Grid g;
   g.nx = g.ny = n, g.dx = g.dy = 1.0 / n;
   return g;
 }
 
-void run_steps(fluid::Solver& s, int n) {
+void run_steps(thinfsi::fluid::Solver& s, int n) {
   for (int k = 0; k < n; ++k)
     s.step(s.stable_dt());
 }
@@ -29,29 +29,30 @@ void run_steps(fluid::Solver& s, int n) {
 // A rod across the whole domain with a shock tube above it and a different gas at rest below:
 // the lower side keeps its state bit for bit and the upper side keeps its mass to round-off.
 TEST(Pollution, RodAcrossTheDomainSeparatesTwoStates) {
-  for (fluid::FluxKind kind : fluid::kAllFluxKinds) {
-    const fluid::Grid g = unit_grid(40);
-    fluid::Boundaries bc;
-    bc.left.kind = bc.right.kind = bc.bottom.kind = bc.top.kind = fluid::BcKind::kWall;
-    fluid::SolverOptions opt;
+  for (thinfsi::fluid::FluxKind kind : thinfsi::fluid::kAllFluxKinds) {
+    const thinfsi::fluid::Grid g = unit_grid(40);
+    thinfsi::fluid::Boundaries bc;
+    bc.left.kind = bc.right.kind = bc.bottom.kind = bc.top.kind = thinfsi::fluid::BcKind::kWall;
+    thinfsi::fluid::SolverOptions opt;
     opt.flux = kind, opt.threads = 1;
-    fluid::Solver solver(g, fluid::Gas{}, bc, opt);
+    thinfsi::fluid::Solver solver(g, thinfsi::fluid::Gas{}, bc, opt);
     const double yr = 0.5 + 0.3 * g.dy;  // row 20 (centre 0.5125) lies inside the thickness
-    ghost::Rod rod;
+    thinfsi::ghost::Rod rod;
     rod.points = {{-0.5, yr}, {1.5, yr}};  // tangent +x, n = +y: the + side is above
     rod.thickness = 0.5 * g.dy;
-    const fluid::Primitive below{2.0, 0.0, 0.0, 3.0};
+    const thinfsi::fluid::Primitive below{2.0, 0.0, 0.0, 3.0};
     solver.set_initial([&](double x, double y) {
       if (y < yr) return below;
-      return x < 0.5 ? fluid::Primitive{1.0, 0, 0, 1.0} : fluid::Primitive{0.125, 0, 0, 0.1};
+      return x < 0.5 ? thinfsi::fluid::Primitive{1.0, 0, 0, 1.0}
+                     : thinfsi::fluid::Primitive{0.125, 0, 0, 0.1};
     });
-    ghost::GhostFluid gf(solver, rod);
+    thinfsi::ghost::GhostFluid gf(solver, rod);
     solver.set_stage_hook(&gf);
     EXPECT_GT(gf.covered_cells(), 0u);
     auto side_of = [&](int i, int j) {
       const int b = gf.band().find(i, j);
       if (b < 0) return g.yc(j) > yr ? 1 : -1;
-      const ghost::BandCell& c = gf.band().cells()[std::size_t(b)];
+      const thinfsi::ghost::BandCell& c = gf.band().cells()[std::size_t(b)];
       return c.covered() ? 0 : c.sign;
     };
     auto mass = [&](int side) {
@@ -64,14 +65,14 @@ TEST(Pollution, RodAcrossTheDomainSeparatesTwoStates) {
     const double m_top = mass(1), m_bottom = mass(-1);
     run_steps(solver, 120);
     std::printf("pollution (%s): relative mass change above %.1e, below %.1e\n",
-                std::string(fluid::flux_name(kind)).c_str(), std::abs(mass(1) / m_top - 1),
+                std::string(thinfsi::fluid::flux_name(kind)).c_str(), std::abs(mass(1) / m_top - 1),
                 std::abs(mass(-1) / m_bottom - 1));
-    EXPECT_NEAR(mass(1), m_top, 1e-13 * m_top) << fluid::flux_name(kind);
+    EXPECT_NEAR(mass(1), m_top, 1e-13 * m_top) << thinfsi::fluid::flux_name(kind);
     EXPECT_NEAR(mass(-1), m_bottom, 1e-13 * m_bottom);
     int moved = 0;
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
-        const fluid::Primitive w = solver.primitive(i, j);
+        const thinfsi::fluid::Primitive w = solver.primitive(i, j);
         if (side_of(i, j) == -1) {
           ASSERT_NEAR(w.rho, below.rho, 1e-14) << i << ' ' << j;
           ASSERT_NEAR(w.p, below.p, 1e-13);
@@ -88,32 +89,32 @@ TEST(Pollution, RodAcrossTheDomainSeparatesTwoStates) {
 // A tilted plate with tips, moving with a uniform flow, sweeps over and uncovers cells every step;
 // the flow stays uniform (no NaN, no garbage from the uncovered cells).
 TEST(MovingRod, ComovingPlateLeavesUniformFlowUniform) {
-  const fluid::Grid g = unit_grid(40);
-  fluid::Boundaries bc;
-  bc.left.kind = bc.right.kind = bc.bottom.kind = bc.top.kind = fluid::BcKind::kPeriodic;
-  fluid::SolverOptions opt;
+  const thinfsi::fluid::Grid g = unit_grid(40);
+  thinfsi::fluid::Boundaries bc;
+  bc.left.kind = bc.right.kind = bc.bottom.kind = bc.top.kind = thinfsi::fluid::BcKind::kPeriodic;
+  thinfsi::fluid::SolverOptions opt;
   opt.threads = 1;
-  fluid::Solver solver(g, fluid::Gas{}, bc, opt);
-  const fluid::Primitive w0{1.0, 0.6, 0.25, 0.8};
+  thinfsi::fluid::Solver solver(g, thinfsi::fluid::Gas{}, bc, opt);
+  const thinfsi::fluid::Primitive w0{1.0, 0.6, 0.25, 0.8};
   solver.set_initial([&](double, double) { return w0; });
-  ghost::Rod rod;
+  thinfsi::ghost::Rod rod;
   rod.points = {{0.3, 0.35}, {0.6, 0.55}};
   rod.velocity = {{w0.u, w0.v}, {w0.u, w0.v}};
   rod.thickness = 0.6 * g.dx;
-  ghost::GhostFluid gf(solver, rod);
+  thinfsi::ghost::GhostFluid gf(solver, rod);
   solver.set_stage_hook(&gf);
   std::size_t swept = 0;
   for (int k = 0; k < 60; ++k) {
     const double dt = std::min(solver.stable_dt(), g.dx / std::hypot(w0.u, w0.v));
     solver.step(dt);
-    rod = ghost::translated(rod, {w0.u * dt, w0.v * dt});
+    rod = thinfsi::ghost::translated(rod, {w0.u * dt, w0.v * dt});
     gf.move_rod(rod, solver.state());
     swept += gf.swept_cells();
   }
   EXPECT_GT(swept, 10u);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
-      const fluid::Primitive w = solver.primitive(i, j);
+      const thinfsi::fluid::Primitive w = solver.primitive(i, j);
       ASSERT_NEAR(w.rho, w0.rho, 1e-12) << i << ' ' << j;
       ASSERT_NEAR(w.u, w0.u, 1e-12);
       ASSERT_NEAR(w.v, w0.v, 1e-12);
@@ -124,8 +125,8 @@ TEST(MovingRod, ComovingPlateLeavesUniformFlowUniform) {
 // A rigid plate across a channel pushed at up = 0.5 into gas at rest drives a shock at
 // S = (g+1)/4 up + sqrt(((g+1)/4 up)^2 + c^2) = 1.3440.
 TEST(Piston, ShockSpeedMatchesTheExactPistonProblem) {
-  ghost::PistonSetup s;
-  const ghost::PistonResult r = ghost::run_piston(s);
+  thinfsi::ghost::PistonSetup s;
+  const thinfsi::ghost::PistonResult r = thinfsi::ghost::run_piston(s);
   std::printf(
       "piston: shock speed %.5f (exact %.5f, %+.3f %%), p behind %.5f (exact %.5f), "
       "%zu cells swept, %ld steps\n",
@@ -141,10 +142,10 @@ TEST(Piston, ShockSpeedMatchesTheExactPistonProblem) {
 // 3 % (the paper: 5.68 %), plateaus within 0.5 %. Domain extended below y = 0: see
 // docs/validation.md.
 TEST(Plate, EighteenDegreesCoarseLift) {
-  ghost::PlateSetup s;
+  thinfsi::ghost::PlateSetup s;
   s.extra_below = s.ny;
   s.threads = 1;
-  const ghost::PlateResult r = ghost::run_plate(s);
+  const thinfsi::ghost::PlateResult r = thinfsi::ghost::run_plate(s);
   std::printf("plate 18 deg 85x50 (+50 rows below): lift %.5f exact %.5f error %.3f %%, t %.2f\n",
               r.lift, r.lift_exact, r.lift_error_pct, r.time);
   EXPECT_TRUE(r.steady) << "rate " << r.rate << " at t " << r.time;
@@ -156,25 +157,25 @@ TEST(Plate, EighteenDegreesCoarseLift) {
 
 // Every flux kind of the fluid solver works next to the rod: plateaus at 10 degrees.
 TEST(Plate, TenDegreesPlateausWithEveryFlux) {
-  for (fluid::FluxKind kind : fluid::kAllFluxKinds) {
-    ghost::PlateSetup s;
+  for (thinfsi::fluid::FluxKind kind : thinfsi::fluid::kAllFluxKinds) {
+    thinfsi::ghost::PlateSetup s;
     s.alpha_deg = 10, s.flux = kind, s.threads = 1;
     s.max_time = 1.0, s.min_time = 1.0;
-    const ghost::PlateResult r = ghost::run_plate(s);
-    EXPECT_NEAR(r.p_windward / r.exact.p_windward, 1.0, 0.01) << fluid::flux_name(kind);
-    EXPECT_NEAR(r.p_leeward / r.exact.p_leeward, 1.0, 0.01) << fluid::flux_name(kind);
-    EXPECT_NEAR(r.lift / r.lift_exact, 1.0, 0.05) << fluid::flux_name(kind);
+    const thinfsi::ghost::PlateResult r = thinfsi::ghost::run_plate(s);
+    EXPECT_NEAR(r.p_windward / r.exact.p_windward, 1.0, 0.01) << thinfsi::fluid::flux_name(kind);
+    EXPECT_NEAR(r.p_leeward / r.exact.p_leeward, 1.0, 0.01) << thinfsi::fluid::flux_name(kind);
+    EXPECT_NEAR(r.lift / r.lift_exact, 1.0, 0.05) << thinfsi::fluid::flux_name(kind);
   }
 }
 
 // The hook is serial and ordered: the result does not depend on the solver's thread count.
 TEST(Plate, ResultsDoNotDependOnThreads) {
-  ghost::PlateSetup s;
+  thinfsi::ghost::PlateSetup s;
   s.max_time = 0.3, s.tol = 0;
   s.threads = 1;
-  const ghost::PlateResult a = ghost::run_plate(s);
+  const thinfsi::ghost::PlateResult a = thinfsi::ghost::run_plate(s);
   s.threads = 2;
-  const ghost::PlateResult b = ghost::run_plate(s);
+  const thinfsi::ghost::PlateResult b = thinfsi::ghost::run_plate(s);
   ASSERT_EQ(a.lift_history.size(), b.lift_history.size());
   for (std::size_t k = 0; k < a.lift_history.size(); ++k)
     EXPECT_EQ(a.lift_history[k], b.lift_history[k]);

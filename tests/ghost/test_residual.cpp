@@ -9,19 +9,19 @@
 #include "ghost/ghost_fluid.hpp"
 
 TEST(Residual, MatchesCellByCellStencilFluxes) {
-  fluid::Grid g;
+  thinfsi::fluid::Grid g;
   g.nx = g.ny = 48, g.dx = g.dy = 1.0 / 48;
-  fluid::Boundaries bc;  // outflow everywhere
-  fluid::SolverOptions opt;
+  thinfsi::fluid::Boundaries bc;  // outflow everywhere
+  thinfsi::fluid::SolverOptions opt;
   opt.threads = 1;
-  fluid::Solver solver(g, fluid::Gas{}, bc, opt);
-  ghost::Rod rod;
+  thinfsi::fluid::Solver solver(g, thinfsi::fluid::Gas{}, bc, opt);
+  thinfsi::ghost::Rod rod;
   rod.points = {{0.25, 0.62}, {0.55, 0.5}, {0.8, 0.3}};
   rod.velocity = {{0.0, 0.1}, {0.05, 0.0}, {0.0, -0.1}};
   rod.thickness = 0.7 * g.dx;
-  ghost::GhostFluid gf(solver, rod);
-  fluid::Field4 W(solver.state().ext), R(solver.state().ext);
-  const fluid::Extent& e = W.ext;
+  thinfsi::ghost::GhostFluid gf(solver, rod);
+  thinfsi::fluid::Field4 W(solver.state().ext), R(solver.state().ext);
+  const thinfsi::fluid::Extent& e = W.ext;
   for (int j = -e.ng; j < e.ny + e.ng; ++j)
     for (int i = -e.ng; i < e.nx + e.ng; ++i) {
       const double x = g.xc(i), y = g.yc(j);
@@ -36,9 +36,9 @@ TEST(Residual, MatchesCellByCellStencilFluxes) {
   gf.correct_residual(g, W, R);
   const int off[8][2] = {{-2, 0}, {-1, 0}, {1, 0}, {2, 0}, {0, -2}, {0, -1}, {0, 1}, {0, 2}};
   int corrected = 0;
-  for (const ghost::BandCell& c : gf.band().cells()) {
+  for (const thinfsi::ghost::BandCell& c : gf.band().cells()) {
     if (c.i < 0 || c.j < 0 || c.i >= g.nx || c.j >= g.ny || c.covered()) continue;  // NOLINT
-    fluid::Primitive v[8];
+    thinfsi::fluid::Primitive v[8];
     bool any = false;
     for (int k = 0; k < 8; ++k) {
       const int i = c.i + off[k][0], j = c.j + off[k][1];
@@ -53,16 +53,16 @@ TEST(Residual, MatchesCellByCellStencilFluxes) {
       continue;
     }
     ++corrected;
-    using fluid::swap_uv;
-    const fluid::Primitive w = W.prim(c.i, c.j);
-    const fluid::Conserved fm = solver.stencil_flux(v[0], v[1], w, v[2]);
-    const fluid::Conserved fp = solver.stencil_flux(v[1], w, v[2], v[3]);
-    const fluid::Conserved gm =
+    using thinfsi::fluid::swap_uv;
+    const thinfsi::fluid::Primitive w = W.prim(c.i, c.j);
+    const thinfsi::fluid::Conserved fm = solver.stencil_flux(v[0], v[1], w, v[2]);
+    const thinfsi::fluid::Conserved fp = solver.stencil_flux(v[1], w, v[2], v[3]);
+    const thinfsi::fluid::Conserved gm =
         swap_uv(solver.stencil_flux(swap_uv(v[4]), swap_uv(v[5]), swap_uv(w), swap_uv(v[6])));
-    const fluid::Conserved gp =
+    const thinfsi::fluid::Conserved gp =
         swap_uv(solver.stencil_flux(swap_uv(v[5]), swap_uv(w), swap_uv(v[6]), swap_uv(v[7])));
-    const fluid::Conserved ref = (1 / g.dx) * (fm - fp) + (1 / g.dy) * (gm - gp);
-    const fluid::Conserved got = R.cons(c.i, c.j);
+    const thinfsi::fluid::Conserved ref = (1 / g.dx) * (fm - fp) + (1 / g.dy) * (gm - gp);
+    const thinfsi::fluid::Conserved got = R.cons(c.i, c.j);
     EXPECT_NEAR(got.rho, ref.rho, 1e-10 * (1 + std::abs(ref.rho))) << c.i << ' ' << c.j;
     EXPECT_NEAR(got.mu, ref.mu, 1e-10 * (1 + std::abs(ref.mu)));
     EXPECT_NEAR(got.mv, ref.mv, 1e-10 * (1 + std::abs(ref.mv)));

@@ -47,7 +47,7 @@ TEST(NonFinite, NamesTheKeyPathOfEveryInfOrNan) {
   auto* poly = c.mutable_structure()->mutable_geometry()->mutable_polyline();
   poly->add_points()->set_x(1.0);
   poly->add_points()->set_y(-kInf);
-  const std::vector<std::string> bad = common::non_finite_fields(c);
+  const std::vector<std::string> bad = thinfsi::common::non_finite_fields(c);
   ASSERT_EQ(bad.size(), 3u);
   EXPECT_EQ(bad[0], "grid.origin.x = nan");
   EXPECT_EQ(bad[1], "grid.lx = inf");
@@ -58,39 +58,41 @@ TEST(NonFinite, AFiniteCaseHasNone) {
   thinfsi::CoupledCase c;
   c.set_end_time(1e300);
   c.mutable_gas()->set_gamma(1.4);
-  EXPECT_TRUE(common::non_finite_fields(c).empty());
-  EXPECT_NO_THROW(common::require_finite(c, "case.textproto"));
+  EXPECT_TRUE(thinfsi::common::non_finite_fields(c).empty());
+  EXPECT_NO_THROW(thinfsi::common::require_finite(c, "case.textproto"));
 }
 
 TEST(NonFinite, TheErrorNamesFileKeyValueAndRule) {
   thinfsi::CoupledCase c;
   c.set_end_time(kInf);
-  const std::string e = error_of([&] { common::require_finite(c, "case.textproto", "x."); });
+  const std::string e =
+      error_of([&] { thinfsi::common::require_finite(c, "case.textproto", "x."); });
   EXPECT_EQ(e,
             "case.textproto: invalid case:\n  x.end_time = inf: must be a finite number (inf and "
             "nan are not values)");
 }
 
 TEST(Memory, BytesInDecimalUnits) {
-  EXPECT_EQ(common::format_bytes(12), "12 B");
-  EXPECT_EQ(common::format_bytes(1.5e9), "1.5 GB");
-  EXPECT_EQ(common::format_bytes(2.0e14), "200 TB");
+  EXPECT_EQ(thinfsi::common::format_bytes(12), "12 B");
+  EXPECT_EQ(thinfsi::common::format_bytes(1.5e9), "1.5 GB");
+  EXPECT_EQ(thinfsi::common::format_bytes(2.0e14), "200 TB");
 }
 
 TEST(Memory, MoreThanAvailableIsRefusedWithEachPart) {
-  const std::vector<common::MemoryPart> parts{{"fluid: a", 1.5e9}, {"rod: b", 0.5e9}};
-  const std::string e = error_of([&] { common::require_memory(parts, 1.0e9, "c.textproto"); });
+  const std::vector<thinfsi::common::MemoryPart> parts{{"fluid: a", 1.5e9}, {"rod: b", 0.5e9}};
+  const std::string e =
+      error_of([&] { thinfsi::common::require_memory(parts, 1.0e9, "c.textproto"); });
   EXPECT_NE(e.find("c.textproto: the case needs about 2 GB of memory and there is 1 GB available"),
             std::string::npos)
       << e;
   EXPECT_NE(e.find("\n  fluid: a: 1.5 GB"), std::string::npos) << e;
   EXPECT_NE(e.find("\n  rod: b: 500 MB"), std::string::npos) << e;
-  EXPECT_NO_THROW(common::require_memory(parts, 2.0e9, "c.textproto"));
-  EXPECT_NO_THROW(common::require_memory(parts, std::nullopt, "c.textproto"));
+  EXPECT_NO_THROW(thinfsi::common::require_memory(parts, 2.0e9, "c.textproto"));
+  EXPECT_NO_THROW(thinfsi::common::require_memory(parts, std::nullopt, "c.textproto"));
 }
 
 TEST(Memory, TheSystemSaysHowMuchThereIs) {
-  const std::optional<double> available = common::available_memory_bytes();
+  const std::optional<double> available = thinfsi::common::available_memory_bytes();
   ASSERT_TRUE(available.has_value());
   EXPECT_GT(*available, 1e6);
 }
@@ -98,7 +100,7 @@ TEST(Memory, TheSystemSaysHowMuchThereIs) {
 TEST(CaseFile, AFolderIsNotACase) {
   const fs::path d = scratch("folder");
   thinfsi::CoupledCase c;
-  const std::string e = error_of([&] { common::load_text_proto(d.string(), c); });
+  const std::string e = error_of([&] { thinfsi::common::load_text_proto(d.string(), c); });
   EXPECT_EQ(e, d.string() +
                    ": is a folder, not a case file; give a .textproto file, e.g. "
                    "cases/plate_18.textproto");
@@ -110,7 +112,7 @@ TEST(CaseFile, AnEmptyFileOrOneOfCommentsOnlyIsNotACase) {
     std::ofstream(d / "case.textproto") << text;
     thinfsi::CoupledCase c;
     const std::string e =
-        error_of([&] { common::load_text_proto((d / "case.textproto").string(), c); });
+        error_of([&] { thinfsi::common::load_text_proto((d / "case.textproto").string(), c); });
     EXPECT_EQ(e, (d / "case.textproto").string() +
                      ": the case file sets no keys (it is empty or holds only comments); see "
                      "cases/*.textproto for complete cases");
@@ -131,7 +133,7 @@ TEST(Checkpoint, AnOutOfRangeValueNamesTheFile) {
 
 TEST(Endpoint, LocalhostBindsTheLoopback) {
   zmq::context_t context;
-  thinfsi::cosim::ServerSocket server(context, "tcp://localhost:*");
+  thinfsi::coupling::ServerSocket server(context, "tcp://localhost:*");
   const std::string bound = server.endpoint();
   EXPECT_EQ(bound.rfind("tcp://127.0.0.1:", 0), 0u) << bound;
   // A client reaches it by the documented name.
@@ -139,7 +141,8 @@ TEST(Endpoint, LocalhostBindsTheLoopback) {
   client.set(zmq::sockopt::linger, 0);
   client.connect("tcp://localhost:" + bound.substr(bound.rfind(':') + 1));
   client.send(zmq::str_buffer("ping"), zmq::send_flags::none);
-  const std::optional<thinfsi::cosim::Incoming> in = server.receive(thinfsi::cosim::Duration{5000});
+  const std::optional<thinfsi::coupling::Incoming> in =
+      server.receive(thinfsi::coupling::Duration{5000});
   ASSERT_TRUE(in.has_value());
   EXPECT_EQ(in->bytes, "ping");
 }

@@ -20,7 +20,7 @@ constexpr double kMemory = 16e9;  // what the checks are told there is
 std::string error_of(const thinfsi::CoupledCase& c) {
   try {
     thinfsi::coordinator::check_coupled_case(c, "flexible.textproto", kMemory);
-  } catch (const common::CaseError& e) {
+  } catch (const thinfsi::common::CaseError& e) {
     return e.what();
   }
   return "(no error)";
@@ -28,9 +28,9 @@ std::string error_of(const thinfsi::CoupledCase& c) {
 
 thinfsi::CoupledCase flexible(const std::vector<std::string>& overrides) {
   thinfsi::CoupledCase c;
-  common::load_text_proto(kFlexible, c);
+  thinfsi::common::load_text_proto(kFlexible, c);
   for (const std::string& o : overrides)
-    common::apply_override(c, o);
+    thinfsi::common::apply_override(c, o);
   return c;
 }
 
@@ -41,7 +41,7 @@ TEST(CoupledCheck, EveryCoupledCaseShippedPasses) {
     std::ifstream in(entry.path());
     const std::string text{std::istreambuf_iterator<char>(in), {}};
     if (text.find("\nstructure {") == std::string::npos) continue;
-    common::load_text_proto(entry.path().string(), c);
+    thinfsi::common::load_text_proto(entry.path().string(), c);
     EXPECT_NO_THROW(thinfsi::coordinator::check_coupled_case(c, entry.path().string(), kMemory))
         << entry.path();
     ++n;
@@ -128,7 +128,7 @@ TEST(CoupledCheck, ANameThatCannotNameAFolder) {
 
 TEST(CoupledCheck, ARigidStructureNeedsItsGeometry) {
   thinfsi::CoupledCase c;
-  common::load_text_proto(kRoot + "/cases/plate_18.textproto", c);
+  thinfsi::common::load_text_proto(kRoot + "/cases/plate_18.textproto", c);
   c.mutable_structure()->clear_geometry();
   EXPECT_NE(error_of(c).find("\n  structure.geometry: missing"), std::string::npos) << error_of(c);
 }

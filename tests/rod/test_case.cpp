@@ -25,15 +25,15 @@ output { path: "out.h5" interval: 25 }
 
 std::string error_of(const std::vector<std::string>& overrides, const std::string& text = kCase) {
   try {
-    rod_app::parse_rod_case(text, "case.textproto", overrides);
-  } catch (const common::CaseError& e) {
+    thinfsi::rod_app::parse_rod_case(text, "case.textproto", overrides);
+  } catch (const thinfsi::common::CaseError& e) {
     return e.what();
   }
   return "";
 }
 
 TEST(RodCase, ValidCaseConverts) {
-  const rod_app::RodSetup s = rod_app::parse_rod_case(kCase, "case.textproto");
+  const thinfsi::rod_app::RodSetup s = thinfsi::rod_app::parse_rod_case(kCase, "case.textproto");
   EXPECT_EQ(s.params.nodes.size(), 51u);
   ASSERT_EQ(s.params.supports.size(), 2u);
   EXPECT_EQ(s.params.supports[1].node, 50);
@@ -91,15 +91,16 @@ structure {
 
 thinfsi::CoupledCase coupled(const std::vector<std::string>& overrides = {}) {
   thinfsi::CoupledCase c;
-  common::parse_text_proto(kCoupledStructure, "coupled.textproto", c);
+  thinfsi::common::parse_text_proto(kCoupledStructure, "coupled.textproto", c);
   for (const std::string& o : overrides)
-    common::apply_override(c, o);
+    thinfsi::common::apply_override(c, o);
   return c;
 }
 
 TEST(RodCase, CoupledStructureConvertsLikeTheStandaloneCase) {
-  const rod::RodParams a = rod_app::parse_rod_case(kCase, "case.textproto").params;
-  const rod::RodParams b = rod_app::rod_params_of(coupled(), "coupled.textproto");
+  const thinfsi::rod::RodParams a =
+      thinfsi::rod_app::parse_rod_case(kCase, "case.textproto").params;
+  const thinfsi::rod::RodParams b = thinfsi::rod_app::rod_params_of(coupled(), "coupled.textproto");
   ASSERT_EQ(b.nodes.size(), a.nodes.size());
   for (std::size_t i = 0; i < a.nodes.size(); ++i) {
     EXPECT_EQ(b.nodes[i].x, a.nodes[i].x);
@@ -126,16 +127,16 @@ TEST(RodCase, CoupledStructureConvertsLikeTheStandaloneCase) {
 
 TEST(RodCase, CoupledStructureErrorsNameTheCoupledKey) {
   try {
-    rod_app::rod_params_of(coupled({"structure.material.density=0"}), "coupled.textproto");
+    thinfsi::rod_app::rod_params_of(coupled({"structure.material.density=0"}), "coupled.textproto");
     FAIL() << "density 0 accepted";
-  } catch (const common::CaseError& e) {
+  } catch (const thinfsi::common::CaseError& e) {
     EXPECT_NE(std::string(e.what()).find(
                   "coupled.textproto: structure.material.density = 0: must be > 0"),
               std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(rod_app::rod_params_of(coupled({"structure.newmark.beta=0.3"}), "c"),
-               common::CaseError);  // beta < gamma / 2
+  EXPECT_THROW(thinfsi::rod_app::rod_params_of(coupled({"structure.newmark.beta=0.3"}), "c"),
+               thinfsi::common::CaseError);  // beta < gamma / 2
 }
 
 }  // namespace

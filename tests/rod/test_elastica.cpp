@@ -59,15 +59,15 @@ TipExact exact_elastica(double alpha) {
 TEST(RodElastica, CantileverTipLoadMatchesExactElastica) {
   for (double alpha : {3.0, 10.0}) {
     const TipExact ex = exact_elastica(alpha);
-    rod::RodParams p = rodtest::paper_params(20);
+    thinfsi::rod::RodParams p = rodtest::paper_params(20);
     p.supports = {{0, true, true, true}};
     p.newmark.max_iter = 100;
-    rod::Rod rod(p);
+    thinfsi::rod::Rod rod(p);
     const double EI = 6e9 * 2.25e-9;
     std::vector<double> f(rod.num_dofs(), 0.0);
     f[3 * 20 + 1] = alpha * EI;
     rod.set_nodal_forces(f);
-    const rod::StepReport& r = rod.solve_static(40);
+    const thinfsi::rod::StepReport& r = rod.solve_static(40);
     const double x = rod.positions()[60], y = rod.positions()[61], th = rod.positions()[62];
     const double ey = std::abs(y - ex.y) / ex.y;
     const double ex_ = std::abs((1 - x) - (1 - ex.x)) / (1 - ex.x);

@@ -12,9 +12,9 @@
 
 namespace {
 
-using rod::ElementRef;
-using rod::Mat6;
-using rod::Vec6;
+using thinfsi::rod::ElementRef;
+using thinfsi::rod::Mat6;
+using thinfsi::rod::Vec6;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -46,7 +46,7 @@ Vec6 deformed(const ElementRef& r, double stretch, double rot, double t1, double
 }
 
 double energy(const ElementRef& r, const Vec6& q) {
-  const auto e = rod::element_energy(r, q);
+  const auto e = thinfsi::rod::element_energy(r, q);
   return e.membrane + e.bending;
 }
 
@@ -79,8 +79,8 @@ TEST(RodElement, ForceAndTangentMatchFiniteDifferences) {
       const Vec6 q = deformed(r, c.stretch, c.rot, c.t1, c.t2);
       Vec6 f, f2;
       Mat6 K, K2;
-      rod::element_force_tangent(r, q, f, K);
-      rod::element_force(r, q, f2);
+      thinfsi::rod::element_force_tangent(r, q, f, K);
+      thinfsi::rod::element_force(r, q, f2);
       EXPECT_EQ((f - f2).norm(), 0.0) << c.name;
       Vec6 f_fd;
       Mat6 K_fd;
@@ -89,8 +89,8 @@ TEST(RodElement, ForceAndTangentMatchFiniteDifferences) {
         qp[j] += h, qm[j] -= h;
         f_fd[j] = (energy(r, qp) - energy(r, qm)) / (2 * h);
         Vec6 fp, fm;
-        rod::element_force(r, qp, fp);
-        rod::element_force(r, qm, fm);
+        thinfsi::rod::element_force(r, qp, fp);
+        thinfsi::rod::element_force(r, qm, fm);
         K_fd.col(j) = (fp - fm) / (2 * h);
       }
       const double ef = (f - f_fd).norm() / f.norm();
@@ -106,7 +106,7 @@ TEST(RodElement, ForceAndTangentMatchFiniteDifferences) {
 TEST(RodElement, LocalRotationsAreIndependentOfTheWindingNumber) {
   const ElementRef r = reference_element();
   for (double rot : {0.0, 1.0, 3.0, -3.0, 3.5, 7.0, -20.0, 50.0}) {
-    const auto k = rod::element_kinematics(r, deformed(r, 1.0, rot, 0.1, -0.2));
+    const auto k = thinfsi::rod::element_kinematics(r, deformed(r, 1.0, rot, 0.1, -0.2));
     EXPECT_NEAR(k.beta, rot, 1e-12) << rot;
     EXPECT_NEAR(k.t1, 0.1, 1e-12) << rot;
     EXPECT_NEAR(k.t2, -0.2, 1e-12) << rot;
@@ -117,7 +117,7 @@ TEST(RodElement, RigidMotionHasNoEnergyAndNoForce) {
   const ElementRef r = reference_element();
   for (double rot : {0.0, 0.4, kPi / 2 + 0.3, kPi, 3.5, -2.9, 7.0, 20.0}) {
     Vec6 q = deformed(r, 1.0, rot, 0.0, 0.0), f;
-    rod::element_force(r, q, f);
+    thinfsi::rod::element_force(r, q, f);
     // Round-off: l carries a relative error of a few eps, so N = EA ln(l/L) ~ 1e-15 EA.
     EXPECT_LT(std::abs(energy(r, q)), 1e-12 * r.EA * r.L) << rot;
     EXPECT_LT(f.cwiseAbs().maxCoeff(), 1e-12 * r.EA) << rot;
@@ -128,19 +128,19 @@ TEST(RodElement, RigidMotionHasNoEnergyAndNoForce) {
 // section by the same angle. Forces must vanish to round-off: tolerance 1e-10 E A, i.e. a strain of
 // 1e-10, four decades above the round-off of l (eps |x| / L ~ 1e-14) and far below any real strain.
 TEST(RodAssembly, RigidRotationOfTheWholeRodLeavesItForceFree) {
-  rod::RodParams p;
+  thinfsi::rod::RodParams p;
   p.material = {6e9, 1000};
   p.section = {1e-3, 2.25e-9, 3e-3};
   for (int i = 0; i <= 20; ++i) {
     const double s = 0.5 * kPi * i / 20;
     p.nodes.push_back({std::cos(s), std::sin(s)});
   }
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   const double EA = 6e6;
   std::vector<double> x(rod.num_dofs()), v(rod.num_dofs(), 0.0);
   for (double phi : {0.3, kPi / 2 + 0.2, kPi, 3.7, -2.5, 2 * kPi + 1.0, 25.0}) {
     for (int a = 0; a < rod.num_nodes(); ++a) {
-      const rod::Vec2 X = p.nodes[a];
+      const thinfsi::rod::Vec2 X = p.nodes[a];
       x[3 * a] = 2.0 + std::cos(phi) * X.x - std::sin(phi) * X.y;
       x[3 * a + 1] = -1.0 + std::sin(phi) * X.x + std::cos(phi) * X.y;
       x[3 * a + 2] = phi;

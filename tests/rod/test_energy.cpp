@@ -23,10 +23,10 @@ struct EnergyHistory {
 // per_period.
 EnergyHistory swing(double beta, double gamma, double amp, int per_period, int steps) {
   const int ne = 20;
-  rod::RodParams p = rodtest::paper_params(ne);
+  thinfsi::rod::RodParams p = rodtest::paper_params(ne);
   p.supports = {{0, true, true, true}};
   p.newmark = {beta, gamma, 1e-10, 50};
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   const double bl = 1.8751040687119611, w1 = bl * bl * std::sqrt(6e9 * 2.25e-9 / 1.0);
   const double sg = (std::cosh(bl) + std::cos(bl)) / (std::sinh(bl) + std::sin(bl));
   auto phi = [&](double s) {

@@ -12,7 +12,7 @@
 namespace {
 
 // The rod bent into a smooth, stretched, rotated shape with sections turned along with it.
-std::vector<double> bent_state(const rod::Rod& rod) {
+std::vector<double> bent_state(const thinfsi::rod::Rod& rod) {
   std::vector<double> x(rod.positions().begin(), rod.positions().end());
   for (int a = 0; a < rod.num_nodes(); ++a) {
     const double s = double(a) / rod.num_elements(), ang = 0.4 + 1.2 * s;
@@ -28,8 +28,8 @@ std::vector<double> bent_state(const rod::Rod& rod) {
 // exactly), on a straight rod along any direction and on a bent one. On a straight rod the end
 // moments are the classical -/+ dp h^2 / 12 and the interior ones cancel.
 TEST(RodLoads, UniformPressureGivesExactResultant) {
-  rod::RodParams p = rodtest::paper_params(10, {0.1, 0.2}, {0.7, 1.0});
-  rod::Rod rod(p);
+  thinfsi::rod::RodParams p = rodtest::paper_params(10, {0.1, 0.2}, {0.7, 1.0});
+  thinfsi::rod::Rod rod(p);
   const double dp = 4e5;
   std::vector<double> pp(rod.num_quadrature_points(), 5e5), pm(rod.num_quadrature_points(), 9e5);
   rod.set_face_pressures(pp, pm);
@@ -59,9 +59,9 @@ TEST(RodLoads, UniformPressureGivesExactResultant) {
 }
 
 TEST(RodLoads, QuadraturePointsLieOnTheCenterlineWithUnitNormals) {
-  rod::RodParams p = rodtest::paper_params(8);
+  thinfsi::rod::RodParams p = rodtest::paper_params(8);
   p.quadrature_points_per_element = 3;
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   auto q = rod.quadrature_points();
   ASSERT_EQ(int(q.size()), 24);
   double w = 0;
@@ -82,14 +82,14 @@ TEST(RodLoads, QuadraturePointsLieOnTheCenterlineWithUnitNormals) {
 // derivative of the midpoint position (central difference along x + t v, step 1e-6 s: error
 // ~1e-10).
 TEST(RodInterface, MidpointVelocityIsTheRateOfTheHermiteMidpoint) {
-  rod::RodParams p = rodtest::paper_params(6);
-  rod::Rod rod(p);
+  thinfsi::rod::RodParams p = rodtest::paper_params(6);
+  thinfsi::rod::Rod rod(p);
   const std::vector<double> x = bent_state(rod);
   std::vector<double> v(rod.num_dofs());
   for (int i = 0; i < rod.num_dofs(); ++i)
     v[i] = std::sin(1.0 + 0.7 * i);
   rod.set_state(x, v);
-  const rod::InterfaceGeometry g = rod.interface();
+  const thinfsi::rod::InterfaceGeometry g = rod.interface();
   ASSERT_EQ(g.points.size(), 13u);
   EXPECT_EQ(g.thickness, 3e-3);
   const double h = 1e-6;
@@ -97,7 +97,7 @@ TEST(RodInterface, MidpointVelocityIsTheRateOfTheHermiteMidpoint) {
     std::vector<double> xs(x);
     for (size_t i = 0; i < xs.size(); ++i)
       xs[i] += t * v[i];
-    rod::Rod r2(p);
+    thinfsi::rod::Rod r2(p);
     r2.set_state(xs, v);
     return r2.interface().points;
   };
@@ -115,7 +115,7 @@ TEST(RodInterface, MidpointVelocityIsTheRateOfTheHermiteMidpoint) {
 }
 
 TEST(RodInterface, MaxSpeedOfARigidTranslation) {
-  rod::Rod rod(rodtest::paper_params(4));
+  thinfsi::rod::Rod rod(rodtest::paper_params(4));
   std::vector<double> x(rod.positions().begin(), rod.positions().end()), v(rod.num_dofs(), 0.0);
   for (int a = 0; a < rod.num_nodes(); ++a)
     v[3 * a] = 3, v[3 * a + 1] = 4;
@@ -124,10 +124,10 @@ TEST(RodInterface, MaxSpeedOfARigidTranslation) {
 }
 
 TEST(RodSupports, RestrainedDofsStayPut) {
-  rod::RodParams p = rodtest::paper_params(50, {0, -0.5}, {0, 0.5});
+  thinfsi::rod::RodParams p = rodtest::paper_params(50, {0, -0.5}, {0, 0.5});
   p.supports = {{0, true, false, false}, {50, true, false, false}};
   p.newmark = {0.5, 1.0, 1e-10, 25};
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   std::vector<double> pp(rod.num_quadrature_points(), 5e5), pm(rod.num_quadrature_points(), 1e5);
   rod.set_face_pressures(pp, pm);
   for (int n = 0; n < 100; ++n)
@@ -140,10 +140,10 @@ TEST(RodSupports, RestrainedDofsStayPut) {
 
 // Checkpoint/restart: restoring a saved state makes the following steps bitwise identical.
 TEST(RodCheckpoint, RestartIsBitwise) {
-  rod::RodParams p = rodtest::paper_params(50, {0, -0.5}, {0, 0.5});
+  thinfsi::rod::RodParams p = rodtest::paper_params(50, {0, -0.5}, {0, 0.5});
   p.supports = {{0, true, false, false}, {50, true, false, false}};
   p.newmark = {0.5, 1.0, 1e-10, 25};
-  rod::Rod a(p), b(p);
+  thinfsi::rod::Rod a(p), b(p);
   std::vector<double> pp(a.num_quadrature_points()), pm(a.num_quadrature_points(), 1e5);
   for (int n = 0; n < 50; ++n) {
     for (size_t i = 0; i < pp.size(); ++i)
@@ -164,27 +164,28 @@ TEST(RodErrors, BadInputSaysWhatAndHow) {
   auto message = [](auto&& f) -> std::string {
     try {
       f();
-    } catch (const rod::Error& e) {
+    } catch (const thinfsi::rod::Error& e) {
       return e.what();
     }
     return "";
   };
-  rod::RodParams p = rodtest::paper_params(4);
+  thinfsi::rod::RodParams p = rodtest::paper_params(4);
   p.material.E = -1;
-  EXPECT_NE(message([&] { rod::Rod r(p); }).find("material E = -1 Pa must be > 0"),
+  EXPECT_NE(message([&] { thinfsi::rod::Rod r(p); }).find("material E = -1 Pa must be > 0"),
             std::string::npos);
   p = rodtest::paper_params(4);
   p.newmark.beta = 0.7;
-  EXPECT_NE(message([&] { rod::Rod r(p); }).find("beta = 0.7 must lie in (0, 0.5]"),
+  EXPECT_NE(message([&] { thinfsi::rod::Rod r(p); }).find("beta = 0.7 must lie in (0, 0.5]"),
             std::string::npos);
   p = rodtest::paper_params(4);
   p.nodes[2] = p.nodes[1];
-  EXPECT_NE(message([&] { rod::Rod r(p); }).find("nodes 1 and 2 coincide"), std::string::npos);
+  EXPECT_NE(message([&] { thinfsi::rod::Rod r(p); }).find("nodes 1 and 2 coincide"),
+            std::string::npos);
   p = rodtest::paper_params(4);
   p.supports = {{7, true, false, false}};
-  EXPECT_NE(message([&] { rod::Rod r(p); }).find("support at node 7 is outside"),
+  EXPECT_NE(message([&] { thinfsi::rod::Rod r(p); }).find("support at node 7 is outside"),
             std::string::npos);
-  rod::Rod r(rodtest::paper_params(4));
+  thinfsi::rod::Rod r(rodtest::paper_params(4));
   std::vector<double> three(3, 0.0);
   EXPECT_NE(message([&] { r.set_face_pressures(three, three); }).find("(8), got 3 and 3"),
             std::string::npos);

@@ -17,7 +17,7 @@ TEST(RodBanded, LuMatchesDenseSolveOnIndefiniteMatrix) {
   const int n = 40, kl = 5, ku = 5;
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> u(-1, 1);
-  rod::BandedMatrix B(n, kl, ku);
+  thinfsi::rod::BandedMatrix B(n, kl, ku);
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = std::max(0, i - kl); j <= std::min(n - 1, i + ku); ++j) {
@@ -40,7 +40,7 @@ TEST(RodBanded, SymmetricPathsMatchDenseSolve) {
   std::mt19937 gen(11);
   std::uniform_real_distribution<double> u(-1, 1);
   for (double shift : {12.0, 0.5}) {  // 12: diagonally dominant (SPD); 0.5: indefinite
-    rod::BandedMatrix B(n, kd, kd);
+    thinfsi::rod::BandedMatrix B(n, kd, kd);
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
     for (int i = 0; i < n; ++i)
       for (int j = i; j <= std::min(n - 1, i + kd); ++j) {
@@ -66,14 +66,14 @@ TEST(RodBanded, BlockTridiagonalMatchesDenseSolve) {
   std::mt19937 gen(5);
   std::uniform_real_distribution<double> u(-1, 1);
   for (double shift : {14.0, 0.3}) {
-    rod::BandedMatrix B(n, 5, 5);
+    thinfsi::rod::BandedMatrix B(n, 5, 5);
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
     for (int i = 0; i < n; ++i)
       for (int j = i; j < std::min(n, 3 * (i / 3) + 6); ++j) {  // blocks (k, k) and (k, k + 1)
         const double v = u(gen) + (i == j ? shift : 0.0);
         B(i, j) = B(j, i) = v, D(i, j) = D(j, i) = v;
       }
-    rod::BlockTridiagonal3 T;
+    thinfsi::rod::BlockTridiagonal3 T;
     const bool ok = T.factor(B);
     EXPECT_EQ(ok, shift > 1);
     if (!ok) continue;
@@ -86,7 +86,7 @@ TEST(RodBanded, BlockTridiagonalMatchesDenseSolve) {
   }
 }
 
-void print_report(const char* name, const rod::StepReport& r) {
+void print_report(const char* name, const thinfsi::rod::StepReport& r) {
   std::printf("  %s: %d iterations, threshold %.2e N\n    |R|_inf [N]:", name, r.iterations,
               r.threshold);
   for (double v : r.residuals)
@@ -106,16 +106,16 @@ void print_report(const char* name, const rod::StepReport& r) {
 // member below 1e-2 delta_0) whose last member is above the round-off (1e-12 delta_0).
 TEST(RodNewton, ConvergesQuadratically) {
   for (double dt : {8e-6, 8e-5}) {
-    rod::RodParams p = rodtest::paper_params(50, {0, -0.5}, {0, 0.5});
+    thinfsi::rod::RodParams p = rodtest::paper_params(50, {0, -0.5}, {0, 0.5});
     p.supports = {{0, true, false, false}, {50, true, false, false}};
     p.newmark = {0.5, 1.0, 1e-12, 25};
-    rod::Rod rod(p);
+    thinfsi::rod::Rod rod(p);
     const int nq = rod.num_quadrature_points();
     std::vector<double> pp(nq, 5 * 101325.0), pm(nq, 101325.0);
     rod.set_face_pressures(pp, pm);
     for (int n = 0; n < int(std::lround(2e-3 / dt)); ++n)
       rod.advance(dt);
-    const rod::StepReport& r = rod.advance(dt);
+    const thinfsi::rod::StepReport& r = rod.advance(dt);
     char name[64];
     std::snprintf(name, sizeof name, "paper rod, step at t = 2 ms, dt = %.0f us", dt * 1e6);
     print_report(name, r);
@@ -136,18 +136,18 @@ TEST(RodNewton, ConvergesQuadratically) {
 }
 
 TEST(RodNewton, NonConvergenceIsAnErrorAndLeavesTheStateUnchanged) {
-  rod::RodParams p = rodtest::paper_params(10);
+  thinfsi::rod::RodParams p = rodtest::paper_params(10);
   p.supports = {{0, true, true, true}};
   p.newmark.max_iter = 1;
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   std::vector<double> f(rod.num_dofs(), 0.0);
   f[3 * 10 + 1] = 100.0;
   rod.set_nodal_forces(f);
   const std::vector<double> before = rod.save_state();
   try {
     rod.advance(0.05);
-    FAIL() << "expected rod::ConvergenceError";
-  } catch (const rod::ConvergenceError& e) {
+    FAIL() << "expected thinfsi::rod::ConvergenceError";
+  } catch (const thinfsi::rod::ConvergenceError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("did not converge"), std::string::npos) << m;
     EXPECT_NE(m.find("max_iter = 1"), std::string::npos) << m;
@@ -159,10 +159,10 @@ TEST(RodNewton, NonConvergenceIsAnErrorAndLeavesTheStateUnchanged) {
 // The paper's flexible case: 50 elements, x restrained at both tips, a 4 atm pressure difference,
 // beta = 0.5, gamma = 1, dt = 8 us. Newton must converge in a few iterations at every step.
 TEST(RodNewton, PaperFlexibleCaseConvergesInFewIterations) {
-  rod::RodParams p = rodtest::paper_params(50, {0, -0.5}, {0, 0.5});
+  thinfsi::rod::RodParams p = rodtest::paper_params(50, {0, -0.5}, {0, 0.5});
   p.supports = {{0, true, false, false}, {50, true, false, false}};
   p.newmark = {0.5, 1.0, 1e-10, 25};
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   const int nq = rod.num_quadrature_points();
   std::vector<double> pp(nq, 5 * 101325.0), pm(nq, 101325.0);
   int worst = 0;

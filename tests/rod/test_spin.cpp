@@ -18,9 +18,9 @@ struct Spin {
 // 10 elements (paper's section), no supports, spinning at omega = 10 rad/s about the middle
 // (v = omega x r, theta' = omega) to omega t = 20 rad (3.2 turns), trapezoidal rule.
 Spin spin(double dt) {
-  rod::RodParams p = rodtest::paper_params(10, {-0.5, 0}, {0.5, 0});
+  thinfsi::rod::RodParams p = rodtest::paper_params(10, {-0.5, 0}, {0.5, 0});
   p.newmark = {0.25, 0.5, 1e-10, 25};
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   const double omega = 10;
   std::vector<double> x(rod.positions().begin(), rod.positions().end()), v(x.size(), 0.0);
   for (int a = 0; a < rod.num_nodes(); ++a) {

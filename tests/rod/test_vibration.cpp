@@ -23,7 +23,7 @@ constexpr double I = 2.25e-11;
 // Solved as M phi = mu K phi, mu = 1 / omega^2, so that the lowest frequencies are the largest mu
 // and carry round-off relative to themselves (the other way round, the tiny rotary masses would put
 // omega_max^2 / omega_1^2 ~ 1e11 in front of eps).
-Eigen::VectorXd frequencies(const rod::Rod& rod) {
+Eigen::VectorXd frequencies(const thinfsi::rod::Rod& rod) {
   const Eigen::MatrixXd K = rod.tangent_dense(), M = rod.mass_dense();
   std::vector<int> free;
   for (int i = 0; i < rod.num_dofs(); ++i)
@@ -43,22 +43,22 @@ Eigen::VectorXd frequencies(const rod::Rod& rod) {
 
 enum class Kind { kBendingSimplySupported, kBendingCantilever, kAxialFixedFree };
 
-rod::Rod make_rod(int ne, Kind kind) {
-  rod::RodParams p;
+thinfsi::rod::Rod make_rod(int ne, Kind kind) {
+  thinfsi::rod::RodParams p;
   p.material = {E, rho};
   p.section = {A, I, 1e-3};
-  p.nodes = rod::straight_nodes({0, 0}, {1, 0}, ne);
+  p.nodes = thinfsi::rod::straight_nodes({0, 0}, {1, 0}, ne);
   // Bending: x fixed everywhere (at the linear level bending and stretching decouple; this keeps
   // the axial modes out of the spectrum). Axial: y and theta fixed everywhere.
   for (int a = 0; a <= ne; ++a) {
-    rod::Support s{a, kind != Kind::kAxialFixedFree, kind == Kind::kAxialFixedFree,
-                   kind == Kind::kAxialFixedFree};
+    thinfsi::rod::Support s{a, kind != Kind::kAxialFixedFree, kind == Kind::kAxialFixedFree,
+                            kind == Kind::kAxialFixedFree};
     if (kind == Kind::kBendingSimplySupported && (a == 0 || a == ne)) s.y = true;
     if (kind == Kind::kBendingCantilever && a == 0) s.y = s.theta = true;
     if (kind == Kind::kAxialFixedFree && a == 0) s.x = true;
     p.supports.push_back(s);
   }
-  return rod::Rod(p);
+  return thinfsi::rod::Rod(p);
 }
 
 // Exact values: simply supported Rayleigh beam (Euler-Bernoulli plus the rotary inertia the mass
@@ -135,13 +135,13 @@ TEST(RodVibration, AxialFrequenciesGiveTheBarWaveSpeed) {
 TEST(RodVibration, AxialWaveTravelsAtBarSpeed) {
   const int ne = 400;
   const double c = std::sqrt(E / rho), sigma = 0.05, U0 = 1e-5, h = 1.0 / ne;
-  rod::RodParams p;
+  thinfsi::rod::RodParams p;
   p.material = {E, rho};
   p.section = {A, I, 1e-3};
-  p.nodes = rod::straight_nodes({0, 0}, {1, 0}, ne);
+  p.nodes = thinfsi::rod::straight_nodes({0, 0}, {1, 0}, ne);
   for (int a = 0; a <= ne; ++a)
     p.supports.push_back({a, false, true, true});
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   std::vector<double> x(rod.positions().begin(), rod.positions().end()), v(x.size(), 0.0);
   for (int a = 0; a <= ne; ++a) {
     const double X = a * h, s = (X - 0.3) / sigma, u = U0 * std::exp(-s * s);

@@ -11,7 +11,7 @@ namespace google::protobuf {
 class Message;
 }
 
-namespace common {
+namespace thinfsi::common {
 
 // The key path and value of every double or float field of `msg` (at any depth, repeated fields
 // as key[i]) that is infinite or NaN, e.g. "grid.origin.x = nan".
@@ -40,4 +40,4 @@ struct MemoryPart {
 void require_memory(const std::vector<MemoryPart>& parts, std::optional<double> available,
                     const std::string& origin);
 
-}  // namespace common
+}  // namespace thinfsi::common

@@ -16,7 +16,7 @@ namespace google::protobuf {
 class Message;
 }
 
-namespace common {
+namespace thinfsi::common {
 
 // 64-bit FNV-1a of `bytes` (offset basis 0xcbf29ce484222325, prime 0x100000001b3).
 std::uint64_t fnv1a64(std::string_view bytes);
@@ -24,4 +24,4 @@ std::uint64_t fnv1a64(std::string_view bytes);
 // "fnv1a64:" + 16 lower-case hex digits of fnv1a64(deterministic serialization of msg).
 std::string case_digest(const google::protobuf::Message& msg);
 
-}  // namespace common
+}  // namespace thinfsi::common

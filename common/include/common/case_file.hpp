@@ -11,7 +11,7 @@ namespace google::protobuf {
 class Message;
 }
 
-namespace common {
+namespace thinfsi::common {
 
 class CaseError : public std::runtime_error {
  public:
@@ -33,4 +33,4 @@ void apply_override(google::protobuf::Message& msg, const std::string& assignmen
 // The message in text format (for logs and for recording the case a run used).
 std::string to_text(const google::protobuf::Message& msg);
 
-}  // namespace common
+}  // namespace thinfsi::common

@@ -1,9 +1,10 @@
 // Command lines of the executables: CLI11 with the project's conventions.
 //
 //   CLI::App app{"what the program does", "NAME"};
-//   common::cli::standard(app);           // --version prints "NAME thinfsi X.Y.Z"
+//   thinfsi::common::cli::standard(app);           // --version prints "NAME thinfsi X.Y.Z"
 //   app.add_option("--steps", steps, "how many steps");
-//   common::cli::parse(app, argc, argv);  // --help, --version: print, exit 0; an unknown option
+//   thinfsi::common::cli::parse(app, argc, argv);  // --help, --version: print, exit 0; an unknown
+//   option
 //                                         // or a bad value: one line naming it, exit 2
 //
 // Exit status 2 means bad input in every executable of the project; checks made after parsing
@@ -19,7 +20,7 @@
 
 #include "common/version.hpp"
 
-namespace common::cli {
+namespace thinfsi::common::cli {
 
 inline constexpr int kBadInput = 2;
 
@@ -76,4 +77,4 @@ inline void parse(CLI::App& app, int argc, const char* const* argv) {
   }
 }
 
-}  // namespace common::cli
+}  // namespace thinfsi::common::cli

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace common {
+namespace thinfsi::common {
 
 class H5Error : public std::runtime_error {
  public:
@@ -66,4 +66,4 @@ class H5Reader {
   long long file_ = -1;
 };
 
-}  // namespace common
+}  // namespace thinfsi::common

@@ -14,7 +14,7 @@
 #include <string>
 #include <type_traits>
 
-namespace common {
+namespace thinfsi::common {
 
 // Keys stay in the order they were set, as a reader of the file expects them.
 using Json = nlohmann::ordered_json;
@@ -92,4 +92,4 @@ T json_member(const Json& object, const std::string& key, const std::string& ori
   return it->template get<T>();
 }
 
-}  // namespace common
+}  // namespace thinfsi::common

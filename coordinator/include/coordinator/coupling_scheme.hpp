@@ -17,8 +17,8 @@
 
 namespace thinfsi::coordinator {
 
-using cosim::FluidPeer;
-using cosim::StructurePeer;
+using coupling::FluidPeer;
+using coupling::StructurePeer;
 
 // What one step did, for the history file and the progress line.
 struct StepRecord {
@@ -31,7 +31,7 @@ struct StepRecord {
   Limiter limiter = Limiter::fluid_cfl;
   double max_speed = 0.0;
   double residual = 0.0;  // the fluid's
-  cosim::Energies energies;
+  coupling::Energies energies;
   double fx = 0.0, fy = 0.0;  // force on the structure over the step (from the load at t_n), N/m
   double deflection_x = 0.0, deflection_y = 0.0;  // middle interface point minus its start
   int iterations = 0;                             // the structure's Newton iterations

@@ -84,23 +84,23 @@ class ExplicitStaggered : public CouplingScheme {
   // The fluid meets the rod and samples its load: SET_INTERFACE with the pressures, or
   // SET_INTERFACE + REQUEST_PRESSURE; finish_interface() takes the replies.
   void post_interface(const InterfaceState& rod, const InterfaceGeometry& geometry);
-  cosim::Pressures finish_interface();
+  coupling::Pressures finish_interface();
   // The next step's ADVANCE, sent ahead to a "pipelined_step" fluid.
   void post_advance_ahead(double bound, double t_next, double hold_tolerance);
   // The next held step's requests, sent with this one's.
   void post_held_step_ahead(const InterfaceGeometry& held, const NextStep& next, double t_next);
   // The structure's ADVANCE with its load (one message or two).
-  void post_structure_advance(const cosim::Pressures& load, double dt);
-  cosim::Advanced finish_structure_advance();
+  void post_structure_advance(const coupling::Pressures& load, double dt);
+  coupling::Advanced finish_structure_advance();
   // Step 3 of Algorithm 1: both advances at the same time, and the lookahead when `next` is set.
-  cosim::Advanced advance_together(std::optional<cosim::Pressures>& load, double dt,
-                                   const std::optional<NextStep>& next, double t_next,
-                                   cosim::StepInfo& fluid_step);
+  coupling::Advanced advance_together(std::optional<coupling::Pressures>& load, double dt,
+                                      const std::optional<NextStep>& next, double t_next,
+                                      coupling::StepInfo& fluid_step);
   // The fluid's ADVANCE reply against the step the coordinator computed.
-  void check_fluid_step(const cosim::StepInfo& s, double dt) const;
+  void check_fluid_step(const coupling::StepInfo& s, double dt) const;
   // The record's wall time and the part of it outside the solvers.
   void time_step(StepRecord& r, std::chrono::steady_clock::time_point start,
-                 const cosim::CallStats& fluid0, const cosim::CallStats& structure0);
+                 const coupling::CallStats& fluid0, const coupling::CallStats& structure0);
 
   FluidPeer& fluid_;
   StructurePeer& structure_;

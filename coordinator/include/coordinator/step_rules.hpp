@@ -10,8 +10,8 @@
 
 namespace thinfsi::coordinator {
 
-using cosim::InterfaceGeometry;
-using cosim::InterfaceState;
+using coupling::InterfaceGeometry;
+using coupling::InterfaceState;
 
 // dt_b = min(dx, dy) / max |v_S| over the rod's nodes: the rod may not cross more than one fluid
 // cell per step. Infinity for a rod at rest.
@@ -28,11 +28,11 @@ double max_speed(const InterfaceGeometry& rod);
 struct Load {
   double fx = 0, fy = 0;
 };
-Load integrate_load(const cosim::Quadrature& q, const cosim::Pressures& p);
+Load integrate_load(const coupling::Quadrature& q, const coupling::Pressures& p);
 
 // Where the fluid samples the load: the structure's quadrature points, their normals and the
 // offset h_s / 2 to each face (docs/method.md section 3, last item).
-cosim::PressureQuery pressure_query(const InterfaceState& rod);
+coupling::PressureQuery pressure_query(const InterfaceState& rod);
 
 // Which limit set a step's dt.
 enum class Limiter { fluid_cfl, boundary, structure, output };

@@ -7,7 +7,7 @@
 
 #include "coupling/messages.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 // Serializes a message (its version field as given, so tests can forge other versions).
 std::string encode(const Message& message);
@@ -17,4 +17,4 @@ std::string encode(const Message& message);
 // 2D array, per-point arrays of different lengths). Never crashes on any input.
 Message decode(std::string_view bytes);
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

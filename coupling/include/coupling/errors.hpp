@@ -8,7 +8,7 @@
 
 #include "coupling/messages.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 // Base of every coupling failure. what() is a full sentence naming the peer.
 class CouplingError : public std::runtime_error {
@@ -63,4 +63,4 @@ std::string case_mismatch_message(const std::string& coordinator_digest, const s
 // Throws the exception class that matches info.code.
 [[noreturn]] void throw_error(ErrorInfo info);
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -14,7 +14,7 @@
 #include <variant>
 #include <vector>
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 // Equals PROTOCOL_VERSION_CURRENT in proto/coupling.proto (the codec checks it at compile time).
 inline constexpr std::uint32_t kProtocolVersion = 1;
@@ -248,4 +248,4 @@ inline Kind Message::kind() const {
   return kBodyKinds[body.index()];
 }
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -10,7 +10,7 @@
 #include "coupling/errors.hpp"
 #include "coupling/messages.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 // The fluid (the Euler solver with the ghost fluid). Calls of one coupled step, in order:
 // set_interface, pressures, stable_dt, advance (docs/protocol.md, "A coupled step").
@@ -93,4 +93,4 @@ class StructureModel {
   }
 };
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -17,7 +17,7 @@
 #include "coupling/messages.hpp"
 #include "coupling/transport.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 struct PeerOptions {
   std::string client_name = "thinfsi-coordinator";
@@ -134,4 +134,4 @@ class StructurePeer : public Peer {
   Advanced restore(const std::string& path);
 };
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -14,7 +14,7 @@
 #include "coupling/models.hpp"
 #include "coupling/transport.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 struct ServeOptions {
   const std::atomic<bool>* stop = nullptr;  // optional external stop flag
@@ -72,4 +72,4 @@ class StructureSession {
   std::size_t quadrature_points_ = 0;
 };
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

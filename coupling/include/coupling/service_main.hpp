@@ -23,7 +23,7 @@ namespace CLI {
 class App;
 }
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 struct ServiceCommandLine {
   std::string endpoint = "tcp://127.0.0.1:*";
@@ -40,8 +40,8 @@ void add_service_options(CLI::App& app, ServiceCommandLine& args);
 // What is wrong with parsed options that no single option shows (a remote endpoint without
 // --allow-remote), with the fix; empty when nothing is.
 std::string service_args_problem(const ServiceCommandLine& args);
-// add_service_options, then common::cli::parse (exit 0 after --help or --version, 2 on a bad
-// value), then service_args_problem (exit 2 when there is one).
+// add_service_options, then thinfsi::common::cli::parse (exit 0 after --help or --version, 2 on a
+// bad value), then service_args_problem (exit 2 when there is one).
 ServiceCommandLine parse_service_command_line(CLI::App& app, int argc, char** argv);
 
 // SIGINT and SIGTERM set the returned flag (serve() then returns within its poll interval).
@@ -53,4 +53,4 @@ const std::atomic<bool>& install_stop_signals();
 int run_service(FluidModel& model, const ServiceCommandLine& args);
 int run_service(StructureModel& model, const ServiceCommandLine& args);
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -19,7 +19,7 @@
 
 #include "coupling/messages.hpp"
 
-namespace thinfsi::cosim {
+namespace thinfsi::coupling {
 
 using Duration = std::chrono::milliseconds;
 
@@ -104,4 +104,4 @@ class ServerSocket {
   zmq::socket_t socket_;
 };
 
-}  // namespace thinfsi::cosim
+}  // namespace thinfsi::coupling

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace ghost {
+namespace thinfsi::ghost {
 
 double closest_parameter(Vec2 p, Vec2 a, Vec2 b) {
   const Vec2 ab = b - a;
@@ -30,8 +30,8 @@ double segment_distance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1) {
                    point_segment_distance(b0, a0, a1), point_segment_distance(b1, a0, a1)});
 }
 
-void Band::build(const fluid::Grid& grid, const fluid::Extent& ext, const Rod& rod,
-                 double width_cells) {
+void Band::build(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Extent& ext,
+                 const Rod& rod, double width_cells) {
   rod.check();
   if (index_.size() != ext.size() || ext_.nx != ext.nx || ext_.ny != ext.ny || ext_.ng != ext.ng) {
     index_.assign(ext.size(), -1);
@@ -139,4 +139,4 @@ bool Band::same_side(int i0, int j0, int i1, int j1) const {
   return !crosses_near({grid_.xc(i0), grid_.yc(j0)}, {grid_.xc(i1), grid_.yc(j1)}, c0.seg, c1.seg);
 }
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost

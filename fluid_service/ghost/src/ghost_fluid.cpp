@@ -10,10 +10,10 @@
 #include <cstdint>
 #include <stdexcept>
 
-namespace ghost {
+namespace thinfsi::ghost {
 namespace {
 
-using fluid::Primitive;
+using thinfsi::fluid::Primitive;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
@@ -28,7 +28,7 @@ constexpr int kOffsets[8][2] = {{-2, 0}, {-1, 0}, {1, 0}, {2, 0}, {0, -2}, {0, -
 
 }  // namespace
 
-GhostFluid::GhostFluid(const fluid::Solver& solver, const Rod& rod, GhostOptions options)
+GhostFluid::GhostFluid(const thinfsi::fluid::Solver& solver, const Rod& rod, GhostOptions options)
     : solver_(solver), options_(options) {
   if (!(options_.band_cells >= 3.0))
     throw std::invalid_argument("ghost: band_cells " + std::to_string(options_.band_cells) +
@@ -44,7 +44,7 @@ void GhostFluid::rebuild() {
   const auto& cells = band_.cells();
   const std::size_t n = cells.size();
   real_.assign(n, {}), gplus_.assign(n, {}), gminus_.assign(n, {});
-  const fluid::Grid& g = band_.grid();
+  const thinfsi::fluid::Grid& g = band_.grid();
   for (int s : {1, -1}) {
     std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
     order.clear();
@@ -218,7 +218,7 @@ void GhostFluid::extrapolate_from(const std::vector<Primitive>& real) {
   extrapolate_side(-1, gminus_);
 }
 
-void GhostFluid::before_fluxes(const fluid::Grid& grid, const fluid::Field4& W) {
+void GhostFluid::before_fluxes(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Field4& W) {
   (void)grid;
   const auto t0 = Clock::now();
   const auto& cells = band_.cells();
@@ -230,22 +230,22 @@ void GhostFluid::before_fluxes(const fluid::Grid& grid, const fluid::Field4& W) 
   ++timers_.stages;
 }
 
-void GhostFluid::refresh(const fluid::Field4& U) {
+void GhostFluid::refresh(const thinfsi::fluid::Field4& U) {
   const auto& cells = band_.cells();
-  const fluid::Gas& gas = solver_.gas();
+  const thinfsi::fluid::Gas& gas = solver_.gas();
   for (std::size_t b = 0; b < cells.size(); ++b)
-    real_[b] = fluid::to_primitive(U.cons(cells[b].i, cells[b].j), gas);
+    real_[b] = thinfsi::fluid::to_primitive(U.cons(cells[b].i, cells[b].j), gas);
   extrapolate_side(1, gplus_);
   extrapolate_side(-1, gminus_);
 }
 
-void GhostFluid::correct_residual(const fluid::Grid& grid, const fluid::Field4& W,
-                                  fluid::Field4& R) {
+void GhostFluid::correct_residual(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Field4& W,
+                                  thinfsi::fluid::Field4& R) {
   const auto t0 = Clock::now();
   const double idx = 1.0 / grid.dx, idy = 1.0 / grid.dy;
   // MUSCL as in fluid/muscl.hpp, each distinct (cell, direction, side view) slope once:
   //   W_L = W_1 + dW_1 / 2,  W_R = W_2 - dW_2 / 2,  flux = face_flux(W_L, W_R).
-  const fluid::Gas& gas = solver_.gas();
+  const thinfsi::fluid::Gas& gas = solver_.gas();
   for (std::size_t n = 0; n < slopes_.size(); ++n) {
     const SlopeJob& sj = slopes_[n];
     const std::vector<Primitive>& g = sj.side > 0 ? gplus_ : gminus_;
@@ -253,10 +253,10 @@ void GhostFluid::correct_residual(const fluid::Grid& grid, const fluid::Field4& 
     for (int r = 0; r < 3; ++r) {
       const int i = sj.i + (sj.dir == 0 ? r - 1 : 0), j = sj.j + (sj.dir == 1 ? r - 1 : 0);
       v[r] = sj.sub[r] >= 0 ? g[std::size_t(sj.sub[r])] : W.prim(i, j);
-      if (sj.dir == 1) v[r] = fluid::swap_uv(v[r]);
+      if (sj.dir == 1) v[r] = thinfsi::fluid::swap_uv(v[r]);
     }
     slope_val_[n] = v[1];
-    slope_d_[n] = fluid::limited_slope(v[0], v[1], v[2], gas);
+    slope_d_[n] = thinfsi::fluid::limited_slope(v[0], v[1], v[2], gas);
   }
   for (std::size_t n = 0; n < jobs_.size(); ++n) {
     const FaceJob& job = jobs_[n];
@@ -266,8 +266,8 @@ void GhostFluid::correct_residual(const fluid::Grid& grid, const fluid::Field4& 
                          wa.p + 0.5 * da.p};
     const Primitive right{wb.rho - 0.5 * db.rho, wb.u - 0.5 * db.u, wb.v - 0.5 * db.v,
                           wb.p - 0.5 * db.p};
-    const fluid::Conserved f = solver_.face_flux(left, right);
-    job_flux_[n] = job.dir == 1 ? fluid::swap_uv(f) : f;
+    const thinfsi::fluid::Conserved f = solver_.face_flux(left, right);
+    job_flux_[n] = job.dir == 1 ? thinfsi::fluid::swap_uv(f) : f;
   }
   for (const Fix& f : fixes_) {
     const auto& F = job_flux_;
@@ -282,16 +282,16 @@ void GhostFluid::correct_residual(const fluid::Grid& grid, const fluid::Field4& 
   timers_.fluxes += seconds_since(t0);
 }
 
-void GhostFluid::after_update(const fluid::Grid& grid, fluid::Field4& U) {
+void GhostFluid::after_update(const thinfsi::fluid::Grid& grid, thinfsi::fluid::Field4& U) {
   (void)grid;
-  const fluid::Gas& gas = solver_.gas();
+  const thinfsi::fluid::Gas& gas = solver_.gas();
   for (int b : covered_) {
     const BandCell& c = band_.cells()[std::size_t(b)];
-    U.set_cons(c.i, c.j, fluid::to_conserved(ghost(std::size_t(b), c.sign), gas));
+    U.set_cons(c.i, c.j, thinfsi::fluid::to_conserved(ghost(std::size_t(b), c.sign), gas));
   }
 }
 
-void GhostFluid::move_rod(const Rod& rod, fluid::Field4& U) {
+void GhostFluid::move_rod(const Rod& rod, thinfsi::fluid::Field4& U) {
   const auto t0 = Clock::now();
   refresh(U);  // ghosts of the final state at the old position
   std::swap(band_, old_band_);
@@ -302,8 +302,8 @@ void GhostFluid::move_rod(const Rod& rod, fluid::Field4& U) {
   // Cells the rod swept over (their side changed where the closest point is inside the rod, not
   // at a tip) or that it uncovered take the old ghost state of the side they are on now; covered
   // cells take their own side's ghost so that they stay physical.
-  const fluid::Grid& g = band_.grid();
-  const fluid::Gas& gas = solver_.gas();
+  const thinfsi::fluid::Grid& g = band_.grid();
+  const thinfsi::fluid::Gas& gas = solver_.gas();
   const int last = int(rod.segments()) - 1;
   auto at_tip = [last](const BandCell& c) {
     return (c.seg == 0 && c.s <= 0.0) || (c.seg == last && c.s >= 1.0);
@@ -317,21 +317,21 @@ void GhostFluid::move_rod(const Rod& rod, fluid::Field4& U) {
     const bool was_hidden = o.covered() || (o.sign != c.sign && !at_tip(o) && !at_tip(c));
     if (c.covered() || was_hidden) {
       const Primitive& q = c.sign > 0 ? old_plus[std::size_t(ob)] : old_minus[std::size_t(ob)];
-      U.set_cons(c.i, c.j, fluid::to_conserved(q, gas));
+      U.set_cons(c.i, c.j, thinfsi::fluid::to_conserved(q, gas));
       if (!c.covered()) ++swept_;
     }
   }
   timers_.build += seconds_since(t0);
 }
 
-fluid::Primitive GhostFluid::side_value(int i, int j, int side) const {
+thinfsi::fluid::Primitive GhostFluid::side_value(int i, int j, int side) const {
   const int b = band_.find(i, j);
   if (b < 0) return solver_.primitive(i, j);
   return real_on(std::size_t(b), side) ? real_[std::size_t(b)] : ghost(std::size_t(b), side);
 }
 
 FacePressures GhostFluid::face_pressures(Vec2 xq, Vec2 n) const {
-  const fluid::Grid& g = band_.grid();
+  const thinfsi::fluid::Grid& g = band_.grid();
   const double hr = 0.5 * band_.rod().thickness;
   auto sample = [&](Vec2 x, int side) {
     const double fx = (x.x - g.x0) / g.dx - 0.5, fy = (x.y - g.y0) / g.dy - 0.5;
@@ -364,4 +364,4 @@ Vec2 GhostFluid::force(int per_cell) const {
   return f;
 }
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost

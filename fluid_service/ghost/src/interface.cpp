@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace ghost {
+namespace thinfsi::ghost {
 
 Vec2 Rod::tangent(std::size_t k) const {
   const Vec2 d = points[k + 1] - points[k];
@@ -46,4 +46,4 @@ Rod translated(const Rod& rod, Vec2 d) {
   return r;
 }
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost

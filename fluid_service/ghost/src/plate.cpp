@@ -9,7 +9,7 @@
 #include "fluid/solver.hpp"
 #include "ghost/ghost_fluid.hpp"
 
-namespace ghost {
+namespace thinfsi::ghost {
 namespace {
 
 double deg(double a) {
@@ -44,9 +44,10 @@ Loads plate_loads(const GhostFluid& gf, double h, double p_inf) {
   return L;
 }
 
-Profile row_profile(const fluid::Solver& solver, const GhostFluid& gf, const fluid::PlateExact& ex,
-                    const std::string& name, double y, double p_inf) {
-  const fluid::Grid& g = solver.grid();
+Profile row_profile(const thinfsi::fluid::Solver& solver, const GhostFluid& gf,
+                    const thinfsi::fluid::PlateExact& ex, const std::string& name, double y,
+                    double p_inf) {
+  const thinfsi::fluid::Grid& g = solver.grid();
   Profile pr;
   pr.name = name;
   const int j = std::clamp(int(std::floor((y - g.y0) / g.dy)), 0, g.ny - 1);
@@ -79,26 +80,26 @@ PlateResult run_plate(const PlateSetup& s) {
   const auto t0 = std::chrono::steady_clock::now();
   PlateResult r;
   r.setup = s;
-  fluid::Grid grid;
+  thinfsi::fluid::Grid grid;
   grid.nx = s.nx, grid.ny = s.ny + s.extra_below, grid.dx = 1.7 / s.nx, grid.dy = 1.0 / s.ny;
   grid.y0 = -s.extra_below * grid.dy;
-  fluid::Gas gas;
+  thinfsi::fluid::Gas gas;
   gas.gamma = s.gamma;
   const double p_inf = 1.0 / s.gamma;
-  const fluid::Primitive inflow{1.0, s.mach, 0.0, p_inf};
-  fluid::Boundaries bc;
-  bc.left.kind = fluid::BcKind::kInflow, bc.left.inflow = inflow;
-  bc.right.kind = bc.bottom.kind = bc.top.kind = fluid::BcKind::kOutflow;
-  fluid::SolverOptions opt;
+  const thinfsi::fluid::Primitive inflow{1.0, s.mach, 0.0, p_inf};
+  thinfsi::fluid::Boundaries bc;
+  bc.left.kind = thinfsi::fluid::BcKind::kInflow, bc.left.inflow = inflow;
+  bc.right.kind = bc.bottom.kind = bc.top.kind = thinfsi::fluid::BcKind::kOutflow;
+  thinfsi::fluid::SolverOptions opt;
   opt.flux = s.flux, opt.cfl = s.cfl, opt.threads = s.threads;
-  fluid::Solver solver(grid, gas, bc, opt);
+  thinfsi::fluid::Solver solver(grid, gas, bc, opt);
   const Rod rod = plate_rod(s);
-  r.exact = fluid::plate_exact(s.mach, deg(s.alpha_deg), s.gamma, rod.points[0].x, rod.points[0].y,
-                               rod.points[1].x, rod.points[1].y);
+  r.exact = thinfsi::fluid::plate_exact(s.mach, deg(s.alpha_deg), s.gamma, rod.points[0].x,
+                                        rod.points[0].y, rod.points[1].x, rod.points[1].y);
   if (s.exact_start) {
     solver.set_initial([&](double x, double y) {
-      const fluid::PlateExact::State q = r.exact.state(x, y);
-      return fluid::Primitive{q.rho, q.u, q.v, q.p};
+      const thinfsi::fluid::PlateExact::State q = r.exact.state(x, y);
+      return thinfsi::fluid::Primitive{q.rho, q.u, q.v, q.p};
     });
   } else {
     solver.set_initial([&](double, double) { return inflow; });
@@ -151,7 +152,7 @@ PlateResult run_plate(const PlateSetup& s) {
   r.profiles.push_back(row_profile(solver, gf, r.exact, "below_te", rod.points[1].y - h, p_inf));
   for (int j = 0; j < grid.ny; ++j)
     for (int i = 0; i < s.nx; ++i) {
-      const fluid::Primitive w = solver.primitive(i, j);
+      const thinfsi::fluid::Primitive w = solver.primitive(i, j);
       r.field_p.push_back(w.p / p_inf);
       r.field_mach.push_back(std::hypot(w.u, w.v) / gas.sound_speed(w.rho, w.p));
     }
@@ -161,8 +162,8 @@ PlateResult run_plate(const PlateSetup& s) {
 
 namespace {
 // x where p falls through p_mid, scanning the row leftwards from the right boundary.
-double shock_position(const fluid::Solver& solver, int j, double p_mid) {
-  const fluid::Grid& g = solver.grid();
+double shock_position(const thinfsi::fluid::Solver& solver, int j, double p_mid) {
+  const thinfsi::fluid::Grid& g = solver.grid();
   for (int i = g.nx - 2; i >= 0; --i) {
     const double pa = solver.primitive(i, j).p, pb = solver.primitive(i + 1, j).p;
     if (pa >= p_mid && pb < p_mid) return g.xc(i) + g.dx * (pa - p_mid) / (pa - pb);
@@ -173,18 +174,18 @@ double shock_position(const fluid::Solver& solver, int j, double p_mid) {
 
 PistonResult run_piston(const PistonSetup& s) {
   PistonResult r;
-  fluid::Grid grid;
+  thinfsi::fluid::Grid grid;
   grid.nx = s.nx, grid.ny = s.ny, grid.dx = 1.0 / s.nx, grid.dy = grid.dx;
-  fluid::Gas gas;
+  thinfsi::fluid::Gas gas;
   gas.gamma = s.gamma;
   const double p0 = 1.0 / s.gamma;
-  const fluid::Primitive rest{1.0, 0.0, 0.0, p0};
-  fluid::Boundaries bc;
-  bc.left.kind = bc.right.kind = fluid::BcKind::kOutflow;
-  bc.bottom.kind = bc.top.kind = fluid::BcKind::kPeriodic;
-  fluid::SolverOptions opt;
+  const thinfsi::fluid::Primitive rest{1.0, 0.0, 0.0, p0};
+  thinfsi::fluid::Boundaries bc;
+  bc.left.kind = bc.right.kind = thinfsi::fluid::BcKind::kOutflow;
+  bc.bottom.kind = bc.top.kind = thinfsi::fluid::BcKind::kPeriodic;
+  thinfsi::fluid::SolverOptions opt;
   opt.flux = s.flux, opt.cfl = s.cfl, opt.threads = s.threads;
-  fluid::Solver solver(grid, gas, bc, opt);
+  thinfsi::fluid::Solver solver(grid, gas, bc, opt);
   solver.set_initial([&](double, double) { return rest; });
   const double ly = s.ny * grid.dy, h = grid.dx;
   // node 0 on top, node 1 below: tangent -y, positive normal +x (the shocked side is +)
@@ -194,7 +195,7 @@ PistonResult run_piston(const PistonSetup& s) {
   rod.thickness = s.thickness_cells * h;
   GhostFluid gf(solver, rod, {});
   solver.set_stage_hook(&gf);
-  r.speed_exact = fluid::piston_shock_speed(s.up, 1.0, s.gamma);
+  r.speed_exact = thinfsi::fluid::piston_shock_speed(s.up, 1.0, s.gamma);
   r.p_shocked_exact = p0 + 1.0 * r.speed_exact * s.up;
   const double p_mid = 0.5 * (p0 + r.p_shocked_exact);
   double x_half = 0, t_half = 0;
@@ -226,4 +227,4 @@ PistonResult run_piston(const PistonSetup& s) {
   return r;
 }
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost

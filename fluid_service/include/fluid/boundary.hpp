@@ -4,7 +4,7 @@
 #include "fluid/gas.hpp"
 #include "fluid/grid.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 enum class BcKind {
   kInflow,    // supersonic inflow: the halo holds a fixed state
@@ -27,4 +27,4 @@ struct Boundaries {
 void fill_halo(const Boundaries& bc, const Gas& gas, Field4& U);
 void check_boundaries(const Boundaries& bc);
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -12,7 +12,7 @@
 // Isentropic: p / p0 = (1 + (g-1)/2 M^2)^(-g/(g-1)).
 #pragma once
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 struct ObliqueShock {
   double beta = 0;       // shock angle from the upstream flow direction (rad)
@@ -69,4 +69,4 @@ PlateExact plate_exact(double mach, double alpha, double gamma, double le_x, dou
 //   S = (g+1)/4 up + sqrt(((g+1)/4 up)^2 + c0^2).
 double piston_shock_speed(double up, double c0, double gamma);
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

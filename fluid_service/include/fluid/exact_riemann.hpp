@@ -25,7 +25,7 @@
 
 #include "fluid/gas.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 struct RiemannSolution {
   Primitive left, right;
@@ -235,4 +235,4 @@ class ExactRiemann {
   Gas gas_;
 };
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -23,7 +23,7 @@
 
 #include "fluid/gas.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 template <class F>
 concept NumericalFlux = requires(const F f, const Primitive& w, const Gas& gas) {
@@ -36,4 +36,4 @@ concept NumericalFlux = requires(const F f, const Primitive& w, const Gas& gas) 
 // parse_flux_kind() reads one.
 enum class FluxKind : unsigned char {};
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

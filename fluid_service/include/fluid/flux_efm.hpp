@@ -25,7 +25,7 @@
 #include "fluid/flux.hpp"
 #include "fluid/gas.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 namespace efm_detail {
 
@@ -121,4 +121,4 @@ struct EfmFlux {
   }
 };
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -14,7 +14,7 @@
 #include "fluid/flux.hpp"
 #include "fluid/gas.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 namespace godunov_detail {
 
@@ -62,4 +62,4 @@ struct GodunovFlux {
   }
 };
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -21,7 +21,7 @@
 #include "fluid/flux.hpp"
 #include "fluid/gas.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 namespace hllc_detail {
 
@@ -57,4 +57,4 @@ struct HllcFlux {
   }
 };
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -28,7 +28,7 @@
 #include "fluid/flux.hpp"
 #include "fluid/gas.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 namespace roe_detail {
 
@@ -97,4 +97,4 @@ struct RoeFlux {
   }
 };
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -17,7 +17,7 @@
 #include "fluid/flux_hllc.hpp"
 #include "fluid/flux_roe.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 template <NumericalFlux... F>
 struct FluxList {
@@ -85,4 +85,4 @@ decltype(auto) with_flux(FluxKind kind, Fn&& fn) {
   return flux_detail::dispatch(Fluxes{}, kind, fn);
 }
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 struct Gas {
   double gamma = 1.4;
@@ -63,4 +63,4 @@ inline Conserved swap_uv(Conserved q) {
   return {q.rho, q.mv, q.mu, q.E};
 }
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

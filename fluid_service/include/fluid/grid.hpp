@@ -12,7 +12,7 @@
 
 #include "fluid/gas.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 inline constexpr int kHalo = 2;  // MUSCL: a face needs two cells on each side
 
@@ -68,4 +68,4 @@ struct Field4 {
   }
 };
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -20,7 +20,7 @@
 
 #include "fluid/gas.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 // Van Leer: phi(a, b) = 2ab / (a + b) when ab > 0, else 0, written branch-free for vectorising as
 // (a|b| + |a|b) / (|a| + |b|); the floor on the denominator only matters when a = b = 0.
@@ -65,4 +65,4 @@ inline FaceStates reconstruct_face(const Primitive& s0, const Primitive& s1, con
           {s2.rho - 0.5 * d2.rho, s2.u - 0.5 * d2.u, s2.v - 0.5 * d2.v, s2.p - 0.5 * d2.p}};
 }
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

@@ -18,7 +18,7 @@
 #include "fluid/gas.hpp"
 #include "fluid/grid.hpp"
 
-namespace fluid {
+namespace thinfsi::fluid {
 
 enum class CflForm {
   kSum,  // dt = CFL / max((|u| + c)/dx + (|v| + c)/dy): the 2D-stable form (default)
@@ -124,4 +124,4 @@ class Solver {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace fluid
+}  // namespace thinfsi::fluid

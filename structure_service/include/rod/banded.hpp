@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-namespace rod {
+namespace thinfsi::rod {
 
 class BandedMatrix {
  public:
@@ -43,9 +43,8 @@ class BandedMatrix {
   bool ldlt_ = false;
 };
 
-}  // namespace rod
-
-namespace rod {
+}  // namespace thinfsi::rod
+namespace thinfsi::rod {
 
 // Block LDL^T of a symmetric positive definite block-tridiagonal matrix with 3x3 blocks (the rod's
 // matrices: element e couples only nodes e and e + 1), read from a BandedMatrix (kl, ku >= 5):
@@ -65,4 +64,4 @@ class BlockTridiagonal3 {
   std::vector<double> sinv_, g_;  // 9 per block row, row-major
 };
 
-}  // namespace rod
+}  // namespace thinfsi::rod

@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-namespace rod {
+namespace thinfsi::rod {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
@@ -60,4 +60,4 @@ ElementKinematics element_force(const ElementRef& ref, const Vec6& q, Vec6& f);
 // Internal force and consistent tangent K = d2U_e/dq2 (symmetric).
 ElementKinematics element_force_tangent(const ElementRef& ref, const Vec6& q, Vec6& f, Mat6& K);
 
-}  // namespace rod
+}  // namespace thinfsi::rod

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace rod {
+namespace thinfsi::rod {
 
 // Invalid parameters or inputs (a user error).
 class Error : public std::runtime_error {
@@ -19,4 +19,4 @@ class ConvergenceError : public Error {
   using Error::Error;
 };
 
-}  // namespace rod
+}  // namespace thinfsi::rod

@@ -7,7 +7,7 @@
 
 #include "rod/loads.hpp"
 
-namespace rod {
+namespace thinfsi::rod {
 
 struct InterfaceGeometry {
   std::vector<Vec2> points;      // from node 0 to node N along the centerline
@@ -23,4 +23,4 @@ InterfaceGeometry interface_geometry(std::span<const ElementRef> elements,
                                      std::span<const double> q, std::span<const double> v,
                                      double thickness, bool midpoints);
 
-}  // namespace rod
+}  // namespace thinfsi::rod

@@ -13,7 +13,7 @@
 
 #include "rod/element.hpp"
 
-namespace rod {
+namespace thinfsi::rod {
 
 struct Vec2 {
   double x = 0, y = 0;
@@ -51,4 +51,4 @@ struct QuadraturePoint {
 void add_pressure_forces(const ElementKinematics& k, const GaussRule& rule,
                          std::span<const double> dp, Vec6& f);
 
-}  // namespace rod
+}  // namespace thinfsi::rod

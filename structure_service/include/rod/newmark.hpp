@@ -12,7 +12,7 @@
 
 #include <vector>
 
-namespace rod {
+namespace thinfsi::rod {
 
 struct NewmarkParams {
   double beta =
@@ -31,4 +31,4 @@ struct StepReport {
   double threshold = 0;            // the residual the step had to reach
 };
 
-}  // namespace rod
+}  // namespace thinfsi::rod

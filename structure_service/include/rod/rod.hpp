@@ -19,7 +19,7 @@
 #include "rod/loads.hpp"
 #include "rod/newmark.hpp"
 
-namespace rod {
+namespace thinfsi::rod {
 
 struct Material {
   double E = 0;    // Young's modulus [Pa]
@@ -144,4 +144,4 @@ class Rod {
   mutable BlockTridiagonal3 block_;
 };
 
-}  // namespace rod
+}  // namespace thinfsi::rod

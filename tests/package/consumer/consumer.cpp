@@ -15,17 +15,17 @@ namespace {
 
 // Sod: (rho, u, p) = (1, 0, 1) | (0.125, 0, 0.1) at x = 0.5, to t = 0.2 on 200 cells.
 bool sod() {
-  const fluid::Gas gas;
-  const fluid::Primitive left{1.0, 0, 0, 1.0}, right{0.125, 0, 0, 0.1};
-  const fluid::ExactRiemann exact(left, right, gas);
+  const thinfsi::fluid::Gas gas;
+  const thinfsi::fluid::Primitive left{1.0, 0, 0, 1.0}, right{0.125, 0, 0, 0.1};
+  const thinfsi::fluid::ExactRiemann exact(left, right, gas);
   std::printf("sod exact: p* = %.5f, u* = %.5f\n", exact.p_star(), exact.u_star());
 
-  fluid::Grid grid;
+  thinfsi::fluid::Grid grid;
   grid.nx = 200, grid.ny = 2, grid.dx = 1.0 / 200, grid.dy = 1.0 / 200;
-  fluid::Boundaries bc;  // outflow on every side
-  fluid::SolverOptions options;
+  thinfsi::fluid::Boundaries bc;  // outflow on every side
+  thinfsi::fluid::SolverOptions options;
   options.threads = 1;
-  fluid::Solver solver(grid, gas, bc, options);
+  thinfsi::fluid::Solver solver(grid, gas, bc, options);
   solver.set_initial([&](double x, double) { return x < 0.5 ? left : right; });
   const double t_end = 0.2;
   while (solver.time() < t_end * (1 - 1e-14))
@@ -43,12 +43,12 @@ bool sod() {
 // A unit cantilever, 10 elements, clamped at x = 0, tip load P along y with P L^2 / (E I) = 1e-4:
 // small enough for beam theory to hold to about 1e-8.
 bool cantilever() {
-  rod::RodParams p;
+  thinfsi::rod::RodParams p;
   p.material = {1e9, 1000};
   p.section = {1e-3, 1e-9, 1e-3};  // A, I, thickness
-  p.nodes = rod::straight_nodes({0, 0}, {1, 0}, 10);
+  p.nodes = thinfsi::rod::straight_nodes({0, 0}, {1, 0}, 10);
   p.supports = {{0, true, true, true}};
-  rod::Rod rod(p);
+  thinfsi::rod::Rod rod(p);
   const double EI = p.material.E * p.section.I, P = 1e-4 * EI;
   std::vector<double> f(rod.num_dofs(), 0.0);
   f[3 * 10 + 1] = P;

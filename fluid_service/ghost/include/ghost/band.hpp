@@ -12,7 +12,7 @@
 #include "fluid/grid.hpp"
 #include "ghost/interface.hpp"
 
-namespace ghost {
+namespace thinfsi::ghost {
 
 struct BandCell {
   int i = 0, j = 0;
@@ -31,14 +31,15 @@ class Band {
  public:
   // Cells (interior and halo) whose centre lies within h_s / 2 + width_cells * max(dx, dy) of the
   // centerline. Reuses its storage; resetting costs the previous band's size, not the grid's.
-  void build(const fluid::Grid& grid, const fluid::Extent& ext, const Rod& rod, double width_cells);
+  void build(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Extent& ext, const Rod& rod,
+             double width_cells);
 
   const std::vector<BandCell>& cells() const { return cells_; }
   std::size_t size() const { return cells_.size(); }
   int find(int i, int j) const;  // band index of cell (i, j), -1 outside the band
   const Rod& rod() const { return rod_; }
-  const fluid::Grid& grid() const { return grid_; }
-  const fluid::Extent& extent() const { return ext_; }
+  const thinfsi::fluid::Grid& grid() const { return grid_; }
+  const thinfsi::fluid::Extent& extent() const { return ext_; }
   double radius() const { return radius_; }
   std::size_t visited() const { return visited_; }  // cells examined by the last build
 
@@ -53,8 +54,8 @@ class Band {
 
  private:
   void visit(int i, int j, std::size_t seg);
-  fluid::Grid grid_;
-  fluid::Extent ext_;
+  thinfsi::fluid::Grid grid_;
+  thinfsi::fluid::Extent ext_;
   Rod rod_;
   double radius_ = 0;
   std::vector<BandCell> cells_;
@@ -67,4 +68,4 @@ double segment_distance(Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1);
 // Closest point parameter s in [0, 1] of p on the segment a-b.
 double closest_parameter(Vec2 p, Vec2 a, Vec2 b);
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost

@@ -1,5 +1,5 @@
 // The two-sided ghost fluid method for a thin open rod (docs/method.md 3; the paper's eqs. 22-25)
-// as a fluid::StageHook. Each RK stage:
+// as a thinfsi::fluid::StageHook. Each RK stage:
 //   before_fluxes:    gather the real (rho, u, v, p) of the band cells; extrapolate each side
 //                     across the rod (eq. 22) into a sparse ghost store; reconstruct the ghost
 //                     velocities (eq. 23) with the rod's velocity at the closest point.
@@ -19,7 +19,7 @@
 #include "ghost/interface.hpp"
 #include "ghost/key_index.hpp"
 
-namespace ghost {
+namespace thinfsi::ghost {
 
 struct GhostOptions {
   double band_cells = 4.0;  // band half-width beyond h_s / 2, in cells (MUSCL 2 + reach)
@@ -35,22 +35,23 @@ struct GhostTimers {
   long stages = 0;
 };
 
-class GhostFluid final : public fluid::StageHook {
+class GhostFluid final : public thinfsi::fluid::StageHook {
  public:
-  GhostFluid(const fluid::Solver& solver, const Rod& rod, GhostOptions options = {});
+  GhostFluid(const thinfsi::fluid::Solver& solver, const Rod& rod, GhostOptions options = {});
 
   // New rod position (and velocities) for the next step. `U` is the solver's state at that
   // moment (solver.state()): cells the rod swept across or uncovered get the ghost state of the
   // side they are on now, extrapolated from the flow at the old position.
-  void move_rod(const Rod& rod, fluid::Field4& U);
+  void move_rod(const Rod& rod, thinfsi::fluid::Field4& U);
 
-  void before_fluxes(const fluid::Grid& grid, const fluid::Field4& W) override;
-  void correct_residual(const fluid::Grid& grid, const fluid::Field4& W, fluid::Field4& R) override;
-  void after_update(const fluid::Grid& grid, fluid::Field4& U) override;
+  void before_fluxes(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Field4& W) override;
+  void correct_residual(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Field4& W,
+                        thinfsi::fluid::Field4& R) override;
+  void after_update(const thinfsi::fluid::Grid& grid, thinfsi::fluid::Field4& U) override;
 
   // Gather and extrapolate from a conserved state (e.g. solver.state() after a step), so that
   // face_pressures() sees the current flow.
-  void refresh(const fluid::Field4& U);
+  void refresh(const thinfsi::fluid::Field4& U);
   // p on each face of the rod at the centerline point xq with positive normal n: bilinear at
   // xq +- (h_s / 2) n from the values as seen from that face's side (real where the cell is on
   // that side, ghost otherwise).
@@ -59,7 +60,7 @@ class GhostFluid final : public fluid::StageHook {
   // `per_cell` points per cell length on each segment (call refresh() first).
   Vec2 force(int per_cell = 2) const;
   // Primitive state at cell (i, j) as seen from side `side` (+1 or -1).
-  fluid::Primitive side_value(int i, int j, int side) const;
+  thinfsi::fluid::Primitive side_value(int i, int j, int side) const;
 
   const Band& band() const { return band_; }
   const Rod& rod() const { return band_.rod(); }
@@ -71,11 +72,11 @@ class GhostFluid final : public fluid::StageHook {
   const GhostTimers& timers() const { return timers_; }
   void reset_timers() { timers_ = {}; }
   // The ghost value of band cell b for side s (after before_fluxes or refresh).
-  const fluid::Primitive& ghost(std::size_t b, int s) const {
+  const thinfsi::fluid::Primitive& ghost(std::size_t b, int s) const {
     return s > 0 ? gplus_[b] : gminus_[b];
   }
   // Extrapolate from given real values of the band cells (exposed for the tests).
-  void extrapolate_from(const std::vector<fluid::Primitive>& real);
+  void extrapolate_from(const std::vector<thinfsi::fluid::Primitive>& real);
 
  private:
   struct Upwind {                     // one ghost cell of one side's extrapolation, in causal order
@@ -97,28 +98,29 @@ class GhostFluid final : public fluid::StageHook {
     int sub[3];
   };
   void rebuild();
-  void extrapolate_side(int s, std::vector<fluid::Primitive>& g);
+  void extrapolate_side(int s, std::vector<thinfsi::fluid::Primitive>& g);
   bool real_on(std::size_t b, int s) const {
     const BandCell& c = band_.cells()[b];
     return c.sign == s && !c.covered();
   }
 
-  const fluid::Solver& solver_;
+  const thinfsi::fluid::Solver& solver_;
   GhostOptions options_;
   Band band_, old_band_;
-  std::vector<fluid::Primitive> real_, gplus_, gminus_;
+  std::vector<thinfsi::fluid::Primitive> real_, gplus_, gminus_;
   std::vector<Upwind> order_plus_, order_minus_;
   std::vector<char> done_;
   std::vector<Fix> fixes_;
   std::vector<FaceJob> jobs_;
-  std::vector<fluid::Conserved> job_flux_;
+  std::vector<thinfsi::fluid::Conserved> job_flux_;
   std::vector<SlopeJob> slopes_;
   KeyIndex<8> face_keys_;  // de-duplication of the jobs (storage kept between rebuilds)
   KeyIndex<7> slope_keys_;
-  std::vector<fluid::Primitive> slope_val_, slope_d_;  // centre value and slope (dir frame)
-  std::vector<int> covered_;                           // band indices of covered interior cells
+  std::vector<thinfsi::fluid::Primitive> slope_val_,
+      slope_d_;               // centre value and slope (dir frame)
+  std::vector<int> covered_;  // band indices of covered interior cells
   std::size_t swept_ = 0;
   GhostTimers timers_;
 };
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost

@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace ghost {
+namespace thinfsi::ghost {
 
 struct Vec2 {
   double x = 0, y = 0;
@@ -59,4 +59,4 @@ struct Rod {
 // The rod moved rigidly by d (node velocities kept).
 Rod translated(const Rod& rod, Vec2 d);
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost

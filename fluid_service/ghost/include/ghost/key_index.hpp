@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace ghost {
+namespace thinfsi::ghost {
 
 template <std::size_t N>
 class KeyIndex {
@@ -46,4 +46,4 @@ class KeyIndex {
   std::size_t mask_ = 0;
 };
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost

@@ -1,5 +1,5 @@
-// Drivers that build a fluid::Solver with the ghost fluid hook directly (no case files): the
-// supersonic flat plate of docs/method.md 4.1 and the piston problem. Used by the tests, the
+// Drivers that build a thinfsi::fluid::Solver with the ghost fluid hook directly (no case files):
+// the supersonic flat plate of docs/method.md 4.1 and the piston problem. Used by the tests, the
 // benchmark, plate_run and scripts/validate_plate.sh.
 //
 // Units: rho_inf = 1, a_inf = 1, p_inf = 1 / gamma, so pressures scaled by rho a^2 and the
@@ -13,7 +13,7 @@
 #include "fluid/fluxes.hpp"
 #include "ghost/interface.hpp"
 
-namespace ghost {
+namespace thinfsi::ghost {
 
 struct PlateSetup {
   double alpha_deg = 18;
@@ -23,7 +23,7 @@ struct PlateSetup {
   int extra_below = 0;
   double shift_y = 0;  // move the plate up by shift_y * h (tests the tip's place in its cell)
   double mach = 1.8, gamma = 1.4;
-  fluid::FluxKind flux = fluid::flux_kind<fluid::RoeFlux>;
+  thinfsi::fluid::FluxKind flux = thinfsi::fluid::flux_kind<thinfsi::fluid::RoeFlux>;
   double cfl = 0.5;
   double thickness_cells = 0.5;  // h_s = thickness_cells * h
   double band_cells = 4.0;
@@ -51,7 +51,7 @@ struct Profile {
 
 struct PlateResult {
   PlateSetup setup;
-  fluid::PlateExact exact;
+  thinfsi::fluid::PlateExact exact;
   double lift = 0, lift_exact = 0, lift_error_pct = 0;
   double p_windward = 0, p_leeward = 0;  // p / p_inf, mean over the middle half of the chord
   long steps = 0;
@@ -73,7 +73,7 @@ struct PistonSetup {
   int nx = 200, ny = 4;  // on [0, 1] x [0, ny / nx]
   double up = 0.5;       // piston speed (gas at rest: rho = 1, p = 1 / gamma, c = 1)
   double x_start = 0.2, t_end = 0.3, gamma = 1.4;
-  fluid::FluxKind flux = fluid::flux_kind<fluid::RoeFlux>;
+  thinfsi::fluid::FluxKind flux = thinfsi::fluid::flux_kind<thinfsi::fluid::RoeFlux>;
   double cfl = 0.5, thickness_cells = 0.5;
   int threads = 0;
 };
@@ -87,4 +87,4 @@ struct PistonResult {
 };
 PistonResult run_piston(const PistonSetup& s);
 
-}  // namespace ghost
+}  // namespace thinfsi::ghost
