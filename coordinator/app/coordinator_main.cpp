@@ -94,20 +94,7 @@ Args parse(int argc, char** argv) {
   app.add_option("--parent-pid", a.parent_pid,
                  "The process that started this one: when it dies, stop as on Ctrl-C")
       ->type_name("PID")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            std::size_t used = 0;
-            long pid = 0;
-            try {
-              pid = std::stol(v, &used);
-            } catch (const std::exception&) {
-              used = 0;
-            }
-            if (used != v.size() || pid <= 1)
-              return "needs the process id of the parent (> 1); got '" + v + "'";
-            return "";
-          },
-          "PID"));
+      ->check(thinfsi::common::cli::parent_pid());
   app.add_flag("--quiet", a.quiet, "No progress lines");
   app.add_flag("--basic-protocol", a.basic_protocol,
                "None of the protocol extensions (docs/protocol.md section 5)");

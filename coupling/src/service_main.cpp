@@ -109,20 +109,7 @@ void add_service_options(CLI::App& app, ServiceCommandLine& args) {
                    "The process that started this one (a launcher): once it is gone, exit after "
                    "10 s without a request")
       ->type_name("P")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            std::size_t used = 0;
-            long pid = 0;
-            try {
-              pid = std::stol(v, &used);
-            } catch (const std::exception&) {
-              used = 0;
-            }
-            if (used != v.size() || pid <= 1)
-              return "needs the process id of the parent (> 1); got '" + v + "'";
-            return "";
-          },
-          "PID"));
+      ->check(thinfsi::common::cli::parent_pid());
   group->add_flag("--allow-remote", args.allow_remote, "Permit a non-loopback tcp endpoint");
   group
       ->add_option("--io-cpu", args.io_cpu,

@@ -56,6 +56,25 @@ inline CLI::Validator at_least(double min) {
       ">= " + b);
 }
 
+// A check for a process id of a parent (--parent-pid): a whole number > 1 (1 is init, which a
+// process that lost its parent is handed to).
+inline CLI::Validator parent_pid() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        std::size_t used = 0;
+        long pid = 0;
+        try {
+          pid = std::stol(value, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != value.size() || pid <= 1)
+          return "needs the process id of the parent (> 1); got '" + value + "'";
+        return "";
+      },
+      "PID");
+}
+
 // Prints "NAME: problem; run with --help for the options" on stderr and exits 2.
 [[noreturn]] inline void fail(const CLI::App& app, const std::string& problem) {
   std::cerr << app.get_name() << ": " << problem << "; run with --help for the options\n";
