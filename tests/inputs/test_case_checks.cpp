@@ -136,10 +136,11 @@ TEST(Endpoint, LocalhostBindsTheLoopback) {
   thinfsi::coupling::ServerSocket server(context, "tcp://localhost:*");
   const std::string bound = server.endpoint();
   EXPECT_EQ(bound.rfind("tcp://127.0.0.1:", 0), 0u) << bound;
-  // A client reaches it by the documented name.
+  // A client reaches it on the loopback address it reports (the name "localhost" itself resolves
+  // only where /etc/hosts says so, which a minimal root need not).
   zmq::socket_t client(context, zmq::socket_type::req);
   client.set(zmq::sockopt::linger, 0);
-  client.connect("tcp://localhost:" + bound.substr(bound.rfind(':') + 1));
+  client.connect(bound);
   client.send(zmq::str_buffer("ping"), zmq::send_flags::none);
   const std::optional<thinfsi::coupling::Incoming> in =
       server.receive(thinfsi::coupling::Duration{5000});
