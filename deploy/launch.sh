@@ -96,6 +96,9 @@ coordinator=""
 cleanup() {
   local status=$?
   trap - EXIT INT TERM HUP
+  # No early exit here: a process may be gone between two kills (kill then fails), and every
+  # process must still be stopped and the run's status returned.
+  set +e
   for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null && kill -CONT "$pid" 2>/dev/null; done
   for _ in $(seq 30); do
     local alive=0
