@@ -24,17 +24,25 @@
 #include "rigid_structure.hpp"
 #include "rod_model.hpp"
 
-namespace thinfsi::coupling {
+#include <unistd.h>
+
 namespace {
 
 namespace fs = std::filesystem;
 
+// A fresh folder per test and process (suites run side by side must not share one).
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("thinfsi_faults_" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("thinfsi_faults_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
 }
+
+}  // namespace
+
+namespace thinfsi::coupling {
+namespace {
 
 // cases/flexible_short.textproto on a 40 x 60 grid.
 thinfsi::CoupledCase the_case() {
@@ -216,15 +224,6 @@ TEST(Faults, ARigidCheckpointOfAnotherSizeIsRefusedBeforeAnythingIsRead) {
 
 namespace thinfsi::coordinator {
 namespace {
-
-namespace fs = std::filesystem;
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("thinfsi_faults_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 TEST(Faults, TheCheckpointRecordNamesEachFileWithItsSizeAndChecksum) {
   const fs::path dir = scratch("record");
