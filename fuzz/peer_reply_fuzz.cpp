@@ -8,6 +8,7 @@
 // closed socket later, on its own thread, so with one context for the whole run every input
 // would seem to keep memory, and libFuzzer would run it twice and scan the heap for leaks after
 // each. Ending the context waits for those frees, so a leak check follows only a real leak.
+// The context has no I/O thread (inproc:// needs none), so an input starts two threads, not three.
 #include <zmq.hpp>
 
 #include <cerrno>
@@ -156,7 +157,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ops.push_back(static_cast<unsigned char>(f[0]));
     replies.emplace_back(f.substr(1));
   }
-  zmq::context_t context;
+  zmq::context_t context(0);  // no I/O thread: inproc:// pipes need none
   {
     FakeService service(context, std::move(replies));
     {
