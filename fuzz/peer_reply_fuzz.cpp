@@ -27,7 +27,7 @@ namespace coupling = thinfsi::coupling;
 
 constexpr const char* kEndpoint = "inproc://thinfsi-peer-fuzz";
 
-// A signal (libFuzzer's timers) interrupts a blocking call: it is retried.
+// A signal (libFuzzer's timers) interrupts a blocking call or a bind: it is retried.
 template <class Call>
 auto retried(Call call) {
   for (;;) {
@@ -45,7 +45,7 @@ class FakeService {
  public:
   FakeService(zmq::context_t& context, std::deque<std::string> replies)
       : socket_(context, zmq::socket_type::rep), replies_(std::move(replies)) {
-    socket_.bind(kEndpoint);
+    retried([&] { socket_.bind(kEndpoint); });  // the first finding: a timer signal in bind
     thread_ = std::thread([this] { serve(); });
   }
   ~FakeService() { thread_.join(); }  // after the context's shutdown()

@@ -13,6 +13,8 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "uninterrupted.hpp"
+
 namespace thinfsi::coupling {
 namespace {
 
@@ -167,7 +169,7 @@ ZapHandler::ZapHandler(zmq::context_t& context, std::vector<std::string> clients
       log_(log),
       name_(std::move(name)) {
   socket_.set(zmq::sockopt::linger, 0);
-  socket_.bind("inproc://zeromq.zap.01");
+  uninterrupted([&] { socket_.bind("inproc://zeromq.zap.01"); });
 }
 
 void ZapHandler::handle_pending() {
@@ -175,11 +177,11 @@ void ZapHandler::handle_pending() {
   for (;;) {
     std::vector<zmq::message_t> frames;
     zmq::message_t frame;
-    if (!socket_.recv(frame, zmq::recv_flags::dontwait)) return;
+    if (!recv_frame(socket_, frame, zmq::recv_flags::dontwait)) return;
     frames.push_back(std::move(frame));
     while (frames.back().more()) {
       zmq::message_t more;
-      if (!socket_.recv(more, zmq::recv_flags::none)) break;
+      if (!recv_frame(socket_, more, zmq::recv_flags::none)) break;
       frames.push_back(std::move(more));
     }
     const std::string version = frames.size() > 0 ? frames[0].to_string() : "";
@@ -202,12 +204,12 @@ void ZapHandler::handle_pending() {
     }
     const char* code = admitted ? "200" : "400";
     const char* text = admitted ? "OK" : "not the run's coordinator key";
-    socket_.send(zmq::buffer(version), zmq::send_flags::sndmore);
-    socket_.send(zmq::buffer(request_id), zmq::send_flags::sndmore);
-    socket_.send(zmq::buffer(std::string_view(code)), zmq::send_flags::sndmore);
-    socket_.send(zmq::buffer(std::string_view(text)), zmq::send_flags::sndmore);
-    socket_.send(zmq::buffer(std::string_view("")), zmq::send_flags::sndmore);  // user id
-    socket_.send(zmq::buffer(std::string_view("")), zmq::send_flags::none);     // metadata
+    send_frame(socket_, zmq::buffer(version), zmq::send_flags::sndmore);
+    send_frame(socket_, zmq::buffer(request_id), zmq::send_flags::sndmore);
+    send_frame(socket_, zmq::buffer(std::string_view(code)), zmq::send_flags::sndmore);
+    send_frame(socket_, zmq::buffer(std::string_view(text)), zmq::send_flags::sndmore);
+    send_frame(socket_, zmq::buffer(std::string_view("")), zmq::send_flags::sndmore);  // user id
+    send_frame(socket_, zmq::buffer(std::string_view("")), zmq::send_flags::none);     // metadata
   }
 }
 

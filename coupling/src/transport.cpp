@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "coupling/errors.hpp"
+#include "uninterrupted.hpp"
 
 namespace thinfsi::coupling {
 namespace {
@@ -44,7 +45,7 @@ struct MonitorEvent {
 
 bool read_event(zmq::socket_t& monitor, MonitorEvent& out) {
   zmq::message_t frame;
-  if (!monitor.recv(frame, zmq::recv_flags::dontwait)) return false;
+  if (!recv_frame(monitor, frame, zmq::recv_flags::dontwait)) return false;
   out = {};
   if (frame.size() >= 6) {
     std::memcpy(&out.id, frame.data(), sizeof out.id);
@@ -52,8 +53,8 @@ bool read_event(zmq::socket_t& monitor, MonitorEvent& out) {
   }
   if (frame.more()) {
     zmq::message_t address;
-    if (monitor.recv(address, zmq::recv_flags::none)) out.address = address.to_string();
-    while (address.more() && monitor.recv(address, zmq::recv_flags::none)) {
+    if (recv_frame(monitor, address, zmq::recv_flags::none)) out.address = address.to_string();
+    while (address.more() && recv_frame(monitor, address, zmq::recv_flags::none)) {
     }
   }
   return true;
@@ -105,13 +106,15 @@ Connection::Connection(zmq::context_t& context, std::string endpoint, std::strin
   }
   monitor_.set(zmq::sockopt::linger, 0);
   const std::string address = monitor_address();
-  if (zmq_socket_monitor(
-          socket_.handle(), address.c_str(),
-          ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_HANDSHAKE_SUCCEEDED | kHandshakeFailures) != 0) {
-    throw zmq::error_t();
-  }
-  monitor_.connect(address);
-  socket_.connect(endpoint_);
+  uninterrupted([&] {
+    if (zmq_socket_monitor(
+            socket_.handle(), address.c_str(),
+            ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_HANDSHAKE_SUCCEEDED | kHandshakeFailures) != 0) {
+      throw zmq::error_t();
+    }
+  });
+  uninterrupted([&] { monitor_.connect(address); });
+  uninterrupted([&] { socket_.connect(endpoint_); });
 }
 
 Connection::~Connection() {
@@ -122,8 +125,8 @@ void Connection::send(std::string_view bytes) {
   drain_monitor();
   if (failure_) fail_again();
   if (disconnected_) fail_gone();
-  socket_.send(zmq::message_t(), zmq::send_flags::sndmore);  // the REQ-style delimiter
-  socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::none);
+  send_frame(socket_, zmq::const_buffer(), zmq::send_flags::sndmore);  // the REQ-style delimiter
+  send_frame(socket_, zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::none);
   ++outstanding_;
 }
 
@@ -212,8 +215,8 @@ void await_replies(std::span<Connection* const> connections, Duration timeout, b
       if (items[2 * i].revents & ZMQ_POLLIN) {
         // Every reply is [empty delimiter, message]; take all that have arrived.
         zmq::message_t frame;
-        while (c->outstanding_ > 0 && c->socket_.recv(frame, zmq::recv_flags::dontwait)) {
-          while (frame.more() && c->socket_.recv(frame, zmq::recv_flags::none)) {
+        while (c->outstanding_ > 0 && recv_frame(c->socket_, frame, zmq::recv_flags::dontwait)) {
+          while (frame.more() && recv_frame(c->socket_, frame, zmq::recv_flags::none)) {
           }
           c->replies_.push_back(frame.to_string());
           --c->outstanding_;
@@ -250,18 +253,21 @@ ServerSocket::ServerSocket(zmq::context_t& context, const std::string& endpoint,
     monitor_.emplace(context, zmq::socket_type::pair);
     monitor_->set(zmq::sockopt::linger, 0);
     const std::string address = monitor_address();
-    if (zmq_socket_monitor(
-            socket_.handle(), address.c_str(),
-            ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL) != 0) {
-      throw zmq::error_t();
-    }
-    monitor_->connect(address);
+    uninterrupted([&] {
+      if (zmq_socket_monitor(
+              socket_.handle(), address.c_str(),
+              ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL) != 0) {
+        throw zmq::error_t();
+      }
+    });
+    uninterrupted([&] { monitor_->connect(address); });
   }
   // ZeroMQ binds to an address or an interface name and takes "localhost" for the latter (and
   // fails with "No such device"); a connect resolves it. Bind what it means: the IPv4 loopback.
   const std::string host = "tcp://localhost:";
-  socket_.bind(endpoint.rfind(host, 0) == 0 ? "tcp://127.0.0.1:" + endpoint.substr(host.size())
-                                            : endpoint);
+  const std::string bound =
+      endpoint.rfind(host, 0) == 0 ? "tcp://127.0.0.1:" + endpoint.substr(host.size()) : endpoint;
+  uninterrupted([&] { socket_.bind(bound); });
 }
 
 std::string ServerSocket::endpoint() const {
@@ -319,11 +325,11 @@ std::optional<Incoming> ServerSocket::receive(Duration timeout) {
     if (Clock::now() >= deadline) return std::nullopt;
   }
   zmq::message_t frame;
-  if (!socket_.recv(frame, zmq::recv_flags::dontwait)) return std::nullopt;
+  if (!recv_frame(socket_, frame, zmq::recv_flags::dontwait)) return std::nullopt;
   Incoming in{frame.to_string(), 1};
   while (frame.more()) {
     zmq::message_t extra;
-    if (!socket_.recv(extra, zmq::recv_flags::none)) break;
+    if (!recv_frame(socket_, extra, zmq::recv_flags::none)) break;
     ++in.frames;
     frame = std::move(extra);
   }
@@ -331,7 +337,7 @@ std::optional<Incoming> ServerSocket::receive(Duration timeout) {
 }
 
 void ServerSocket::send(std::string_view bytes) {
-  socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::none);
+  send_frame(socket_, zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::none);
 }
 
 }  // namespace thinfsi::coupling

@@ -3,7 +3,7 @@
 add_executable(cosim_protocol_tests case_digest_test.cpp codec_test.cpp protocol_test.cpp lookahead_test.cpp
                                    service_args_test.cpp implicit_test.cpp
                                    security_test.cpp curve_test.cpp recording_test.cpp
-                                   run_folder_test.cpp idle_test.cpp)
+                                   run_folder_test.cpp idle_test.cpp signal_test.cpp)
 target_link_libraries(cosim_protocol_tests PRIVATE thinfsi_coordinator_lib thinfsi_cli
                                                    GTest::gtest_main thinfsi_warnings)
 gtest_discover_tests(cosim_protocol_tests PROPERTIES TIMEOUT 30 LABELS cosim)
