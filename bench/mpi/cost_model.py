@@ -38,7 +38,7 @@ def step(p, q, whole_band=False, angle=0.0):
         band += 4 * T_EXTRAPOLATE * cells + T_REBUILD * cells
     else:  # the window: the rod's part in the block and a margin at each end (process_grid.cpp)
         radius = 0.5 * THICKNESS + BAND_CELLS
-        chain = 2 * radius / math.sin(math.radians(angle)) if angle > 0 else math.inf
+        chain = 2 * radius / math.sin(math.radians(angle)) if angle > 0 else 0.0
         margin = min(ROD_LENGTH, max(3 * radius + 5, 2 * chain))
         window = min(cells, across * (ROD_LENGTH / crossed + 2 * margin))
         peers = 8 if n > 1 else 0
@@ -63,7 +63,7 @@ def main():
     parser.add_argument("--whole-band", action="store_true")
     parser.add_argument("--angle", type=float, default=0.0,
                         help="the rod's angle to the nearest grid axis in degrees (0: the vertical "
-                        "rod at rest, whose upwind chains run its whole length)")
+                        "rod at rest, whose upwind chains stay across the band)")
     args = parser.parse_args()
     rows = []
     for n, grids in [(64, [(8, 8), (1, 64)]), (1024, [(32, 32), (16, 64), (1, 1024)]),

@@ -33,9 +33,10 @@ double model_step_seconds(int p, int q, int nx, int ny, const RodCells& rod) {
     const double crossed = std::max({1.0, rod.width / cols, rod.height / rows});
     // the window: the rod's part in a block and a margin at each end, 3 radius + 5 cells or,
     // where the upwind chains along the rod reach farther (2 radius / sin a cells for a rod at
-    // an angle a to the nearest axis), twice that (the window grows by doubling)
+    // an angle a to the nearest axis; none along an axis, tests/ghost/test_band_window.cpp), twice
+    // that (the window grows by doubling)
     const double radius = 0.5 * rod.thickness + kBandCells;
-    const double chain = rod.angle > 0 ? 2 * radius / std::sin(rod.angle) : rod.length;
+    const double chain = rod.angle > 0 ? 2 * radius / std::sin(rod.angle) : 0.0;
     const double margin = std::min(rod.length, std::max(3 * radius + 5, 2 * chain));
     const double window = std::min(cells, across * (rod.length / crossed + 2 * margin));
     const double shared = std::min(cells, across * 2 * margin);  // from the neighbours

@@ -173,6 +173,37 @@ TEST(BandWindow, ThickVerticalRodOnABlockBoundary) {
   check_rod(rod, moved, false);
 }
 
+// A vertical rod at rest (the paper's held phase): the upwind chains stay across the rod, so each
+// block's window is its first one, the block widened by 3 radius / h + 5 cells (the cost model's
+// assumption, fluid_service/parallel/process_grid.cpp), with the whole band's bits. At these ends
+// (generic numbers) the closest point's y differs from the cell centre's by a rounding error in
+// many cells; that noise does not chain the cells along the rod either.
+TEST(BandWindow, VerticalRodAtRestKeepsItsFirstWindow) {
+  const Case s;
+  Rod rod;
+  const double x = 70.3 / 48;
+  rod.points = {{x, 0.13436424411240122}, {x, 0.9970546073559107}, {x, 2.3}};
+  rod.thickness = 0.7 / 48;
+  const Rod moved = thinfsi::ghost::translated(rod, {0.011, 0.0});
+  int checked = 0;
+  for (int q : {4, 8})
+    for (const CellBox& b : blocks(s.grid.nx, s.grid.ny, 1, q)) {
+      const auto part = s.solver();
+      part->set_block(b.j0, b.j1, b.i0, b.i1, nullptr);
+      const GhostFluid g(*part, rod);
+      if (g.band().size() == 0) continue;
+      const CellBox first =
+          thinfsi::ghost::band_window(s.grid, part->state().ext, g.band().radius(), b);
+      const CellBox& w = g.band().window();
+      EXPECT_TRUE(w == first) << "block rows [" << b.j0 << ", " << b.j1 << "): window rows ["
+                              << w.j0 << ", " << w.j1 << "), first [" << first.j0 << ", "
+                              << first.j1 << ")";
+      EXPECT_TRUE(check_block(s, rod, moved, b)) << "rows [" << b.j0 << ", " << b.j1 << ")";
+      ++checked;
+    }
+  EXPECT_GE(checked, 8);
+}
+
 TEST(BandWindow, RodLeavingTheDomain) {
   Rod rod;  // from inside to beyond the left and bottom sides
   rod.points = {{1.2, 1.0}, {-0.1, -0.05}};

@@ -16,7 +16,8 @@ namespace thinfsi::ghost {
 // the window, each of its cells sees the same neighbours, in the same order (a window's band
 // lists its cells in the whole band's order), with the same values as in the whole band. A chain
 // runs across the band along the level set's normal, but along the rod too, up to 2 radius /
-// (h sin a) cells for a rod at an angle a to the grid's axis, so a side the closure leaves is
+// (h sin a) cells for a rod at an angle a to the grid's axis (not at all along a segment that lies
+// along an axis: tests/ghost/test_band_window.cpp), so a side the closure leaves is
 // widened (its distance from the block doubled) and the window tried again; a cell that falls back
 // to the side's mean over the whole band needs the whole band.
 CellBox GhostFluid::needed_window() const {
