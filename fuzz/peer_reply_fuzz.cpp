@@ -149,10 +149,16 @@ void call(int op, coupling::FluidPeer& fluid, coupling::StructurePeer& structure
 
 }  // namespace
 
+// At most this many calls an input: a call costs two thread switches, and the inputs the corpus
+// grows to (a recorded run's replies are hundreds of frames) made an input 5x slower than a seed
+// (docs/reliability.md, "Fuzzing"). 64 calls reach every state of the peers many times over.
+constexpr std::size_t kMaxCalls = 64;
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::vector<int> ops;
   std::deque<std::string> replies;
   for (std::string_view f : thinfsi::fuzz::frames(data, size)) {
+    if (ops.size() == kMaxCalls) break;
     if (f.empty()) continue;
     ops.push_back(static_cast<unsigned char>(f[0]));
     replies.emplace_back(f.substr(1));

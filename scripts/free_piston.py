@@ -143,6 +143,11 @@ def main():
         fine = os.path.join(work, "fine-iqn-ils")
         fine_status, rows = run(fine, check[0] * RHO * C * dt, "iqn-ils", a.end_time)
         ev_fine = errors(rows, check[0] * RHO * C * dt)[0] if fine_status == 0 else math.inf
+        if fine_status != 0:
+            with open(fine + ".log") as log:
+                tail = log.readlines()[-15:]
+            print(f"the run on {2 * a.nx} cells failed (status {fine_status}); the end of "
+                  f"{fine}.log:\n" + "".join(tail), end="")
         print(f"mu = {check[0]:g} on {2 * a.nx} cells, iqn-ils: err_v {ev_fine:.3g}")
         checks = {f"iqn-ils converged every step": status == 0 and s["unconverged_steps"] == 0,
                   f"iqn-ils velocity error below {tol:g}": ev < tol,
