@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "coupling/peer.hpp"
+#include "coupling/uninterrupted.hpp"
 #include "frames.hpp"
 
 namespace {
@@ -27,25 +28,14 @@ namespace coupling = thinfsi::coupling;
 
 constexpr const char* kEndpoint = "inproc://thinfsi-peer-fuzz";
 
-// A signal (libFuzzer's timers) interrupts a blocking call or a bind: it is retried.
-template <class Call>
-auto retried(Call call) {
-  for (;;) {
-    try {
-      return call();
-    } catch (const zmq::error_t& e) {
-      if (e.num() != EINTR) throw;
-    }
-  }
-}
-
 // Answers each request with the next of `replies` (an empty reply once they run out) until the
 // context is shut down.
 class FakeService {
  public:
   FakeService(zmq::context_t& context, std::deque<std::string> replies)
       : socket_(context, zmq::socket_type::rep), replies_(std::move(replies)) {
-    retried([&] { socket_.bind(kEndpoint); });  // the first finding: a timer signal in bind
+    // a signal (libFuzzer's timers) in bind, recv or send: done again (the first finding)
+    coupling::uninterrupted([&] { socket_.bind(kEndpoint); });
     thread_ = std::thread([this] { serve(); });
   }
   ~FakeService() { thread_.join(); }  // after the context's shutdown()
@@ -55,13 +45,13 @@ class FakeService {
     try {
       for (;;) {
         zmq::message_t request;
-        if (!retried([&] { return socket_.recv(request); })) continue;
+        if (!coupling::recv_frame(socket_, request, zmq::recv_flags::none)) continue;
         std::string reply;
         if (!replies_.empty()) {
           reply = std::move(replies_.front());
           replies_.pop_front();
         }
-        retried([&] { return socket_.send(zmq::buffer(reply), zmq::send_flags::none); });
+        coupling::send_frame(socket_, zmq::buffer(reply), zmq::send_flags::none);
       }
     } catch (const zmq::error_t& e) {
       if (e.num() != ETERM) throw;

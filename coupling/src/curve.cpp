@@ -13,7 +13,7 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "uninterrupted.hpp"
+#include "coupling/uninterrupted.hpp"
 
 namespace thinfsi::coupling {
 namespace {

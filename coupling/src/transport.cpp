@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "coupling/errors.hpp"
-#include "uninterrupted.hpp"
+#include "coupling/uninterrupted.hpp"
 
 namespace thinfsi::coupling {
 namespace {

@@ -2,7 +2,7 @@
 // process the socket's pending commands, and a signal (Ctrl-C, a profiler's or a fuzzer's timer)
 // arriving then makes them fail with EINTR before they have done anything: they are done again.
 // (A wait, zmq::poll, is left to its callers: a service looks at its stop flag after a signal.)
-// tests/cosim/signal_test.cpp.
+// tests/cosim/signal_test.cpp; fuzz/peer_reply_fuzz.cpp uses them too.
 #pragma once
 
 #include <cerrno>
