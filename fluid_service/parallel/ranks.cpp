@@ -21,7 +21,9 @@ enum Call : int {
   kOutput,
   kCheckpoint,
   kRestore,
-  kPressures
+  kPressures,
+  kSaveStep,
+  kRepeatStep
 };
 
 // Non-blocking on both sides (a non-blocking broadcast matches only another one).
@@ -202,6 +204,18 @@ coupling::StepInfo LeaderFluid::restore(const std::string& path) {
   return info;
 }
 
+void LeaderFluid::save_step() {
+  send_call(kSaveStep, comm_);
+  on_every_rank(comm_, [&] { local_.save_step(); });
+}
+
+coupling::StepInfo LeaderFluid::repeat_step() {
+  send_call(kRepeatStep, comm_);
+  coupling::StepInfo info;
+  on_every_rank(comm_, [&] { info = local_.repeat_step(); });
+  return info;
+}
+
 void follow(thinfsi::fluid_service::CoupledFluid& local, MPI_Comm comm) {
   for (;;) {
     const Call call = next_call(comm);
@@ -250,6 +264,12 @@ void follow(thinfsi::fluid_service::CoupledFluid& local, MPI_Comm comm) {
         on_every_rank(comm, [&] { local.restore(p); });
         break;
       }
+      case kSaveStep:
+        on_every_rank(comm, [&] { local.save_step(); });
+        break;
+      case kRepeatStep:
+        on_every_rank(comm, [&] { local.repeat_step(); });
+        break;
     }
   }
 }

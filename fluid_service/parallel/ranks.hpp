@@ -26,6 +26,10 @@ class LeaderFluid final : public thinfsi::coupling::FluidModel {
   void output(const thinfsi::coupling::Output& request) override;
   void checkpoint(const std::string& path) override;
   thinfsi::coupling::StepInfo restore(const std::string& path) override;
+  // Implicit coupling: every rank keeps its block's state and goes back to it.
+  bool repeats_steps() const override { return local_.repeats_steps(); }
+  void save_step() override;
+  thinfsi::coupling::StepInfo repeat_step() override;
 
  private:
   thinfsi::fluid_service::CoupledFluid& local_;

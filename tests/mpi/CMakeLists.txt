@@ -9,7 +9,7 @@ if(TARGET thinfsi_fluid_parallel)
   gtest_discover_tests(mpi_process_grid_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
 endif()
 if(THINFSI_MPIRUN AND TARGET fluid_service AND TARGET rigid_structure_service)
-  foreach(what flexible oblique plate restart probes obstacles order2 rods errors)
+  foreach(what flexible oblique plate restart probes obstacles order2 rods implicit errors)
     add_test(NAME mpi_${what} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_ranks.sh
                                       ${CMAKE_BINARY_DIR} ${what})
     set_tests_properties(mpi_${what} PROPERTIES LABELS "mpi;coupled" TIMEOUT 900)

@@ -24,11 +24,14 @@
 #     rods      cases/shocked_panel_pair.textproto (two rods on a step, probes and rod probes) on
 #               4x1 (a rod in each of two blocks) and 2x2; stopped at a checkpoint on 2x2 and
 #               resumed on 1x3
+#     implicit  cases/flexible_short.textproto with the implicit coupling scheme (IQN-ILS: the fluid
+#               saves its step and repeats it on every rank) on 2x2 and 1x3; stopped at a
+#               checkpoint on 2x2 and resumed on 1x3
 #     errors    a rank killed mid-run, a non-physical state on rank 1 of 4, bad --process-grid/--ranks,
 #               a grid too large for each rank's block,
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-usage='usage: test_ranks.sh BUILD_DIR flexible|oblique|plate|restart|probes|obstacles|order2|rods|errors'
+usage='usage: test_ranks.sh BUILD_DIR flexible|oblique|plate|restart|probes|obstacles|order2|rods|implicit|errors'
 build=${1:?$usage}
 what=${2:?$usage}
 export THINFSI_BUILD_DIR=$build OMP_WAIT_POLICY=PASSIVE
@@ -129,6 +132,27 @@ case $what in
         fail "resumed on one process against straight: $differ (expected the same history.csv" \
           "and a probes.csv from the resume on)"
     fi
+    ;;
+  implicit)
+    implicit=("${flexible[@]}" --set coupling.scheme=implicit --set coupling.max_iterations=100)
+    run one "${implicit[@]}" --max-steps 8 || fail "one process: $(tail -3 "$scratch/one.txt")"
+    # every coupled step iterated, so each repeated its fluid step at least once
+    /usr/bin/python3 - "$scratch/one/history.csv" <<'EOF2' || fail "one process did not iterate"
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["phase"] == "coupled"]
+sys.exit(0 if len(rows) == 8 and min(int(r["iterations"]) for r in rows) >= 2 else 1)
+EOF2
+    for grid in 2x2 1x3; do
+      n=$((${grid%x*} * ${grid#*x}))
+      run "grid$grid" "${implicit[@]}" --max-steps 8 --ranks "$n" --process-grid "$grid" ||
+        fail "$grid: $(tail -3 "$scratch/grid$grid.txt")"
+      same one "grid$grid" 12
+    done
+    run resumed "${implicit[@]}" --max-steps 4 --ranks 4 --process-grid 2x2 ||
+      fail "2x2 to the checkpoint: $(tail -3 "$scratch/resumed.txt")"
+    run resumed "${implicit[@]}" --max-steps 8 --ranks 3 --process-grid 1x3 --resume ||
+      fail "resumed on 1x3: $(tail -3 "$scratch/resumed.txt")"
+    same one resumed 12
     ;;
   restart)
     run straight "${flexible[@]}" --max-steps 10 || fail "straight: $(tail -3 "$scratch/straight.txt")"
