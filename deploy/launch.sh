@@ -94,10 +94,15 @@ for exe in coordinator fluid_service; do
   [[ -x $bin/$exe ]] || die "$bin/$exe is missing: build first (bash deploy/build.sh)"
 done
 
+# With a hostfile the fluid's ranks run on other hosts and check their own memory there; the
+# coordinator's check of the case then counts only what this host holds (the rods).
+elsewhere=()
+[[ -n $hostfile ]] && elsewhere=(--fluid-elsewhere)
+
 # What the case says about its structure (one parser for the case: the coordinator's).
 declare -A info
-description=$("$bin/coordinator" --case "$case_file" "${sets[@]}" ${out:+--out "$out"} --describe) \
-  || exit $?
+description=$("$bin/coordinator" --case "$case_file" "${sets[@]}" "${elsewhere[@]}" \
+  ${out:+--out "$out"} --describe) || exit $?
 while IFS='=' read -r key value; do info[$key]=$value; done <<<"$description"
 structure_override=$structure
 structure=${structure:-${info[solver]}}
@@ -117,8 +122,8 @@ fi
 # interface every quarter of their idle deadline so that the deadline only ends a gone run.
 keep_alive=$(awk -v t="$idle_timeout" 'BEGIN { print (t > 0 ? t / 4 : 20) }')
 # The output folder: empty, or this run's own (a resume, or --overwrite), before any log goes in.
-"$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --prepare-out $resume $overwrite \
-  ${quiet:+--quiet} || exit $?
+"$bin/coordinator" --case "$case_file" "${sets[@]}" "${elsewhere[@]}" --out "$out" --prepare-out \
+  $resume $overwrite ${quiet:+--quiet} || exit $?
 
 # The services write their endpoints into a folder of this launcher's, removed as soon as both
 # are read. A launcher killed before that leaves it; the next launcher removes such folders of
@@ -308,7 +313,7 @@ show_progress() {
 rm -rf "$run_dir"  # the endpoints are read
 
 set +e
-"${helper[@]}" "$bin/coordinator" --case "$case_file" "${sets[@]}" --out "$out" --fluid "$fluid_ep" \
+"${helper[@]}" "$bin/coordinator" --case "$case_file" "${sets[@]}" "${elsewhere[@]}" --out "$out" --fluid "$fluid_ep" \
   "${structure_args[@]}" ${max_steps:+--max-steps "$max_steps"} $quiet $resume $basic $record \
   "${keys[@]}" --keep-alive "$keep_alive" --parent-pid $$ > >(show_progress) 2>&1 &
 coordinator=$!

@@ -218,7 +218,7 @@ std::optional<ImplicitOptions> implicit_options(const thinfsi::CoupledCase& c) {
 }
 
 void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin,
-                        std::optional<double> available_memory) {
+                        std::optional<double> available_memory, bool fluid_here) {
   // First every number finite: the range checks would misread nan and inf.
   thinfsi::common::require_finite(c, origin);
   if (!available_memory) available_memory = thinfsi::common::available_memory_bytes();
@@ -241,8 +241,8 @@ void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin
   // The memory of fluid and rods together, before the parts' checks build anything (the rod's
   // builds a probe rod).
   if (c.grid().nx() >= 1 && c.grid().ny() >= 1) {
-    std::vector<thinfsi::common::MemoryPart> parts{
-        thinfsi::fluid_app::fluid_memory(c.grid().nx(), c.grid().ny())};
+    std::vector<thinfsi::common::MemoryPart> parts;
+    if (fluid_here) parts.push_back(thinfsi::fluid_app::fluid_memory(c.grid().nx(), c.grid().ny()));
     for (const auto& st : structures) {
       const long nodes = rod_nodes(st);
       if (solver_of(st) != "rod" || nodes < 2) continue;
@@ -261,7 +261,7 @@ void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin
     if (!fits) p.finish();
   }
 
-  p.part([&] { thinfsi::fluid_app::fluid_setup_from(c, origin); });
+  p.part([&] { thinfsi::fluid_app::fluid_setup_from(c, origin, fluid_here); });
   for (int k = 0; k < count; ++k) {
     const auto& st = structures[std::size_t(k)];
     const std::string key = thinfsi::rod_app::structure_key(c, k);

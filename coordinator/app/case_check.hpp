@@ -18,8 +18,11 @@ namespace thinfsi::coordinator {
 
 // Throws thinfsi::common::CaseError("origin: invalid case:" and one line per problem: the key, the
 // value and what is allowed). `available_memory` in bytes; empty: read it from the system.
+// `fluid_here` false: the fluid runs on other hosts (its ranks check what each stores there), so
+// the memory counted on this host is the rods' and the interface's only.
 void check_coupled_case(const thinfsi::CoupledCase& c, const std::string& origin,
-                        std::optional<double> available_memory = std::nullopt);
+                        std::optional<double> available_memory = std::nullopt,
+                        bool fluid_here = true);
 
 // The case's coupling block: empty for the explicit staggered scheme (no block, or scheme
 // "explicit"), else the implicit scheme's options with the defaults filled in. Unchecked (the

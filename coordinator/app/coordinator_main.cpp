@@ -77,6 +77,7 @@ struct Args {
   bool overwrite = false;
   bool prepare_out = false;
   bool record = false;
+  bool fluid_elsewhere = false;
   long parent_pid = 0;
   double keep_alive = 20.0;
 };
@@ -126,6 +127,9 @@ Args parse(int argc, char** argv) {
   app.add_flag("--record", a.record,
                "Write every message of the run (both ways, with times) to DIR/messages.rec "
                "(docs/recording.md; a resumed run's replaces the earlier one)");
+  app.add_flag("--fluid-elsewhere", a.fluid_elsewhere,
+               "The fluid service runs on other hosts (launch.sh --hostfile): the memory check of "
+               "the case counts the rods only, the fluid's ranks check their own");
   app.add_flag("--quiet", a.quiet, "No progress lines");
   app.add_flag("--basic-protocol", a.basic_protocol,
                "None of the protocol extensions (docs/protocol.md section 5)");
@@ -243,7 +247,7 @@ int main(int argc, char** argv) {
     thinfsi::common::load_text_proto(args.case_path, c);
     for (const auto& o : args.overrides)
       thinfsi::common::apply_override(c, o);
-    coord::check_coupled_case(c, args.case_path);
+    coord::check_coupled_case(c, args.case_path, std::nullopt, !args.fluid_elsewhere);
   } catch (const std::exception& e) {
     std::cerr << "coordinator: " << e.what() << "\n";
     return 2;

@@ -169,6 +169,28 @@ TEST(CoupledCheck, FluidAndRodTogetherMustFit) {
   EXPECT_NE(e.find("\n  rod: "), std::string::npos) << e;
 }
 
+TEST(CoupledCheck, AFluidOnOtherHostsIsNotCountedHere) {
+  // 10^10 cells (about 2.5 TB) cannot be on this host; on other hosts (coordinator
+  // --fluid-elsewhere, launch.sh --hostfile) their ranks check their own memory, and this host
+  // holds the rod.
+  const thinfsi::CoupledCase c = flexible({"grid.nx=100000", "grid.ny=100000"});
+  EXPECT_NE(error_of(c).find("the case needs about 2.5 TB of memory"), std::string::npos)
+      << error_of(c);
+  EXPECT_NO_THROW(thinfsi::coordinator::check_coupled_case(c, "flexible.textproto", kMemory,
+                                                           /*fluid_here=*/false));
+  // The rod still counts.
+  const thinfsi::CoupledCase rod = flexible(
+      {"grid.nx=100000", "grid.ny=100000", "structure.geometry.straight.n_elements=10000000"});
+  try {
+    thinfsi::coordinator::check_coupled_case(rod, "flexible.textproto", kMemory, false);
+    ADD_FAILURE() << "a rod of 10^7 elements passed in 16 GB";
+  } catch (const thinfsi::common::CaseError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the case needs about 40 GB of memory"), std::string::npos) << m;
+    EXPECT_EQ(m.find("\n  fluid: "), std::string::npos) << m;
+  }
+}
+
 TEST(OutputFolder, ANewFolderUnderAWritableOneIsFine) {
   const fs::path d =
       fs::temp_directory_path() / ("thinfsi_inputs_out_" + std::to_string(::getpid()));
