@@ -39,16 +39,14 @@ void Solver::continue_row_sums(std::vector<double>& acc, const std::vector<doubl
                                 " running sums for " + std::to_string(rows) + " rows and " +
                                 std::to_string(right.size()) + " right side fluxes; give " +
                                 std::to_string(rows * kRowSums) + " and 8");
-  const Extent& e = U_.ext;
   const bool split = !edge_rows_.empty();  // else the outflow is boundary_rows_ already
   const double dx = grid_.dx, dy = grid_.dy;
   const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int j = row_begin_; j < row_end_; ++j) {
     double* a = acc.data() + std::size_t(j - row_begin_) * kRowSums;
-    const std::size_t n = e.idx(0, j);
-    const double *r = U_[0] + n, *mu = U_[1] + n, *mv = U_[2] + n, *E = U_[3] + n;
-    const double* rho0 = U0_[0] + n;
+    const GlobalRow<const double> r = U_.row(0, j), mu = U_.row(1, j), mv = U_.row(2, j),
+                                  E = U_.row(3, j), rho0 = U0_.row(0, j);
     for (int i = col_begin_; i < col_end_; ++i)
       a[0] += r[i], a[1] += mu[i], a[2] += mv[i], a[3] += E[i];
     for (int i = col_begin_; i < col_end_; ++i)

@@ -49,16 +49,23 @@ void to_primitive_row(const double* r, const double* mu, const double* mv, const
   }
 }
 
+// Row j of W, indexed by the grid's column i (the stored columns).
 struct RowPtr {
-  const double *r, *u, *v, *p;  // pointers to cell (0, j); valid for i in [-ng, nx + ng)
-  RowPtr(const double* r_, const double* u_, const double* v_, const double* p_)
-      : r(r_), u(u_), v(v_), p(p_) {}
-  RowPtr(const Field4& W, int j) {
-    const std::size_t n = W.ext.idx(0, j);
-    r = W[0] + n, u = W[1] + n, v = W[2] + n, p = W[3] + n;
+  const double *r, *u, *v, *p;  // pointers to cell (i_first, j), a stored cell of the row
+  int i_first;
+  RowPtr(const double* r_, const double* u_, const double* v_, const double* p_, int i_first_)
+      : r(r_), u(u_), v(v_), p(p_), i_first(i_first_) {}
+  RowPtr(const Field4& W, int j) : i_first(W.ext.i0 - W.ext.ng) {
+    r = W.row(0, j).first, u = W.row(1, j).first, v = W.row(2, j).first, p = W.row(3, j).first;
   }
-  Primitive at(int i) const { return {r[i], u[i], v[i], p[i]}; }
-  Primitive at_swapped(int i) const { return {r[i], v[i], u[i], p[i]}; }  // y frame
+  Primitive at(int i) const {
+    const int k = i - i_first;
+    return {r[k], u[k], v[k], p[k]};
+  }
+  Primitive at_swapped(int i) const {  // y frame
+    const int k = i - i_first;
+    return {r[k], v[k], u[k], p[k]};
+  }
 };
 
 // The sweep's rows of W from a field (with a stage hook, or a row exchange).
@@ -94,10 +101,10 @@ struct PrimWindow {
     to_primitive_row((*U)[0] + n, (*U)[1] + n, (*U)[2] + n, (*U)[3] + n, w, w + m, w + 2 * m,
                      w + 3 * m, stride, g1);
   }
-  RowPtr operator()(int j) const {
+  RowPtr operator()(int j) const {  // (pointers to column 0, inside the slot: the whole grid)
     const double* w = slot(j) + ng;
     const std::size_t m = std::size_t(stride);
-    return {w, w + m, w + 2 * m, w + 3 * m};
+    return {w, w + m, w + 2 * m, w + 3 * m, 0};
   }
 };
 
@@ -252,15 +259,14 @@ THINFSI_FLATTEN void x_fluxes(const Rows& W, int j, const Gas& gas, Scratch& s, 
 // residual rows r[k] (k = 0..3). With `save`, U0 is U itself: the row of U is copied into *save
 // first. Returns whether every cell of the row is physical (rho > 0, 0 < p < inf; NaN fails the
 // comparisons).
-bool update_row(Field4& U, const Field4* U0, Field4* save, const std::array<const double*, 4>& r,
-                double c_dt, double a, double b, double g1, int j, Cols c) {
-  const Extent& e = U.ext;
-  const std::size_t n = e.idx(0, j);
+bool update_row(Field4& U, const Field4* U0, Field4* save,
+                const std::array<GlobalRow<const double>, 4>& r, double c_dt, double a, double b,
+                double g1, int j, Cols c) {
   for (int k = 0; k < 4; ++k) {
-    double* u = U[k] + n;
-    if (save) std::copy(u + c.i0, u + c.i1, (*save)[k] + n + c.i0);  // U^n, while in cache
-    const double* u0 = (save ? *save : *U0)[k] + n;
-    const double* rk = r[std::size_t(k)];
+    const GlobalRow<double> u = U.row(k, j);
+    if (save) std::copy(u.at(c.i0), u.at(c.i1), save->row(k, j).at(c.i0));  // U^n, in cache
+    const GlobalRow<const double> u0 = std::as_const(save ? *save : *U0).row(k, j);
+    const GlobalRow<const double> rk = r[std::size_t(k)];
     if (b == 0) {
 #pragma omp simd
       for (int i = c.i0; i < c.i1; ++i)
@@ -272,7 +278,9 @@ bool update_row(Field4& U, const Field4* U0, Field4* save, const std::array<cons
     }
   }
   // The positivity check rides along while the row is in cache.
-  const double *rho = U[0] + n, *mu = U[1] + n, *mv = U[2] + n, *E = U[3] + n;
+  const Field4& V = U;
+  const GlobalRow<const double> rho = V.row(0, j), mu = V.row(1, j), mv = V.row(2, j),
+                                E = V.row(3, j);
   int row_ok = 1;
 #pragma omp simd reduction(& : row_ok)
   for (int i = c.i0; i < c.i1; ++i) {
@@ -326,14 +334,15 @@ bool residual_rows(const Grid& grid, const Gas& gas, const Extent& e, Rows& W, F
     y_slopes<Limit>(W, j + 1, gas, s.sy[below], s.syl[below], c);  // row j-1 is no longer needed
     y_face_fluxes<Flux>(W, j + 1, s.sy[here], bottom(below), gas, s.gy[1], c, s.halves);
     x_fluxes<Flux, Limit>(W, j, gas, s, c);
-    const std::size_t n = e.idx(0, j);
-    std::array<const double*, 4> rows{};
+    std::array<GlobalRow<const double>, 4> rows{};
     for (int k = 0; k < 4; ++k) {
       const double* fx = s.fx[std::size_t(k)].data();
       const double* glo = s.gy[0][std::size_t(k)].data();
       const double* ghi = s.gy[1][std::size_t(k)].data();
-      double* r = fused ? s.r[std::size_t(k)].data() : R[k] + n;
-      rows[std::size_t(k)] = r;
+      // (the scratch row holds every column of the grid)
+      const GlobalRow<double> r =
+          fused ? GlobalRow<double>{s.r[std::size_t(k)].data(), 0} : R.row(k, j);
+      rows[std::size_t(k)] = {r.first, r.i_first};
 #pragma omp simd
       for (int i = c.i0; i < c.i1; ++i)
         r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
@@ -472,14 +481,13 @@ void Solver::set_initial(const std::function<Primitive(double, double)>& w0) {
 }
 
 double Solver::stable_dt() const {
-  const Extent& e = U_.ext;
   const double g = gas_.gamma, idx = 1.0 / grid_.dx, idy = 1.0 / grid_.dy;
   const bool sum = options_.cfl_form == CflForm::kSum;
   double rate = 0;  // largest signal speed over cell size
 #pragma omp parallel for num_threads(impl_->threads) reduction(max : rate) schedule(static)
   for (int j = row_begin_; j < row_end_; ++j) {
-    const std::size_t n = e.idx(0, j);
-    const double *r = U_[0] + n, *mu = U_[1] + n, *mv = U_[2] + n, *E = U_[3] + n;
+    const GlobalRow<const double> r = U_.row(0, j), mu = U_.row(1, j), mv = U_.row(2, j),
+                                  E = U_.row(3, j);
     double row = 0;  // a max is exact in any order: the SIMD reduction gives the same bits
 #pragma omp simd reduction(max : row)
     for (int i = col_begin_; i < col_end_; ++i) {
@@ -557,14 +565,12 @@ bool Solver::compute_residual(Field4& U, Field4& R, const detail::StageUpdate* f
 
 bool Solver::update(const Field4& U0, const Field4& R, double c_dt, double a, double b, Field4& U,
                     Field4* save) {
-  const Extent& e = U.ext;
   const double g1 = gas_.gamma - 1;
   int bad = 0;
 #pragma omp parallel for num_threads(impl_->threads) schedule(static) reduction(| : bad)
   for (int j = row_begin_; j < row_end_; ++j) {
-    const std::size_t n = e.idx(0, j);
-    bad |= !update_row(U, &U0, save, {R[0] + n, R[1] + n, R[2] + n, R[3] + n}, c_dt, a, b, g1, j,
-                       Cols{col_begin_, col_end_});
+    bad |= !update_row(U, &U0, save, {R.row(0, j), R.row(1, j), R.row(2, j), R.row(3, j)}, c_dt, a,
+                       b, g1, j, Cols{col_begin_, col_end_});
   }
   return bad == 0;
 }
@@ -575,8 +581,8 @@ void Solver::check_state(const Field4& U, int stage, bool advanced) const {
   int bad_row = e.ny;
 #pragma omp parallel for num_threads(impl_->threads) reduction(min : bad_row) schedule(static)
   for (int j = row_begin_; j < row_end_; ++j) {
-    const std::size_t n = e.idx(0, j);
-    const double *r = U[0] + n, *mu = U[1] + n, *mv = U[2] + n, *E = U[3] + n;
+    const GlobalRow<const double> r = U.row(0, j), mu = U.row(1, j), mv = U.row(2, j),
+                                  E = U.row(3, j);
     bool ok = true;
     for (int i = col_begin_; i < col_end_; ++i) {
       const double p = g1 * (E[i] - 0.5 * (mu[i] * mu[i] + mv[i] * mv[i]) / r[i]);
@@ -749,8 +755,8 @@ std::vector<Conserved> Solver::row_totals() const {
   std::vector<Conserved> rows(std::size_t(row_end_ - row_begin_));
 #pragma omp parallel for num_threads(impl_->threads) schedule(static)
   for (int j = row_begin_; j < row_end_; ++j) {
-    const std::size_t n = e.idx(0, j);
-    const double *r = U_[0] + n, *mu = U_[1] + n, *mv = U_[2] + n, *E = U_[3] + n;
+    const GlobalRow<const double> r = U_.row(0, j), mu = U_.row(1, j), mv = U_.row(2, j),
+                                  E = U_.row(3, j);
     Conserved q;  // four independent sums in one pass
     for (int i = 0; i < e.nx; ++i)
       q.rho += r[i], q.mu += mu[i], q.mv += mv[i], q.E += E[i];
@@ -772,8 +778,7 @@ std::vector<std::array<double, 2>> Solver::row_changes() const {
   std::vector<std::array<double, 2>> rows(std::size_t(row_end_ - row_begin_));
 #pragma omp parallel for num_threads(impl_->threads) schedule(static)
   for (int j = row_begin_; j < row_end_; ++j) {
-    const std::size_t n = e.idx(0, j);
-    const double *a = U_[0] + n, *b = U0_[0] + n;
+    const GlobalRow<const double> a = U_.row(0, j), b = U0_.row(0, j);
     double change[2] = {0, 0}, total[2] = {0, 0};  // even and odd cells: four chains of adds
     int i = 0;
     for (; i + 1 < e.nx; i += 2) {

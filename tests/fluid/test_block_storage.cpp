@@ -134,5 +134,22 @@ TEST(BlockStorage, TheWholeGridsExtentIndexesAsBefore) {
   EXPECT_FALSE(b.stores(10, 20) || b.stores(20, 34) || b.stores(29, 20) || b.stores(20, 12));
 }
 
+TEST(BlockStorage, ARowIsReachedFromItsFirstStoredCell) {
+  // A block that starts at column 13: a pointer to its cell (0, j) would lie before the array.
+  Field4 f(Extent::block(40, 32, kHalo, 13, 27, 15, 32));
+  const Extent& b = f.ext;
+  for (int j = 13; j < 34; ++j)
+    for (int k = 0; k < 4; ++k) {
+      const GlobalRow<double> row = f.row(k, j);
+      EXPECT_EQ(row.i_first, 11);
+      EXPECT_EQ(row.first, f[k] + b.idx(11, j));  // inside the array, the row's first cell
+      for (int i = 11; i < 29; ++i)
+        EXPECT_EQ(&row[i], f[k] + b.idx(i, j)) << "cell (" << i << ", " << j << ")";
+      EXPECT_EQ(row.at(29), f[k] + b.idx(28, j) + 1);  // one past the row: an end for copies
+    }
+  const Field4& c = f;
+  EXPECT_EQ(&c.row(3, 20)[15], c[3] + b.idx(15, 20));
+}
+
 }  // namespace
 }  // namespace thinfsi::fluid

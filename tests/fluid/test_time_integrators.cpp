@@ -71,8 +71,8 @@ TEST_P(TimeIntegrators, CloseTheBalanceWithTheBoundaryOutflow) {
   const Grid g{40, 40, 0.0, 0.0, 1.0 / 40, 1.0 / 40};
   // A wall on the left and outflow elsewhere: a net outflow of mass, which the stages' weights
   // must sum right.
-  const SideBc out{BcKind::kOutflow, {}}, wall{BcKind::kWall, {}};
-  Solver s(g, Gas{}, {wall, out, out, out}, options(GetParam(), 1));
+  const SideBc open{BcKind::kOutflow, {}}, wall{BcKind::kWall, {}};
+  Solver s(g, Gas{}, {wall, open, open, open}, options(GetParam(), 1));
   s.set_initial(lump);
   for (int k = 0; k < 10; ++k) {
     const Conserved before = s.totals();

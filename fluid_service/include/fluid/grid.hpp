@@ -56,6 +56,18 @@ struct Extent {
   }
 };
 
+// Row j of one array of a field, indexed by the grid's (global) column: row[i] is cell (i, j) for
+// every stored i. It holds a pointer to the row's first stored cell, so that no pointer is ever
+// formed outside the array (a pointer to cell (0, j) of a block that does not start at column 0
+// would be).
+template <class T>
+struct GlobalRow {
+  T* first = nullptr;  // cell (i_first, j)
+  int i_first = 0;
+  T& operator[](int i) const { return first[i - i_first]; }
+  T* at(int i) const { return first + (i - i_first); }  // for i from i_first to the row's end
+};
+
 // Four scalar arrays over a block with halo. As conserved variables: rho, rho u, rho v, rho E.
 // As primitives: rho, u, v, p.
 struct Field4 {
@@ -69,6 +81,11 @@ struct Field4 {
   }
   double* operator[](int k) { return c[std::size_t(k)].data(); }
   const double* operator[](int k) const { return c[std::size_t(k)].data(); }
+  // Row j of array k (j a stored row).
+  GlobalRow<double> row(int k, int j) { return {(*this)[k] + first_of_row(j), ext.i0 - ext.ng}; }
+  GlobalRow<const double> row(int k, int j) const {
+    return {(*this)[k] + first_of_row(j), ext.i0 - ext.ng};
+  }
 
   Conserved cons(int i, int j) const {
     const std::size_t n = ext.idx(i, j);
@@ -86,6 +103,9 @@ struct Field4 {
     const std::size_t n = ext.idx(i, j);
     c[0][n] = w.rho, c[1][n] = w.u, c[2][n] = w.v, c[3][n] = w.p;
   }
+
+ private:
+  std::size_t first_of_row(int j) const { return ext.idx(ext.i0 - ext.ng, j); }
 };
 
 }  // namespace thinfsi::fluid
