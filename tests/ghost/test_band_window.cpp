@@ -210,3 +210,63 @@ TEST(BandWindow, RodLeavingTheDomain) {
   rod.thickness = 2.0 / 48;
   check_rod(rod, thinfsi::ghost::translated(rod, {0.02, 0.01}), true);
 }
+
+// A rod a few degrees from the vertical, whose upwind chains run far along it, moved 40 times by
+// less than a cell: each move starts from the window the last one ended with (and every
+// GhostFluid::kFreshWindow moves from the block again), and the block's cells and its ghost
+// values stay the whole band's bits at every move. The cells outside the block are copied from
+// the whole grid's after each move, as the team's exchange brings them.
+TEST(BandWindow, ManyMovesOfARodNearlyAlongAnAxis) {
+  const Case s;
+  const thinfsi::fluid::Grid& g = s.grid;
+  Rod rod;
+  rod.points = {{1.40, 0.20}, {1.455, 1.25}, {1.51, 2.30}};  // 3 degrees from the vertical
+  rod.thickness = 0.7 / 48;
+  static_assert(GhostFluid::kFreshWindow < 40);
+  int warm = 0;  // moves that tried fewer windows than a fresh start
+  for (const CellBox& b : blocks(g.nx, g.ny, 1, 4)) {
+    const auto whole_solver = s.solver(), part_solver = s.solver();
+    thinfsi::fluid::Solver &whole = *whole_solver, &part = *part_solver;
+    part.set_block(b.j0, b.j1, b.i0, b.i1, nullptr);
+    GhostFluid gw(whole, rod), gp(part, rod);
+    const thinfsi::fluid::Extent& e = whole.state().ext;
+    const int reach = int(std::ceil(gw.band().radius() / g.dx)) + 3;
+    const CellBox near{b.i0 - reach, b.i1 + reach, b.j0 - reach, b.j1 + reach};
+    for (int m = 1; m <= 40; ++m) {
+      const std::string where = "rows [" + std::to_string(b.j0) + ", " + std::to_string(b.j1) +
+                                "), move " + std::to_string(m);
+      const Rod moved = thinfsi::ghost::translated(rod, {0.003 * m, 0.0005 * m});
+      gw.move_rod(moved, whole.state()), gp.move_rod(moved, part.state());
+      for (int j = -e.ng; j < e.ny + e.ng; ++j)
+        for (int i = -e.ng; i < e.nx + e.ng; ++i) {
+          const std::size_t n = e.idx(i, j);
+          for (int k = 0; k < 4; ++k) {
+            if (b.contains(i, j))
+              ASSERT_TRUE(same_bits(whole.state()[k][n], part.state()[k][n]))
+                  << where << ": cell " << i << ' ' << j;
+            else
+              part.state()[k][n] = whole.state()[k][n];
+          }
+        }
+      gw.refresh(whole.state()), gp.refresh(part.state());
+      for (std::size_t c = 0; c < gw.band().size(); ++c) {
+        const thinfsi::ghost::BandCell& cell = gw.band().cells()[c];
+        if (!near.contains(cell.i, cell.j)) continue;
+        const int p = gp.band().find(cell.i, cell.j);
+        ASSERT_GE(p, 0) << where << ": cell " << cell.i << ' ' << cell.j << " not in the window";
+        for (int side : {1, -1})
+          ASSERT_TRUE(same_bits(gw.ghost(c, side), gp.ghost(std::size_t(p), side)))
+              << where << ": ghost of cell " << cell.i << ' ' << cell.j << " side " << side;
+      }
+      // The window holds a fresh one's; a warm move tried fewer windows than a fresh start.
+      const GhostFluid fresh(part, moved);
+      const CellBox &w = gp.band().window(), &f = fresh.band().window();
+      EXPECT_TRUE(w.i0 <= f.i0 && w.i1 >= f.i1 && w.j0 <= f.j0 && w.j1 >= f.j1) << where;
+      if (m % GhostFluid::kFreshWindow == 0) {
+        EXPECT_EQ(gp.window_tries(), fresh.window_tries()) << where << ": a fresh start";
+      }
+      warm += gp.window_tries() < fresh.window_tries();
+    }
+  }
+  EXPECT_GT(warm, 40) << "the moves tried as many windows as fresh starts: the test shows nothing";
+}

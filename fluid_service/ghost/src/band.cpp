@@ -50,20 +50,38 @@ void Band::build(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Extent&
   const CellBox padded{-ext.ng, grid.nx + ext.ng, -ext.ng, grid.ny + ext.ng};
   const CellBox clipped{std::max(padded.i0, window.i0), std::min(padded.i1, window.i1),
                         std::max(padded.j0, window.j0), std::min(padded.j1, window.j1)};
-  // The map covers the window only: a block's band costs its window, not the grid.
-  const std::size_t area = std::size_t(std::max(0, clipped.i1 - clipped.i0)) *
-                           std::size_t(std::max(0, clipped.j1 - clipped.j0));
-  if (index_.size() != area || !(window_ == clipped)) {
+  const double r = 0.5 * rod.thickness + width_cells * std::max(grid.dx, grid.dy);
+  // The map covers the cells of the window that can be in the band: a band cell's centre lies
+  // within r of the centerline, so inside the rod's bounding box widened by r (and a cell for
+  // the rounding). A block's band costs that, not its window: a block much wider than the rod
+  // (the blocks of 2 x 512 ranks are 3677 columns wide) keeps a map of the rod's width.
+  CellBox map = clipped;
+  {
+    double x0 = rod.points[0].x, x1 = x0, y0 = rod.points[0].y, y1 = y0;
+    for (const Vec2& v : rod.points)
+      x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y),
+      y1 = std::max(y1, v.y);
+    // (in doubles first: a rod far outside the grid has indices no int holds)
+    const auto cell = [](double v, const CellBox& b, bool along_x) {
+      return int(std::clamp(v, double(along_x ? b.i0 : b.j0), double(along_x ? b.i1 : b.j1)));
+    };
+    map.i0 = cell(std::floor((x0 - r - grid.x0) / grid.dx) - 1, clipped, true);
+    map.i1 = std::max(map.i0, cell(std::ceil((x1 + r - grid.x0) / grid.dx) + 1, clipped, true));
+    map.j0 = cell(std::floor((y0 - r - grid.y0) / grid.dy) - 1, clipped, false);
+    map.j1 = std::max(map.j0, cell(std::ceil((y1 + r - grid.y0) / grid.dy) + 1, clipped, false));
+  }
+  const std::size_t area = std::size_t(map.i1 - map.i0) * std::size_t(map.j1 - map.j0);
+  if (index_.size() != area || !(map_ == map)) {
     index_.assign(area, -1);
   } else {
     for (const BandCell& c : cells_)
       index_[slot_of(c.i, c.j)] = -1;
   }
+  map_ = map;
   cells_.clear();
   grid_ = grid, ext_ = ext, rod_ = rod;
-  radius_ = 0.5 * rod.thickness + width_cells * std::max(grid.dx, grid.dy);
+  radius_ = r;
   visited_ = 0;
-  const double r = radius_;
   window_ = clipped;
   const int ilo = window_.i0, ihi = window_.i1 - 1, jlo = window_.j0, jhi = window_.j1 - 1;
   for (std::size_t k = 0; k < rod.segments(); ++k) {
@@ -131,7 +149,7 @@ void Band::visit(int i, int j, std::size_t seg) {
 }
 
 int Band::find(int i, int j) const {
-  if (!window_.contains(i, j)) return -1;
+  if (!map_.contains(i, j)) return -1;
   return index_.empty() ? -1 : index_[slot_of(i, j)];
 }
 

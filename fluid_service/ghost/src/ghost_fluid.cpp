@@ -42,12 +42,15 @@ GhostFluid::GhostFluid(const thinfsi::fluid::Solver& solver, const Rod& rod, Gho
   timers_.build += seconds_since(t0);
 }
 
-void GhostFluid::place(const Rod& rod) {
+void GhostFluid::place(const Rod& rod, const CellBox& start) {
   const thinfsi::fluid::Grid& g = solver_.grid();
   const thinfsi::fluid::Extent& e = solver_.state().ext;
   const double radius = 0.5 * rod.thickness + options_.band_cells * std::max(g.dx, g.dy);
   CellBox window = band_window(g, e, radius, own_block());
-  for (;;) {
+  if (start.i1 > start.i0 && start.j1 > start.j0)  // the smallest box that holds both
+    window = {std::min(window.i0, start.i0), std::max(window.i1, start.i1),
+              std::min(window.j0, start.j0), std::max(window.j1, start.j1)};
+  for (tries_ = 1;; ++tries_) {
     band_.build(g, e, rod, options_.band_cells, window);
     rebuild();
     const CellBox wider = needed_window();
@@ -316,7 +319,12 @@ void GhostFluid::move_rod(const Rod& rod, thinfsi::fluid::Field4& U) {
   std::swap(band_, old_band_);
   std::vector<Primitive> old_plus, old_minus;
   old_plus.swap(gplus_), old_minus.swap(gminus_);
-  place(rod);
+  // The rod moved by less than a cell (dt_b): the window the last move ended with holds the
+  // chains along it again but where they grew, so the widening usually stops at once instead of
+  // after a doubling or more each step. Every kFreshWindow moves the window starts from the
+  // block again, so that it shrinks where the rod no longer needs it.
+  const bool fresh = ++moves_ % kFreshWindow == 0;
+  place(rod, fresh ? CellBox{} : old_band_.window());
   // Cells the rod swept over (their side changed where the closest point is inside the rod, not
   // at a tip) or that it uncovered take the old ghost state of the side they are on now; covered
   // cells take their own side's ghost so that they stay physical.

@@ -78,17 +78,17 @@ class Band {
 
  private:
   void visit(int i, int j, std::size_t seg);
-  std::size_t slot_of(int i, int j) const {  // of a cell of the window in index_
-    return std::size_t(j - window_.j0) * std::size_t(window_.i1 - window_.i0) +
-           std::size_t(i - window_.i0);
+  std::size_t slot_of(int i, int j) const {  // of a cell of map_ in index_
+    return std::size_t(j - map_.j0) * std::size_t(map_.i1 - map_.i0) + std::size_t(i - map_.i0);
   }
   thinfsi::fluid::Grid grid_;
   thinfsi::fluid::Extent ext_;
   Rod rod_;
   double radius_ = 0;
   CellBox window_;
+  CellBox map_;  // the cells of the window near the rod, which index_ covers
   std::vector<BandCell> cells_;
-  std::vector<int> index_;  // dense map (i, j) of the window -> band index, -1 elsewhere
+  std::vector<int> index_;  // dense map (i, j) of map_ -> band index, -1 elsewhere
   std::size_t visited_ = 0;
 };
 

@@ -72,6 +72,10 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   // moment (solver.state()): cells the rod swept across or uncovered get the ghost state of the
   // side they are on now, extrapolated from the flow at the old position.
   void move_rod(const Rod& rod, thinfsi::fluid::Field4& U);
+  // A move starts from the window of the last one; every kFreshWindow moves from the block again.
+  static constexpr long kFreshWindow = 32;
+  // The windows the last placement built the band in (1: its first held the upwind chains).
+  int window_tries() const { return tries_; }
 
   void before_fluxes(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Field4& W) override;
   void correct_residual(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Field4& W,
@@ -151,9 +155,10 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   // The solver's own block (the whole grid on one process): the residuals are corrected and the
   // covered and swept cells set in it alone, and the band kept in a window around it.
   CellBox own_block() const;
-  // band_ around `rod` in the own block's window (band_window), widened until needed_window()
-  // keeps it, then rebuild(): the block's ghost values are the whole band's bits.
-  void place(const Rod& rod);
+  // band_ around `rod` in the own block's window (band_window) or, when given, the smallest box
+  // that holds it and `start`, widened until needed_window() keeps it, then rebuild(): the
+  // block's ghost values are the whole band's bits, whatever window needed_window() keeps.
+  void place(const Rod& rod, const CellBox& start = {});
   CellBox needed_window() const;  // band_closure.cpp
   // The ordered upwind sweep of one side shared by both orders (src/ordered_sweep.hpp).
   template <class Solve, class Fallback>
@@ -191,6 +196,8 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::vector<thinfsi::fluid::Primitive> slope_val_, slope_d_, slope_dl_;
   std::vector<int> covered_;  // band indices of covered interior cells
   std::size_t swept_ = 0;
+  long moves_ = 0;  // move_rod calls, for kFreshWindow
+  int tries_ = 0;   // window_tries()
   GhostTimers timers_;
 };
 
