@@ -6,6 +6,8 @@ rod cells) of the fluid on N = P x Q ranks, and the parallel efficiency T_1 / (N
     bench/mpi/cost_model.py --angle 20      # a rod at 20 degrees to the nearest axis
     bench/mpi/cost_model.py --whole-band    # as before: every rank built and extrapolated the band
     bench/mpi/cost_model.py --memory        # the memory of a rank and of rank 0 while it writes
+    bench/mpi/cost_model.py --windows W.csv # each rank's band as the code builds it for a rod
+                                            # of any shape (build/bin/bench_band_windows)
 
 The same model as fluid_service/parallel/process_grid.cpp (model_step_seconds), which picks the
 default process grid: the split whose slowest rank's step is shortest ("weighed" below).
@@ -13,7 +15,10 @@ Constants: one core's costs from bench_fluid and bench_ghost (docs/performance.m
 latency alpha and bandwidth beta.
 """
 import argparse
+import csv
 import math
+import re
+import sys
 
 ALPHA, BETA = 2e-6, 12.5e9  # s, bytes/s
 NX, NY = 7354, 13576  # 10^8 cells, the paper's domain at h = 0.71 mm
@@ -24,11 +29,21 @@ BAND_CELLS = 4  # ghost::GhostOptions::band_cells
 T_GHOST, T_EXTRAPOLATE, T_REBUILD, T_PACK = 200e-9, 9.3e-9, 131e-9, 5e-9
 
 
-def step(p, q, whole_band=False, angle=0.0):
+def common_parts(p, q):
+    """The parts of a rank's step that do not depend on the rod."""
     n = p * q
     cols, rows = NX / p, NY / q
     compute = 2 * T_CELL * NX * NY / n
     halo = 2 * (2 * (ALPHA + 64 * (rows + 4) / BETA) + 2 * (ALPHA + 64 * (cols + 4) / BETA))
+    sums = p * (ALPHA + 96 * rows / BETA) + ALPHA * math.log2(n) + 80 * NY / BETA
+    other = 8 * ALPHA * math.log2(n)
+    return compute, halo, sums, other
+
+
+def step(p, q, whole_band=False, angle=0.0):
+    n = p * q
+    cols, rows = NX / p, NY / q
+    compute, halo, sums, other = common_parts(p, q)
     across = THICKNESS + 2 * BAND_CELLS  # the band's cells across the rod
     cells = across * ROD_LENGTH  # B, about 17 300
     corrected = 0.64 * cells  # C, about 11 000
@@ -46,11 +61,36 @@ def step(p, q, whole_band=False, angle=0.0):
         shared = min(cells, across * 2 * margin)  # the margin's cells, from the neighbours
         band = 4 * (peers * ALPHA + 32 * shared / BETA + (T_PACK + T_EXTRAPOLATE) * window)
         band += T_REBUILD * window
-    sums = p * (ALPHA + 96 * rows / BETA) + ALPHA * math.log2(n) + 80 * NY / BETA
-    other = 8 * ALPHA * math.log2(n)
     parts = dict(compute=compute, ghost=ghost, halo=halo, band=band, sums=sums, other=other)
     total = sum(parts.values())
     return parts, total, T_1 / (n * total)
+
+
+def measured_step(path):
+    """The step of the slowest rank from bench_band_windows' CSV: each rank's band window, the
+    cells of it that other ranks send and its corrected cells, as the code builds them for the
+    rod given there, with the model's costs a cell (the same terms as step())."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    head = [x for x in lines if x.startswith("#")]
+    m = head and re.search(r"(\d+) x (\d+) cells, (\d+) x (\d+) ranks", head[0])
+    if not m or (int(m[1]), int(m[2])) != (NX, NY):
+        sys.exit(f"cost_model: {path}: not bench_band_windows output for the {NX} x {NY} grid")
+    p, q = int(m[3]), int(m[4])
+    compute, halo, sums, other = common_parts(p, q)
+    worst = None
+    for r in csv.DictReader(x for x in lines if not x.startswith("#")):
+        window, shared, corrected = (int(r[k]) for k in ("window_cells", "not_stored", "corrected"))
+        band = 4 * (8 * ALPHA + 32 * shared / BETA + (T_PACK + T_EXTRAPOLATE) * window)
+        band += T_REBUILD * window
+        parts = dict(compute=compute, ghost=2 * T_GHOST * corrected, halo=halo, band=band,
+                     sums=sums, other=other)
+        if worst is None or sum(parts.values()) > sum(worst[0].values()):
+            worst = (parts, r)
+    if worst is None:  # no rank holds rod cells
+        worst = (dict(compute=compute, ghost=0, halo=halo, band=0, sums=sums, other=other), None)
+    total = sum(worst[0].values())
+    return (p, q), worst, total, T_1 / (p * q * total)
 
 # Measured (docs/performance.md, "Memory per rank"): a process without a field, the bytes of a
 # stored cell (the block and its halo), and rank 0's extra bytes a cell of the grid while it
@@ -78,7 +118,19 @@ def main():
                         "rod at rest, whose upwind chains stay across the band)")
     parser.add_argument("--memory", action="store_true",
                         help="the memory per rank (a table of its own)")
+    parser.add_argument("--windows", nargs="+", metavar="CSV",
+                        help="bench_band_windows outputs: one line each, its slowest rank")
     args = parser.parse_args()
+    if args.windows:
+        print("| windows | P x Q | slowest rank: window, from others, corrected | compute | ghost | "
+              "halo | band | sums | other | T_N | efficiency |")
+        for path in args.windows:
+            (p, q), (parts, r), total, eff = measured_step(path)
+            cells = (f"{r['rank']}: {r['window_cells']}, {r['not_stored']}, {r['corrected']}"
+                     if r else "none")
+            ms = " | ".join(f"{1e3 * v:.2f} ms" for v in parts.values())
+            print(f"| {path} | {p}x{q} | {cells} | {ms} | {1e3 * total:.2f} ms | {100 * eff:.0f} % |")
+        return
     rows = []
     for n, grids in [(64, [(8, 8), (1, 64)]), (1024, [(32, 32), (16, 64), (1, 1024)]),
                      (16384, [(128, 128), (64, 256)])]:

@@ -1,0 +1,218 @@
+// bench_band_windows: the band windows that the fluid's ranks would build for a rod of a given
+// shape, from the ghost fluid's own code (GhostFluid::place on a solver that stores one block), so
+// that the cost model (bench/mpi/cost_model.py --windows) can take each rank's band work as it is
+// rather than from its formula for a straight rod at one angle.
+//
+//   bench_band_windows --grid PxQ [--nx NX --ny NY --lx LX --ly LY] [--thickness H]
+//                      (--rod FILE.csv | --angle DEG) [--repeats R]
+//
+// The grid defaults to the paper's domain at 10^8 cells (7354 x 13 576 cells on 5.2 m x 9.6 m).
+// --rod: the rod's nodes, a structure output's `x,y,...` CSV (out_NNNNN.structure.csv, whose
+// lines starting with '#' are skipped) or any CSV whose first two columns are x and y; --angle:
+// the paper's 1 m rod through (2, 4.8) at DEG degrees to the vertical. For each rank whose block
+// the rod's band reaches it prints a CSV line: the rank's block, the cells of its band window,
+// those the block does not store (they come from other ranks each stage), the cells whose
+// residuals it corrects, and the CPU seconds of one build of the window (GhostFluid's
+// construction), of one extrapolation of it (refresh) and of one move of the rod by a third of a
+// cell (move_rod, a step's rebuild), the fastest of --repeats (default 3).
+// Exit 2 on bad input.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fluid/solver.hpp"
+#include "ghost/ghost_fluid.hpp"
+#include "mpi_team.hpp"
+
+namespace {
+
+using thinfsi::ghost::Rod;
+using thinfsi::ghost::Vec2;
+
+struct Args {
+  int p = 0, q = 0, nx = 7354, ny = 13576, repeats = 3;
+  double lx = 5.2, ly = 9.6, thickness = 0.003, angle = 0;
+  std::string rod_file;
+  bool has_angle = false;
+};
+
+[[noreturn]] void usage(const std::string& what) {
+  throw std::invalid_argument(
+      what +
+      "\nusage: bench_band_windows --grid PxQ [--nx NX --ny NY --lx LX --ly LY] [--thickness H] "
+      "(--rod FILE.csv | --angle DEG) [--repeats R]");
+}
+
+double number(const std::string& key, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+    usage(key + ": '" + text + "' is not a number");
+  return v;
+}
+
+int whole(const std::string& key, const std::string& text, int least) {
+  const double v = number(key, text);
+  if (v != std::floor(v) || v < least || v > 1e9)
+    usage(key + ": '" + text + "' is not a whole number >= " + std::to_string(least));
+  return int(v);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int k = 1; k < argc; ++k) {
+    const std::string key = argv[k];
+    if (k + 1 >= argc) usage(key + " needs a value");
+    const std::string v = argv[++k];
+    if (key == "--grid") {
+      const std::size_t x = v.find('x');
+      if (x == std::string::npos) usage("--grid: '" + v + "' is not PxQ");
+      a.p = whole("--grid", v.substr(0, x), 1), a.q = whole("--grid", v.substr(x + 1), 1);
+    } else if (key == "--nx") {
+      a.nx = whole(key, v, 1);
+    } else if (key == "--ny") {
+      a.ny = whole(key, v, 1);
+    } else if (key == "--lx") {
+      a.lx = number(key, v);
+    } else if (key == "--ly") {
+      a.ly = number(key, v);
+    } else if (key == "--thickness") {
+      a.thickness = number(key, v);
+    } else if (key == "--rod") {
+      a.rod_file = v;
+    } else if (key == "--angle") {
+      a.angle = number(key, v), a.has_angle = true;
+    } else if (key == "--repeats") {
+      a.repeats = whole(key, v, 1);
+    } else {
+      usage("unknown option '" + key + "'");
+    }
+  }
+  if (a.p == 0) usage("--grid PxQ is required");
+  if (a.rod_file.empty() == !a.has_angle) usage("give one of --rod FILE.csv and --angle DEG");
+  if (a.lx <= 0 || a.ly <= 0 || a.thickness < 0) usage("--lx, --ly > 0 and --thickness >= 0");
+  return a;
+}
+
+Rod read_rod(const Args& a) {
+  Rod rod;
+  rod.thickness = a.thickness;
+  if (a.has_angle) {  // the paper's rod, 1 m through (2, 4.8), tilted from the vertical
+    const double t = a.angle * M_PI / 180, n = 50;
+    for (int k = 0; k <= n; ++k) {
+      const double s = k / n - 0.5;
+      rod.points.push_back({2 + s * std::sin(t), 4.8 + s * std::cos(t)});
+    }
+    return rod;
+  }
+  std::ifstream in(a.rod_file);
+  if (!in) usage("--rod: cannot read '" + a.rod_file + "'");
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream cols(line);
+    std::string x, y;
+    std::getline(cols, x, ','), std::getline(cols, y, ',');
+    char* end = nullptr;
+    const double vx = std::strtod(x.c_str(), &end);
+    if (end == x.c_str()) continue;  // the header
+    rod.points.push_back({vx, number(a.rod_file + ":" + std::to_string(n), y)});
+  }
+  rod.check();
+  return rod;
+}
+
+double seconds_of(int repeats, const auto& f) {
+  double best = 1e30;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    best = std::min(best,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  Rod rod;
+  try {
+    a = parse(argc, argv);
+    rod = read_rod(a);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_band_windows: %s\n", e.what());
+    return 2;
+  }
+  namespace fl = thinfsi::fluid;
+  const fl::Grid grid{a.nx, a.ny, 0.0, 0.0, a.lx / a.nx, a.ly / a.ny};
+  std::vector<int> cols, rows;
+  try {
+    cols = thinfsi::fluid_parallel::row_starts(a.nx, a.p, fl::kHalo, "x");
+    rows = thinfsi::fluid_parallel::row_starts(a.ny, a.q, fl::kHalo, "y");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_band_windows: %s\n", e.what());
+    return 2;
+  }
+  // The blocks the rod's band may reach: its bounding box and the band's width.
+  const double reach = 0.5 * rod.thickness + 8 * std::max(grid.dx, grid.dy);
+  double x0 = 1e30, x1 = -1e30, y0 = 1e30, y1 = -1e30;
+  for (const Vec2& v : rod.points)
+    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  fl::SolverOptions options;
+  options.threads = 1;
+  std::printf("# %d x %d cells, %d x %d ranks, rod of %zu points, thickness %g m\n", a.nx, a.ny,
+              a.p, a.q, rod.points.size(), rod.thickness);
+  std::printf("rank,i0,i1,j0,j1,window_cells,not_stored,corrected,build_s,extrapolate_s,move_s\n");
+  for (int bq = 0; bq < a.q; ++bq)
+    for (int bp = 0; bp < a.p; ++bp) {
+      const int i0 = cols[std::size_t(bp)], i1 = cols[std::size_t(bp) + 1];
+      const int j0 = rows[std::size_t(bq)], j1 = rows[std::size_t(bq) + 1];
+      if (grid.x0 + i1 * grid.dx < x0 - reach || grid.x0 + i0 * grid.dx > x1 + reach ||
+          grid.y0 + j1 * grid.dy < y0 - reach || grid.y0 + j0 * grid.dy > y1 + reach)
+        continue;
+      const fl::Extent block = fl::Extent::block(a.nx, a.ny, fl::kHalo, i0, i1, j0, j1);
+      fl::Solver solver(grid, fl::Gas{}, fl::Boundaries{}, options, block);
+      solver.set_initial([](double, double) { return fl::Primitive{1.0, 0.5, 0.0, 1.0}; });
+      std::unique_ptr<thinfsi::ghost::GhostFluid> ghost;
+      const double build = seconds_of(
+          a.repeats, [&] { ghost = std::make_unique<thinfsi::ghost::GhostFluid>(solver, rod); });
+      const thinfsi::ghost::Band& band = ghost->band();
+      std::size_t outside = 0;
+      for (const thinfsi::ghost::BandCell& c : band.cells())
+        outside += !block.stores(c.i, c.j);
+      // 4 numbers a band cell, in band order; those of the cells the block does not store are the
+      // uniform state, as other ranks would send them
+      const auto share = [&] {
+        std::vector<double>& values = ghost->outside_values();
+        values.assign(4 * ghost->band().size(), 0.0);
+        for (std::size_t k = 0; k < ghost->band().size(); ++k)
+          values[4 * k] = 1.0, values[4 * k + 1] = 0.5, values[4 * k + 3] = 2.5 + 0.125;
+      };
+      share();
+      const double extrapolate = seconds_of(a.repeats, [&] { ghost->refresh(solver.state()); });
+      // A step's move: the rod a third of a cell to the right and back, each move timed.
+      Rod moved = rod;
+      for (Vec2& v : moved.points)
+        v.x += grid.dx / 3;
+      const double move = seconds_of(a.repeats,
+                                     [&] {
+                                       ghost->move_rod(moved, solver.state());
+                                       share();
+                                       ghost->move_rod(rod, solver.state());
+                                       share();
+                                     }) /
+                          2;
+      std::printf("%d,%d,%d,%d,%d,%zu,%zu,%zu,%.3e,%.3e,%.3e\n", bq * a.p + bp, i0, i1, j0, j1,
+                  band.size(), outside, ghost->corrected_cells(), build, extrapolate, move);
+    }
+  return 0;
+}
