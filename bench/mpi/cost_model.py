@@ -7,7 +7,8 @@ rod cells) of the fluid on N = P x Q ranks, and the parallel efficiency T_1 / (N
     bench/mpi/cost_model.py --whole-band    # as before: every rank built and extrapolated the band
     bench/mpi/cost_model.py --memory        # the memory of a rank and of rank 0 while it writes
     bench/mpi/cost_model.py --windows W.csv # each rank's band as the code builds it for a rod
-                                            # of any shape (build/bin/bench_band_windows)
+                                            # of any shape (build/bin/bench_band_windows);
+                                            # --times: with the times it measured
 
 The same model as fluid_service/parallel/process_grid.cpp (model_step_seconds), which picks the
 default process grid: the split whose slowest rank's step is shortest ("weighed" below).
@@ -66,10 +67,12 @@ def step(p, q, whole_band=False, angle=0.0):
     return parts, total, T_1 / (n * total)
 
 
-def measured_step(path):
+def measured_step(path, times=False):
     """The step of the slowest rank from bench_band_windows' CSV: each rank's band window, the
     cells of it that other ranks send and its corrected cells, as the code builds them for the
-    rod given there, with the model's costs a cell (the same terms as step())."""
+    rod given there, with the model's costs a cell (the same terms as step()); with `times`, the
+    band's extrapolations and move as bench_band_windows timed them instead (a move every step,
+    a fresh window's build every GhostFluid::kFreshWindow = 32 of them)."""
     with open(path) as f:
         lines = f.read().splitlines()
     head = [x for x in lines if x.startswith("#")]
@@ -81,8 +84,13 @@ def measured_step(path):
     worst = None
     for r in csv.DictReader(x for x in lines if not x.startswith("#")):
         window, shared, corrected = (int(r[k]) for k in ("window_cells", "not_stored", "corrected"))
-        band = 4 * (8 * ALPHA + 32 * shared / BETA + (T_PACK + T_EXTRAPOLATE) * window)
-        band += T_REBUILD * window
+        if times:
+            build, extrapolate, move = (float(r[k]) for k in ("build_s", "extrapolate_s", "move_s"))
+            band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window + extrapolate)
+            band += move + (build - move) / 32
+        else:
+            band = 4 * (8 * ALPHA + 32 * shared / BETA + (T_PACK + T_EXTRAPOLATE) * window)
+            band += T_REBUILD * window
         parts = dict(compute=compute, ghost=2 * T_GHOST * corrected, halo=halo, band=band,
                      sums=sums, other=other)
         if worst is None or sum(parts.values()) > sum(worst[0].values()):
@@ -120,12 +128,14 @@ def main():
                         help="the memory per rank (a table of its own)")
     parser.add_argument("--windows", nargs="+", metavar="CSV",
                         help="bench_band_windows outputs: one line each, its slowest rank")
+    parser.add_argument("--times", action="store_true",
+                        help="with --windows: the band's times as bench_band_windows measured them")
     args = parser.parse_args()
     if args.windows:
         print("| windows | P x Q | slowest rank: window, from others, corrected | compute | ghost | "
               "halo | band | sums | other | T_N | efficiency |")
         for path in args.windows:
-            (p, q), (parts, r), total, eff = measured_step(path)
+            (p, q), (parts, r), total, eff = measured_step(path, args.times)
             cells = (f"{r['rank']}: {r['window_cells']}, {r['not_stored']}, {r['corrected']}"
                      if r else "none")
             ms = " | ".join(f"{1e3 * v:.2f} ms" for v in parts.values())
