@@ -4,5 +4,5 @@ target_link_libraries(bench_halo_exchange PRIVATE MPI::MPI_CXX thinfsi_warnings)
 # The band windows of each rank for a rod of a given shape, for the cost model (cost_model.py
 # --windows).
 add_executable(bench_band_windows band_windows.cpp)
-target_link_libraries(bench_band_windows PRIVATE thinfsi_fluid_parallel thinfsi_ghost
+target_link_libraries(bench_band_windows PRIVATE thinfsi_fluid_parallel thinfsi_ghost thinfsi_cli
                                                  thinfsi_warnings)

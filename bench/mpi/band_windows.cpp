@@ -3,7 +3,7 @@
 // that the cost model (bench/mpi/cost_model.py --windows) can take each rank's band work as it is
 // rather than from its formula for a straight rod at one angle.
 //
-//   bench_band_windows --grid PxQ [--nx NX --ny NY --lx LX --ly LY] [--thickness H]
+//   bench_band_windows --process-grid PxQ [--nx NX --ny NY --lx LX --ly LY] [--thickness H]
 //                      (--rod FILE.csv | --angle DEG) [--repeats R]
 //
 // The grid defaults to the paper's domain at 10^8 cells (7354 x 13 576 cells on 5.2 m x 9.6 m).
@@ -17,6 +17,7 @@
 // cell (move_rod, a step's rebuild), the fastest of --repeats (default 3).
 // Exit 2 on bad input.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,8 +28,10 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.hpp"
 #include "fluid/solver.hpp"
 #include "ghost/ghost_fluid.hpp"
+#include "mpi_session.hpp"
 #include "mpi_team.hpp"
 
 namespace {
@@ -43,61 +46,37 @@ struct Args {
   bool has_angle = false;
 };
 
-[[noreturn]] void usage(const std::string& what) {
-  throw std::invalid_argument(
-      what +
-      "\nusage: bench_band_windows --grid PxQ [--nx NX --ny NY --lx LX --ly LY] [--thickness H] "
-      "(--rod FILE.csv | --angle DEG) [--repeats R]");
-}
-
-double number(const std::string& key, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v))
-    usage(key + ": '" + text + "' is not a number");
-  return v;
-}
-
-int whole(const std::string& key, const std::string& text, int least) {
-  const double v = number(key, text);
-  if (v != std::floor(v) || v < least || v > 1e9)
-    usage(key + ": '" + text + "' is not a whole number >= " + std::to_string(least));
-  return int(v);
-}
-
 Args parse(int argc, char** argv) {
+  namespace cli = thinfsi::common::cli;
   Args a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string key = argv[k];
-    if (k + 1 >= argc) usage(key + " needs a value");
-    const std::string v = argv[++k];
-    if (key == "--grid") {
-      const std::size_t x = v.find('x');
-      if (x == std::string::npos) usage("--grid: '" + v + "' is not PxQ");
-      a.p = whole("--grid", v.substr(0, x), 1), a.q = whole("--grid", v.substr(x + 1), 1);
-    } else if (key == "--nx") {
-      a.nx = whole(key, v, 1);
-    } else if (key == "--ny") {
-      a.ny = whole(key, v, 1);
-    } else if (key == "--lx") {
-      a.lx = number(key, v);
-    } else if (key == "--ly") {
-      a.ly = number(key, v);
-    } else if (key == "--thickness") {
-      a.thickness = number(key, v);
-    } else if (key == "--rod") {
-      a.rod_file = v;
-    } else if (key == "--angle") {
-      a.angle = number(key, v), a.has_angle = true;
-    } else if (key == "--repeats") {
-      a.repeats = whole(key, v, 1);
-    } else {
-      usage("unknown option '" + key + "'");
-    }
+  std::string grid;
+  CLI::App app{"The band windows of the fluid's ranks for a rod of a given shape (CSV on stdout)",
+               "bench_band_windows"};
+  cli::standard(app);
+  app.add_option("--process-grid", grid, "P x Q ranks")->required()->type_name("PxQ");
+  app.add_option("--nx", a.nx, "Cells along x (default 7354)")->check(cli::at_least(1));
+  app.add_option("--ny", a.ny, "Cells along y (default 13576)")->check(cli::at_least(1));
+  app.add_option("--lx", a.lx, "Domain length [m] (default 5.2)")->check(CLI::PositiveNumber);
+  app.add_option("--ly", a.ly, "Domain height [m] (default 9.6)")->check(CLI::PositiveNumber);
+  app.add_option("--thickness", a.thickness, "The rod's thickness h_s [m] (default 0.003)")
+      ->check(cli::at_least(0));
+  auto* rod = app.add_option("--rod", a.rod_file, "The rod's nodes: a CSV whose columns start x,y")
+                  ->type_name("FILE.csv");
+  auto* angle = app.add_option("--angle", a.angle, "The paper's rod, DEG degrees from the vertical")
+                    ->type_name("DEG");
+  rod->excludes(angle);
+  app.add_option("--repeats", a.repeats, "Each time the fastest of R (default 3)")
+      ->check(cli::at_least(1));
+  cli::parse(app, argc, argv);
+  a.has_angle = angle->count() > 0;
+  if (a.rod_file.empty() && !a.has_angle) cli::fail(app, "give --rod FILE.csv or --angle DEG");
+  try {
+    const std::array<int, 2> pq = thinfsi::fluid_parallel::parse_process_grid(grid);
+    a.p = pq[0], a.q = pq[1];
+  } catch (const std::invalid_argument& e) {
+    cli::fail(app, e.what());
   }
-  if (a.p == 0) usage("--grid PxQ is required");
-  if (a.rod_file.empty() == !a.has_angle) usage("give one of --rod FILE.csv and --angle DEG");
-  if (a.lx <= 0 || a.ly <= 0 || a.thickness < 0) usage("--lx, --ly > 0 and --thickness >= 0");
+  if (a.p < 1 || a.q < 1) cli::fail(app, "--process-grid " + grid + ": P and Q must be >= 1");
   return a;
 }
 
@@ -113,7 +92,7 @@ Rod read_rod(const Args& a) {
     return rod;
   }
   std::ifstream in(a.rod_file);
-  if (!in) usage("--rod: cannot read '" + a.rod_file + "'");
+  if (!in) throw std::invalid_argument("--rod: cannot read '" + a.rod_file + "'");
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
     if (line.empty() || line[0] == '#') continue;
@@ -123,7 +102,11 @@ Rod read_rod(const Args& a) {
     char* end = nullptr;
     const double vx = std::strtod(x.c_str(), &end);
     if (end == x.c_str()) continue;  // the header
-    rod.points.push_back({vx, number(a.rod_file + ":" + std::to_string(n), y)});
+    const double vy = std::strtod(y.c_str(), &end);
+    if (y.empty() || *end != '\0' || !std::isfinite(vx) || !std::isfinite(vy))
+      throw std::invalid_argument(a.rod_file + ":" + std::to_string(n) + ": '" + line +
+                                  "' does not start with two numbers x,y");
+    rod.points.push_back({vx, vy});
   }
   rod.check();
   return rod;

@@ -24,7 +24,7 @@ for grid in "${grids[@]}"; do
   for f in "${outputs[@]}"; do
     t=$(sed -n '1s/^# t = \([^,]*\),.*/\1/p' "$f")
     csv=$out/${grid}_t$(printf '%.4f' "${t:-0}").csv
-    "$bin" --grid "$grid" --rod "$f" --repeats 3 >"$csv"
+    "$bin" --process-grid "$grid" --rod "$f" --repeats 3 >"$csv"
     csvs+=("$csv")
   done
 done

@@ -27,14 +27,19 @@ void MpiSession::abort(int status) const {
   std::exit(status);
 }
 
-std::array<int, 2> parse_process_grid(const std::string& grid, int ranks) {
+std::array<int, 2> parse_process_grid(const std::string& grid) {
   if (grid.empty()) return {0, 0};
   std::smatch m;
   const std::regex form("([0-9]{1,6})x([0-9]{1,6})");
   if (!std::regex_match(grid, m, form))
     throw std::invalid_argument("--process-grid '" + grid +
                                 "' is not PxQ (blocks along x times blocks along y, e.g. 2x2)");
-  const int p = std::stoi(m[1]), q = std::stoi(m[2]);
+  return {std::stoi(m[1]), std::stoi(m[2])};
+}
+
+std::array<int, 2> parse_process_grid(const std::string& grid, int ranks) {
+  if (grid.empty()) return {0, 0};
+  const auto [p, q] = parse_process_grid(grid);
   if (p < 1 || q < 1 || std::int64_t(p) * q != ranks)
     throw std::invalid_argument("--process-grid " + grid + " has " +
                                 std::to_string(std::int64_t(p) * q) +

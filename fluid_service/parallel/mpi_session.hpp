@@ -28,8 +28,10 @@ class MpiSession {
   int rank_ = 0, size_ = 1;
 };
 
-// "PxQ": P blocks along x, Q along y. Returns {P, Q} ({0, 0} for "": choose). Throws
-// std::invalid_argument naming the value and the fix.
+// "PxQ": P blocks along x, Q along y (each may be 0: the caller checks). Returns {P, Q} ({0, 0}
+// for "": choose). Throws std::invalid_argument naming the value and the fix.
+std::array<int, 2> parse_process_grid(const std::string& grid);
+// The same for a service on `ranks` ranks: P, Q >= 1 and P x Q = `ranks`.
 std::array<int, 2> parse_process_grid(const std::string& grid, int ranks);
 
 }  // namespace thinfsi::fluid_parallel

@@ -278,9 +278,8 @@ bool update_row(Field4& U, const Field4* U0, Field4* save,
     }
   }
   // The positivity check rides along while the row is in cache.
-  const Field4& V = U;
-  const GlobalRow<const double> rho = V.row(0, j), mu = V.row(1, j), mv = V.row(2, j),
-                                E = V.row(3, j);
+  const GlobalRow<const double> rho = U.row(0, j), mu = U.row(1, j), mv = U.row(2, j),
+                                E = U.row(3, j);
   int row_ok = 1;
 #pragma omp simd reduction(& : row_ok)
   for (int i = c.i0; i < c.i1; ++i) {
@@ -342,7 +341,7 @@ bool residual_rows(const Grid& grid, const Gas& gas, const Extent& e, Rows& W, F
       // (the scratch row holds every column of the grid)
       const GlobalRow<double> r =
           fused ? GlobalRow<double>{s.r[std::size_t(k)].data(), 0} : R.row(k, j);
-      rows[std::size_t(k)] = {r.first, r.i_first};
+      rows[std::size_t(k)] = r;
 #pragma omp simd
       for (int i = c.i0; i < c.i1; ++i)
         r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;

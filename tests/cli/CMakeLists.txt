@@ -19,7 +19,7 @@ if(THINFSI_BUILD_BENCHMARKS)
   if(TARGET thinfsi_fluid_model AND TARGET thinfsi_rod_model)
     list(APPEND _executables bench_coupling)
   endif()
-  list(APPEND _executables bench_implicit_piston)
+  list(APPEND _executables bench_implicit_piston bench_band_windows)
   # The Google Benchmark programs: benchmark's own --help, the project's --version.
   foreach(exe bench_fluid bench_rod bench_ghost bench_recording)
     cli_test(${exe}_help 0 "--benchmark_filter" $<TARGET_FILE:${exe}> --help)

@@ -66,6 +66,7 @@ struct GlobalRow {
   int i_first = 0;
   T& operator[](int i) const { return first[i - i_first]; }
   T* at(int i) const { return first + (i - i_first); }  // for i from i_first to the row's end
+  operator GlobalRow<const T>() const { return {first, i_first}; }  // a row to read only
 };
 
 // Four scalar arrays over a block with halo. As conserved variables: rho, rho u, rho v, rho E.
