@@ -4,7 +4,8 @@
 # (docs/performance.md, "Scaling"). Each run: deploy/launch.sh --ranks N --threads 1, a bounded
 # held phase and a few coupled steps, a snapshot every few steps (so that rank 0's gather for the
 # output is in the peak); each rank's VmHWM is read from /proc every 0.2 s while it runs (VmHWM
-# is the kernel's own high-water mark, so a sample misses only what the last 0.2 s added).
+# is the kernel's own high-water mark, so a sample misses only what the last 0.2 s added), and
+# the ranks of a run on several report their own VmHWM as they end, the stop's checkpoint in it.
 #
 #   scripts/mpi_memory.sh OUT_DIR [BUILD_DIR ...]          (default: build)
 #   e.g. before and after: scripts/mpi_memory.sh /tmp/mem /tmp/main_build build
@@ -76,11 +77,20 @@ for grid in $grids; do
       wait "$launcher" || status=$?
       wait "$sampler" 2>/dev/null || true
       [[ $status -eq 0 ]] || echo "mpi_memory: $name exited $status (log $dir/launch.txt)" >&2
+      # Each rank of several also reports its own peak as it ends (fluid.log: "peak resident
+      # memory X MiB"), after the stop's checkpoint, which a sample can miss: the larger counts.
+      sed -n 's/^fluid rank \([0-9]*\) of .*peak resident memory \([0-9.]*\) MiB$/\1 \2/p' \
+        "$dir/run/fluid.log" 2>/dev/null | while read -r rank mib; do
+        awk -v r="$rank" -v m="$mib" 'BEGIN { printf "%d %d\n", r, m * 1024 }'
+      done >"$dir/reported.txt"
+      sort -n -k1,1 -k2,2 "$dir/peaks.txt" "$dir/reported.txt" |
+        awk '{ peak[$1] = $2 > peak[$1] ? $2 : peak[$1] } END { for (r in peak) print r, peak[r] }' |
+        sort -n >"$dir/peaks.all"
       while read -r rank kb; do
         awk -v b="$b" -v g="$grid" -v n="$n" -v r="$rank" -v kb="$kb" -v c=$((nx * ny)) \
           'BEGIN { printf "%-28s %-10s %5d %4d %9.1f %11.1f %13.1f\n", b, g, n, r, kb / 1024,
                    kb * 1024 / c, kb * 1024 / (c / n) }'
-      done <"$dir/peaks.txt"
+      done <"$dir/peaks.all"
     done
   done
 done

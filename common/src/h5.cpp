@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 #include <cstdio>
@@ -65,6 +66,38 @@ std::vector<T> read_dataset(hid_t file, const std::string& path, const std::stri
   return out;
 }
 
+// The core driver's memory comes from these callbacks (HDF5's file image callbacks), so that
+// commit() writes the image from where the library built it instead of a copy of it.
+void* image_malloc(std::size_t size, H5FD_file_image_op_t op, void* udata) {
+  void* p = std::malloc(size);
+  if (p && op == H5FD_FILE_IMAGE_OP_FILE_OPEN) *static_cast<H5Writer::Image*>(udata) = {p, size};
+  return p;
+}
+
+void* image_memcpy(void* dest, const void* src, std::size_t size, H5FD_file_image_op_t, void*) {
+  return std::memcpy(dest, src, size);
+}
+
+void* image_realloc(void* ptr, std::size_t size, H5FD_file_image_op_t op, void* udata) {
+  void* p = std::realloc(ptr, size);
+  if (p && op == H5FD_FILE_IMAGE_OP_FILE_RESIZE) *static_cast<H5Writer::Image*>(udata) = {p, size};
+  return p;
+}
+
+herr_t image_free(void* ptr, H5FD_file_image_op_t op, void* udata) {
+  auto* image = static_cast<H5Writer::Image*>(udata);
+  if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && image->data == ptr) *image = {};
+  std::free(ptr);
+  return 0;
+}
+
+void* udata_copy(void* udata) {
+  return udata;
+}  // the writer owns it
+herr_t udata_free(void*) {
+  return 0;
+}
+
 }  // namespace
 
 // The file is built in memory (HDF5's core driver, no backing store) and written out by commit()
@@ -79,7 +112,10 @@ H5Writer::H5Writer(std::string path) : path_(std::move(path)), partial_(path_ + 
   check(fd_ >= 0, partial_ + ": cannot create the file (" + std::strerror(errno) +
                       "; does the folder exist, is it writable?)");
   Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
-  check(fapl.id >= 0 && H5Pset_fapl_core(fapl.id, 1 << 20, 0) >= 0,
+  H5FD_file_image_callbacks_t callbacks{image_malloc, image_memcpy, image_realloc, image_free,
+                                        udata_copy,   udata_free,   &image_};
+  check(fapl.id >= 0 && H5Pset_fapl_core(fapl.id, 1 << 20, 0) >= 0 &&
+            H5Pset_file_image_callbacks(fapl.id, &callbacks) >= 0,
         partial_ + ": cannot set up the in-memory file");
   file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
   if (file_ < 0) {
@@ -137,22 +173,30 @@ void H5Writer::commit() {
   check(H5Fflush(hid_t(file_), H5F_SCOPE_GLOBAL) >= 0, partial_ + ": flush failed");
   const ssize_t size = H5Fget_file_image(hid_t(file_), nullptr, 0);
   check(size > 0, partial_ + ": cannot take the file's image");
-  std::vector<char> image(static_cast<std::size_t>(size));
-  check(H5Fget_file_image(hid_t(file_), image.data(), image.size()) == size,
-        partial_ + ": cannot take the file's image");
-  H5Fclose(hid_t(file_));
-  file_ = -1;
+  // The image is the first `size` bytes of the driver's memory: written from there, no copy
+  // (a file of the whole grid's fields on the rank that writes it). Should the library ever
+  // keep it elsewhere, its own copy is taken instead.
+  std::vector<char> copy;
+  const char* bytes = static_cast<const char*>(image_.data);
+  if (!bytes || image_.size < std::size_t(size)) {
+    copy.resize(std::size_t(size));
+    check(H5Fget_file_image(hid_t(file_), copy.data(), copy.size()) == size,
+          partial_ + ": cannot take the file's image");
+    bytes = copy.data();
+  }
   std::size_t done = 0;
-  while (done < image.size()) {
-    const ssize_t n = ::write(fd_, image.data() + done, image.size() - done);
+  while (done < std::size_t(size)) {
+    const ssize_t n = ::write(fd_, bytes + done, std::size_t(size) - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
       throw H5Error(partial_ + ": cannot write (" + why + "; " + std::to_string(done) + " of " +
-                    std::to_string(image.size()) + " bytes written); the partial file is removed");
+                    std::to_string(size) + " bytes written); the partial file is removed");
     }
     done += std::size_t(n);
   }
+  H5Fclose(hid_t(file_));
+  file_ = -1;
   const int closed = ::close(fd_);
   fd_ = -1;
   if (closed != 0) {

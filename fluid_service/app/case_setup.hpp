@@ -93,8 +93,8 @@ thinfsi::common::MemoryPart fluid_memory(int nx, int ny);
 // What rank `rank` of a fluid on several ranks takes of an nx x ny grid: its block of mx x my
 // cells with the halo at kFluidBytesPerCell, and on rank 0 the whole grid's fields gathered one at
 // a time while it writes a snapshot or a checkpoint (docs/performance.md, "Memory per rank":
-// about 120 bytes a cell of the grid).
-inline constexpr int kGatherBytesPerCell = 120;
+// measured 66 bytes a cell of the grid).
+inline constexpr int kGatherBytesPerCell = 80;
 std::vector<thinfsi::common::MemoryPart> fluid_rank_memory(int nx, int ny, int mx, int my,
                                                            int rank);
 

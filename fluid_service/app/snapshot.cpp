@@ -106,7 +106,7 @@ std::string SnapshotSeries::write_rods(const thinfsi::fluid::Grid& g,
   for (int q = 0; q < kFields; ++q)
     h5.write("fields/" + e.fields[std::size_t(q)], field(q), dims);
   for (const Extra& x : extra) {
-    h5.write("fields/" + x.name, x.values, dims);
+    h5.write("fields/" + x.name, x.make ? x.make() : x.values, dims);
     e.fields.push_back(x.name);
   }
   for (std::size_t r = 0; r < rods.size(); ++r) {

@@ -18,10 +18,12 @@ class SnapshotSeries {
 
   // Writes the current state of `solver` as the next snapshot and rewrites fields.xmf.
   // `extra` fields (name, cell values nx*ny, row-major with x fastest) are written beside the
-  // standard ones (rho, u, v, p, mach).
+  // standard ones (rho, u, v, p, mach): `values`, or when `make` is given, what it returns, asked
+  // for when that field is written (so that a whole-grid field is held only while it is written).
   struct Extra {
     std::string name;
     std::vector<double> values;
+    std::function<std::vector<double>()> make = {};
   };
   // `index` < 0: the next one. A given index replaces that snapshot and drops any later ones
   // (after a restart they belong to the abandoned part of the run).

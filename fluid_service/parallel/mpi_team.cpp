@@ -70,15 +70,32 @@ MpiTeam::MpiTeam(MPI_Comm comm, int nx, int ny, std::array<int, 2> grid, Periodi
   if (p_ + 1 < np_ || (periodic.x && np_ > 1)) right_ = rank_of((p_ + 1) % np_, q_);
 }
 
+namespace {
+// The process's peak resident memory so far (VmHWM of /proc/self/status) in KiB; -1 where the
+// system does not say.
+long peak_resident_kib() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return -1;
+  long kib = -1;
+  char line[256];
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1) break;
+  std::fclose(f);
+  return kib;
+}
+}  // namespace
+
 MpiTeam::~MpiTeam() {
   if (stages_ == 0) return;
   std::fprintf(stderr,
                "fluid rank %d of %d (block %d,%d of %dx%d): columns [%d, %d) of rows [%d, %d), "
                "%ld stages; per stage %.1f us exchanging halos, %.1f us the band; the last band "
-               "window columns [%d, %d) of rows [%d, %d), %zu band cells\n",
+               "window columns [%d, %d) of rows [%d, %d), %zu band cells; peak resident memory "
+               "%.1f MiB\n",
                rank_, size_, p_, q_, np_, nq_, col_begin(), col_end(), row_begin(), row_end(),
                stages_, 1e6 * halo_s_ / double(stages_), 1e6 * band_s_ / double(stages_),
-               last_window_.i0, last_window_.i1, last_window_.j0, last_window_.j1, last_cells_);
+               last_window_.i0, last_window_.i1, last_window_.j0, last_window_.j1, last_cells_,
+               double(peak_resident_kib()) / 1024.0);
 }
 
 int MpiTeam::owner(int i, int j) const {
@@ -365,30 +382,44 @@ std::size_t cells_of(const thinfsi::ghost::CellBox& b) {
 }
 }  // namespace
 
-// Each rank's block, packed row by row, goes to rank 0, which lays it out in the grid's rows.
+// Each rank's block, packed row by row, goes to rank 0, which receives it in place in the
+// grid's rows (a strided type per block): rank 0 holds the whole field once, nothing beside it.
 std::vector<double> MpiTeam::gather_field(const std::vector<double>& mine) {
-  const std::size_t n = static_cast<std::size_t>(size_);
   const std::size_t nx = std::size_t(cols_.back()), ny = std::size_t(starts_.back());
   if (mine.size() != cells_of(owned(rank_, 0)))
     throw std::logic_error("gather_field: " + std::to_string(mine.size()) +
                            " numbers for a block of " + std::to_string(cells_of(owned(rank_, 0))) +
                            " cells");
-  std::vector<int> counts(n), displs(n);
-  for (int r = 0, at = 0; r < size_; ++r) {
-    counts[std::size_t(r)] = rank_ == 0 ? int(cells_of(owned(r, 0))) : 0;
-    displs[std::size_t(r)] = at, at += counts[std::size_t(r)];
+  constexpr int kTag = 9;
+  if (rank_ != 0) {
+    MPI_Request request;
+    MPI_Isend(mine.data(), int(mine.size()), MPI_DOUBLE, 0, kTag, comm_, &request);
+    wait_all(1, &request);
+    return {};
   }
-  std::vector<double> all(rank_ == 0 ? nx * ny : 0);
-  MPI_Gatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-              MPI_DOUBLE, 0, comm_);
-  if (rank_ != 0 || np_ == 1) return all;  // blocks of whole rows: in row order already
   std::vector<double> whole(nx * ny);
+  std::vector<MPI_Request> requests;
+  std::vector<MPI_Datatype> types;
   for (int r = 0; r < size_; ++r) {
     const thinfsi::ghost::CellBox b = owned(r, 0);
-    const double* in = all.data() + displs[std::size_t(r)];
-    for (int j = b.j0; j < b.j1; ++j, in += b.i1 - b.i0)
-      std::copy(in, in + (b.i1 - b.i0), whole.data() + std::size_t(j) * nx + std::size_t(b.i0));
+    double* at = whole.data() + std::size_t(b.j0) * nx + std::size_t(b.i0);
+    const int width = b.i1 - b.i0, rows = b.j1 - b.j0;
+    if (r == 0) {
+      for (int j = 0; j < rows; ++j)
+        std::copy_n(mine.data() + std::size_t(j) * std::size_t(width), width,
+                    at + std::size_t(j) * nx);
+      continue;
+    }
+    MPI_Datatype block;
+    MPI_Type_vector(rows, width, int(nx), MPI_DOUBLE, &block);
+    MPI_Type_commit(&block);
+    types.push_back(block);
+    requests.emplace_back();
+    MPI_Irecv(at, 1, block, r, kTag, comm_, &requests.back());
   }
+  wait_all(int(requests.size()), requests.data());
+  for (MPI_Datatype& t : types)
+    MPI_Type_free(&t);
   return whole;
 }
 

@@ -422,15 +422,17 @@ void CoupledFluid::write_snapshot(const coupling::Output& request,
   for (std::size_t k = 0; k < rods_.size(); ++k)
     for (const thinfsi::ghost::Vec2& p : rods_[k].rod().points)
       rods[k].push_back(p.x), rods[k].push_back(p.y);
+  // The extra fields are made as they are written, one whole-grid field at a time.
   std::vector<thinfsi::fluid_app::SnapshotSeries::Extra> extra{
-      {"phi", level_set_field(solver_.grid(), rods_)}};
-  if (walls_) {
-    const thinfsi::fluid::Grid& g = solver_.grid();
-    std::vector<double> solid(std::size_t(g.nx) * std::size_t(g.ny), 0.0);
-    for (const auto& [i, j] : walls_->cells().solid_list())
-      solid[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)] = 1.0;
-    extra.push_back({"solid", std::move(solid)});
-  }
+      {"phi", {}, [&] { return level_set_field(solver_.grid(), rods_); }}};
+  if (walls_)
+    extra.push_back({"solid", {}, [&] {
+                       const thinfsi::fluid::Grid& g = solver_.grid();
+                       std::vector<double> solid(std::size_t(g.nx) * std::size_t(g.ny), 0.0);
+                       for (const auto& [i, j] : walls_->cells().solid_list())
+                         solid[std::size_t(j) * std::size_t(g.nx) + std::size_t(i)] = 1.0;
+                       return solid;
+                     }});
   if (shared())
     snapshots_->write_rods(solver_.grid(), solver_.gas(), solver_.time(), solver_.steps(), gather,
                            extra, index, rods);

@@ -1,6 +1,7 @@
 // HDF5 output: round trip, and a failed write never replaces the previous file.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -49,6 +50,29 @@ TEST(H5, AnUncommittedWriteLeavesThePreviousFileIntact) {
   EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
   thinfsi::common::H5Reader r(path);
   EXPECT_EQ(r.read("x"), std::vector<double>{1.0});
+  std::remove(path.c_str());
+}
+
+// commit() writes the image from the core driver's own memory, which grows in steps of 1 MiB:
+// a file of several steps, whose datasets end at no step's edge, reads back bit for bit.
+TEST(H5, AFileOfManyMegabytesReadsBackExactly) {
+  const std::string path = temp_path("large.h5");
+  std::vector<std::vector<double>> sets(3, std::vector<double>(200'003));
+  for (std::size_t k = 0; k < sets.size(); ++k)
+    for (std::size_t n = 0; n < sets[k].size(); ++n)
+      sets[k][n] = std::ldexp(double(n * 2654435761u % 1000003u) + 0.1 * double(k), -7);
+  {
+    thinfsi::common::H5Writer w(path);
+    for (std::size_t k = 0; k < sets.size(); ++k)
+      w.write("fields/f" + std::to_string(k), sets[k], {sets[k].size()});
+    w.write_attr("/", "time", 2.5);
+    w.commit();
+  }
+  EXPECT_GT(std::filesystem::file_size(path), 3u * 200'003u * sizeof(double));
+  thinfsi::common::H5Reader r(path);
+  for (std::size_t k = 0; k < sets.size(); ++k)
+    EXPECT_EQ(r.read("fields/f" + std::to_string(k)), sets[k]) << "dataset " << k;
+  EXPECT_EQ(r.read_attr("/", "time"), 2.5);
   std::remove(path.c_str());
 }
 

@@ -199,9 +199,9 @@ EOF2
     status=$?
     set -e
     [[ $status -eq 2 ]] || fail "a grid too large on 4 ranks: exit $status, not 2"
-    for line in "the case needs about 183 TB of memory" \
+    for line in "the case needs about 143 TB of memory" \
       "fluid rank 0's block: 250 bytes per cell x 500004 x 500004 cells (its 500000 x 500000" \
-      "rank 0's gather of the grid while it writes a snapshot: 120 bytes per cell x 1000000 x 1000000"; do
+      "rank 0's gather of the grid while it writes a snapshot: 80 bytes per cell x 1000000 x 1000000"; do
       grep -qF "$line" "$scratch/memory.txt" ||
         fail "a grid too large on 4 ranks: no '$line' in $(cat "$scratch/memory.txt")"
     done
@@ -216,9 +216,11 @@ EOF2
     grep -Eq "fluid rank 1 of 4: non-physical state in cell \(50, (6[0-9]|[7-9][0-9]|1[01][0-9])\)" \
       "$scratch/roe.txt" ||
       fail "roe (status $status): $(tail -5 "$scratch/roe.txt")"
-    # a rank killed mid-run: the run stops with the launcher naming the rank, no rank left over
+    # a rank killed mid-run: the run stops with the launcher naming the rank, no rank left over.
+    # The case runs 20 times longer than its own end: history.csv gets its rows in blocks of 64 KB,
+    # the first after about 140 of the case's 190 steps, and the kill must come before the end.
     "$root/deploy/launch.sh" "$root/${flexible[0]}" "${flexible[@]:1}" --out "$scratch/kill" \
-      --no-plots --quiet --threads 1 --max-steps 100000 --ranks 3 >"$scratch/kill.txt" 2>&1 &
+      --no-plots --quiet --threads 1 --set end_time=0.05 --ranks 3 >"$scratch/kill.txt" 2>&1 &
     launcher=$!
     for _ in $(seq 600); do
       [[ $(wc -l 2>/dev/null <"$scratch/kill/history.csv" || echo 0) -ge 3 ]] && break
@@ -232,7 +234,8 @@ EOF2
     wait "$launcher"
     status=$?
     set -e
-    [[ $status -eq 3 ]] || fail "killed rank: the launcher exited $status, not 3"
+    [[ $status -eq 3 ]] ||
+      fail "killed rank: the launcher exited $status, not 3: $(cat "$scratch/kill.txt")"
     grep -q "launch: fluid rank [0-9] with PID .* exited on signal 9 (of 3)" "$scratch/kill.txt" ||
       fail "killed rank: no line naming it: $(cat "$scratch/kill.txt")"
     alive() {  # a process that is neither gone nor a zombie

@@ -39,8 +39,15 @@ class H5Writer {
   void commit();  // flush, close and rename into place
   const std::string& path() const { return path_; }
 
+  // The memory HDF5's core driver builds the file in (h5.cpp).
+  struct Image {
+    void* data = nullptr;
+    std::size_t size = 0;
+  };
+
  private:
   std::string path_, partial_;
+  Image image_;
   long long file_ = -1;
   int fd_ = -1;  // the partial file, written by commit()
 };
