@@ -2,6 +2,7 @@
 #include "ghost/ghost_fluid.hpp"
 
 #include "fluid/muscl.hpp"
+#include "ghost/key_sort.hpp"
 #include "ordered_sweep.hpp"
 
 #include <algorithm>
@@ -73,14 +74,15 @@ void GhostFluid::rebuild() {
   for (int s : {1, -1}) {
     std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
     order.clear();
-    std::vector<std::pair<double, int>> keys;
+    std::vector<KeyPair>& keys = sort_keys_;
+    keys.clear();
     for (std::size_t b = 0; b < n; ++b)
       if (!real_on(b, s)) {
         // psi_s: distance measured positive towards side s; information travels down psi_s
         const double psi = (cells[b].sign == s ? 1.0 : -1.0) * cells[b].dist;
         keys.emplace_back(-psi, int(b));
       }
-    std::sort(keys.begin(), keys.end());
+    sort_keys(keys, sort_scratch_, sort_counts_);  // as std::sort of the pairs
     for (const auto& [key, b] : keys) {
       const BandCell& c = cells[std::size_t(b)];
       const double side = c.sign == s ? 1.0 : -1.0;

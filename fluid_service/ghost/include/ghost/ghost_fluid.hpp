@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "fluid/solver.hpp"
@@ -184,6 +185,8 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::vector<double> outside_;
   std::vector<double> arc_before_;  // order 2: the arc length before each segment
   std::vector<Upwind> order_plus_, order_minus_;
+  std::vector<std::pair<double, int>> sort_keys_, sort_scratch_;  // rebuild()'s, kept for reuse
+  std::vector<int> sort_counts_;
   std::vector<char> done_;
   std::vector<Fix> fixes_;
   std::vector<FaceJob> jobs_;
