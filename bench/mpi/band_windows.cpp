@@ -4,7 +4,7 @@
 // rather than from its formula for a straight rod at one angle.
 //
 //   bench_band_windows --process-grid PxQ [--nx NX --ny NY --lx LX --ly LY] [--thickness H]
-//                      (--rod FILE.csv | --angle DEG) [--repeats R]
+//                      (--rod FILE.csv | --angle DEG) [--repeats R] [--rank R]
 //
 // The grid defaults to the paper's domain at 10^8 cells (7354 x 13 576 cells on 5.2 m x 9.6 m).
 // --rod: the rod's nodes, a structure output's `x,y,...` CSV (out_NNNNN.structure.csv, whose
@@ -14,7 +14,7 @@
 // those the block does not store (they come from other ranks each stage), the cells whose
 // residuals it corrects, and the CPU seconds of one build of the window (GhostFluid's
 // construction), of one extrapolation of it (refresh) and of one move of the rod by a third of a
-// cell (move_rod, a step's rebuild), the fastest of --repeats (default 3).
+// cell (move_rod, a step's rebuild), the fastest of --repeats (default 3); --rank: that rank only.
 // Exit 2 on bad input.
 #include <algorithm>
 #include <array>
@@ -40,7 +40,7 @@ using thinfsi::ghost::Rod;
 using thinfsi::ghost::Vec2;
 
 struct Args {
-  int p = 0, q = 0, nx = 7354, ny = 13576, repeats = 3;
+  int p = 0, q = 0, nx = 7354, ny = 13576, repeats = 3, only = -1;
   double lx = 5.2, ly = 9.6, thickness = 0.003, angle = 0;
   std::string rod_file;
   bool has_angle = false;
@@ -67,6 +67,8 @@ Args parse(int argc, char** argv) {
   rod->excludes(angle);
   app.add_option("--repeats", a.repeats, "Each time the fastest of R (default 3)")
       ->check(cli::at_least(1));
+  app.add_option("--rank", a.only, "Only this rank's window (to profile it; default every rank's)")
+      ->check(cli::at_least(0));
   cli::parse(app, argc, argv);
   a.has_angle = angle->count() > 0;
   if (a.rod_file.empty() && !a.has_angle) cli::fail(app, "give --rod FILE.csv or --angle DEG");
@@ -77,6 +79,9 @@ Args parse(int argc, char** argv) {
     cli::fail(app, e.what());
   }
   if (a.p < 1 || a.q < 1) cli::fail(app, "--process-grid " + grid + ": P and Q must be >= 1");
+  if (a.only >= a.p * a.q)
+    cli::fail(app, "--rank " + std::to_string(a.only) + ": the process grid " + grid +
+                       " has ranks 0 to " + std::to_string(a.p * a.q - 1));
   return a;
 }
 
@@ -157,6 +162,7 @@ int main(int argc, char** argv) {
   std::printf("rank,i0,i1,j0,j1,window_cells,not_stored,corrected,build_s,extrapolate_s,move_s\n");
   for (int bq = 0; bq < a.q; ++bq)
     for (int bp = 0; bp < a.p; ++bp) {
+      if (a.only >= 0 && bq * a.p + bp != a.only) continue;
       const int i0 = cols[std::size_t(bp)], i1 = cols[std::size_t(bp) + 1];
       const int j0 = rows[std::size_t(bq)], j1 = rows[std::size_t(bq) + 1];
       if (grid.x0 + i1 * grid.dx < x0 - reach || grid.x0 + i0 * grid.dx > x1 + reach ||
