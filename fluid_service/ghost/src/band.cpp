@@ -70,13 +70,12 @@ void Band::build(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Extent&
     map.j0 = cell(std::floor((y0 - r - grid.y0) / grid.dy) - 1, clipped, false);
     map.j1 = std::max(map.j0, cell(std::ceil((y1 + r - grid.y0) / grid.dy) + 1, clipped, false));
   }
+  // index_ is -1 but at the last build's cells: those are reset (by the last map), and a larger
+  // map's new slots come as -1, so no build sets the whole map again.
   const std::size_t area = std::size_t(map.i1 - map.i0) * std::size_t(map.j1 - map.j0);
-  if (index_.size() != area || !(map_ == map)) {
-    index_.assign(area, -1);
-  } else {
-    for (const BandCell& c : cells_)
-      index_[slot_of(c.i, c.j)] = -1;
-  }
+  for (const BandCell& c : cells_)
+    index_[slot_of(c.i, c.j)] = -1;
+  index_.resize(area, -1);
   map_ = map;
   cells_.clear();
   grid_ = grid, ext_ = ext, rod_ = rod;

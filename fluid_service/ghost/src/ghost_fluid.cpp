@@ -319,7 +319,7 @@ void GhostFluid::move_rod(const Rod& rod, thinfsi::fluid::Field4& U) {
   const auto t0 = Clock::now();
   refresh(U);  // ghosts of the final state at the old position
   std::swap(band_, old_band_);
-  std::vector<Primitive> old_plus, old_minus;
+  std::vector<Primitive>&old_plus = old_gplus_, &old_minus = old_gminus_;  // (their memory kept)
   old_plus.swap(gplus_), old_minus.swap(gminus_);
   // The rod moved by less than a cell (dt_b): the window the last move ended with holds the
   // chains along it again but where they grew, so the widening usually stops at once instead of
