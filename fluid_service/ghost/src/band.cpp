@@ -147,11 +147,6 @@ void Band::visit(int i, int j, std::size_t seg) {
   c.dir = dist > tiny ? (1.0 / dist) * d : n;
 }
 
-int Band::find(int i, int j) const {
-  if (!map_.contains(i, j)) return -1;
-  return index_.empty() ? -1 : index_[slot_of(i, j)];
-}
-
 bool Band::crosses(Vec2 a, Vec2 b) const {
   const double hr = 0.5 * rod_.thickness;
   for (std::size_t k = 0; k < rod_.segments(); ++k)

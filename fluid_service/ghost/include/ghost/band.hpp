@@ -59,7 +59,9 @@ class Band {
 
   const std::vector<BandCell>& cells() const { return cells_; }
   std::size_t size() const { return cells_.size(); }
-  int find(int i, int j) const;  // band index of cell (i, j), -1 outside the band
+  int find(int i, int j) const {  // band index of cell (i, j), -1 outside the band
+    return map_.contains(i, j) && !index_.empty() ? index_[slot_of(i, j)] : -1;
+  }
   const Rod& rod() const { return rod_; }
   const thinfsi::fluid::Grid& grid() const { return grid_; }
   const thinfsi::fluid::Extent& extent() const { return ext_; }
