@@ -78,22 +78,27 @@ void* image_memcpy(void* dest, const void* src, std::size_t size, H5FD_file_imag
   return std::memcpy(dest, src, size);
 }
 
+// The file's memory grows by resizes (and a buffer that moves is followed whatever the reason).
 void* image_realloc(void* ptr, std::size_t size, H5FD_file_image_op_t op, void* udata) {
+  auto* image = static_cast<H5Writer::Image*>(udata);
   void* p = std::realloc(ptr, size);
-  if (p && op == H5FD_FILE_IMAGE_OP_FILE_RESIZE) *static_cast<H5Writer::Image*>(udata) = {p, size};
+  if (p && (op == H5FD_FILE_IMAGE_OP_FILE_RESIZE || (ptr && ptr == image->data)))
+    *image = {p, size};
   return p;
 }
 
-herr_t image_free(void* ptr, H5FD_file_image_op_t op, void* udata) {
+herr_t image_free(void* ptr, H5FD_file_image_op_t, void* udata) {
   auto* image = static_cast<H5Writer::Image*>(udata);
-  if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && image->data == ptr) *image = {};
+  if (ptr && image->data == ptr) *image = {};
   std::free(ptr);
   return 0;
 }
 
+// The writer owns the Image the callbacks fill: the library's copies of it are the same pointer.
 void* udata_copy(void* udata) {
   return udata;
-}  // the writer owns it
+}
+
 herr_t udata_free(void*) {
   return 0;
 }
