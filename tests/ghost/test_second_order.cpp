@@ -157,6 +157,7 @@ TEST(SecondOrder, TipWindowsTakeTheLineThroughTheNextWindow) {
   rod.thickness = 0.5 / n;
   thinfsi::ghost::GhostOptions opt = thinfsi::ghost::ghost_options_of_order(2);
   EXPECT_EQ(opt.tip_cells, thinfsi::ghost::kTipCells);
+  opt.tip_growth_cells = 0;  // the window of tip_cells cells (its growth: the next test)
   thinfsi::ghost::GhostFluid gf(*s, rod, opt);
   const double a = thinfsi::ghost::kTipCells / n;
   EXPECT_DOUBLE_EQ(gf.tip_window(), a);
@@ -193,6 +194,28 @@ TEST(SecondOrder, TipWindowsTakeTheLineThroughTheNextWindow) {
   plain.extrapolate_from(real);
   EXPECT_EQ(plain.load_pressures({0.21, 0.5}, up).p_plus,
             plain.face_pressures({0.21, 0.5}, up).p_plus);
+}
+
+// The window grows by kTipGrowthCells cells for each halving of h below kTipReferenceCells cells
+// along the rod (12, 16, 20, 24 cells at 50, 100, 200, 400 cells a rod), and stays at tip_cells
+// on coarser grids; at most a quarter of the rod.
+TEST(SecondOrder, TipWindowGrowsByFourCellsForEachHalvingOfTheCell) {
+  const thinfsi::ghost::GhostOptions opt = thinfsi::ghost::ghost_options_of_order(2);
+  EXPECT_EQ(opt.tip_growth_cells, thinfsi::ghost::kTipGrowthCells);
+  EXPECT_EQ(thinfsi::ghost::ghost_options_of_order(1).tip_growth_cells, 0.0);
+  for (const auto& [n, cells] : {std::pair{100, 12.0}, {200, 16.0}, {400, 20.0}, {800, 24.0}}) {
+    auto s = solver(n);
+    thinfsi::ghost::Rod rod;
+    rod.points = {{0.25, 0.5}, {0.75, 0.5}};  // L = 0.5: 50 cells a rod on 100 x 100
+    rod.thickness = 0.5 / n;
+    const thinfsi::ghost::GhostFluid gf(*s, rod, opt);
+    EXPECT_NEAR(gf.tip_window() * n, cells, 1e-9) << n << " cells";
+  }
+  auto coarse = solver(40);  // 20 cells a rod: tip_cells, which is more than a quarter of it
+  thinfsi::ghost::Rod rod;
+  rod.points = {{0.25, 0.5}, {0.75, 0.5}};
+  rod.thickness = 0.5 / 40;
+  EXPECT_DOUBLE_EQ(thinfsi::ghost::GhostFluid(*coarse, rod, opt).tip_window(), 0.125);
 }
 
 // The limiter of the normal derivative is a continuous function of the data: the plate at Mach

@@ -114,6 +114,12 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
                      std::to_string(int(thinfsi::ghost::kTipCells)) + " with order 2)")
       ->type_name("CELLS")
       ->check(thinfsi::common::cli::at_least(-1));
+  app.add_option("--tip-growth", s.tip_growth_cells,
+                 "The tip window's cells added per halving of h below 50 cells along the rod "
+                 "(-1: 0 with order 1, " +
+                     std::to_string(int(thinfsi::ghost::kTipGrowthCells)) + " with order 2)")
+      ->type_name("CELLS")
+      ->check(thinfsi::common::cli::at_least(-1));
   app.add_option("--tip-constant", s.tip_constant_cells,
                  "Order 2: the constant ghost values of order 1 within this many cells of a tip "
                  "(-1: 0 with order 1, " +
@@ -191,7 +197,7 @@ int main(int argc, char** argv) {
     std::ofstream f(out + "/summary.csv");
     f << "alpha,nx,ny,flux,thickness_cells,lift,lift_exact,lift_error_pct,p_windward,"
          "p_windward_exact,p_leeward,p_leeward_exact,time,steps,rate,tol,steady,wall_s,band_s,"
-         "mach,exact_reference,ghost_order,tip_cells\n";
+         "mach,exact_reference,ghost_order,tip_cells,tip_window_cells\n";
     f.precision(10);
     f << s.alpha_deg << ',' << s.nx << ',' << s.ny << ',' << thinfsi::fluid::flux_name(s.flux)
       << ',' << s.thickness_cells << ',' << r.lift << ',' << r.lift_exact << ',' << r.lift_error_pct
@@ -199,7 +205,7 @@ int main(int argc, char** argv) {
       << r.exact.p_leeward << ',' << r.time << ',' << r.steps << ',' << r.rate << ',' << s.tol
       << ',' << (r.steady ? 1 : 0) << ',' << r.wall_seconds << ',' << r.band_seconds << ','
       << s.mach << ',' << (r.exact.attached ? 1 : 0) << ',' << s.ghost_order << ',' << s.tip_cells
-      << '\n';
+      << ',' << r.tip_window_cells << '\n';
   }
   for (const thinfsi::ghost::Profile& p : r.profiles) {
     std::ofstream f(out + "/profile_" + p.name + ".csv");

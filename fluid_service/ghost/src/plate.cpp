@@ -117,10 +117,12 @@ PlateResult run_plate(const PlateSetup& s) {
   GhostOptions gopt = ghost_options_of_order(s.ghost_order);
   gopt.band_cells = s.band_cells;
   if (s.tip_cells >= 0) gopt.tip_cells = s.tip_cells;
+  if (s.tip_growth_cells >= 0) gopt.tip_growth_cells = s.tip_growth_cells;
   if (s.tip_constant_cells >= 0) gopt.tip_constant_cells = s.tip_constant_cells;
   GhostFluid gf(solver, rod, gopt);
   solver.set_stage_hook(&gf);
   const double h = std::max(grid.dx, grid.dy);
+  r.tip_window_cells = gf.tip_window() / h;
   r.lift_exact = r.exact.lift;  // NaN without an attached-shock reference
 
   double t_check = s.check_interval;

@@ -4,11 +4,13 @@
 // the tip are off by O(1) over O(h) of the rod: an O(h) error of the integrated load whatever the
 // order of the ghost values. Along each face, though, the exact pressure is smooth up to the tip
 // (the waves leave the tip at an angle to the face). So within a window of arc length
-//   a = min(tip_cells h, L / 4)
+//   a = min(w h, L / 4),  w = tip_cells + tip_growth_cells max(0, log2(L / (50 h)))
 // from a tip (L the rod's length) each face takes the straight line fitted, by least squares, to
 // its pressures at kFitPoints points equally spaced over [a, 2 a] from that tip, where the tip's
 // smearing no longer reaches: a one-sided linear reconstruction along the face, whose error is
-// O(a^2) over a length a, O(h^3) in the load for a fixed tip_cells.
+// O(a^2) over a length a, O(h^3 log^3 h) in the load. The smearing decays exponentially in cells,
+// so the window's cells grow by tip_growth_cells per halving of h (tip_window()): what is left of
+// it at the fit's start then falls like h, and its share of the load like h^2.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -43,7 +45,12 @@ double GhostFluid::tip_window() const {
   double total = 0;
   for (std::size_t k = 0; k < rod.segments(); ++k)
     total += norm(rod.points[k + 1] - rod.points[k]);
-  return std::min(options_.tip_cells * std::max(band_.grid().dx, band_.grid().dy), 0.25 * total);
+  if (!(options_.tip_cells > 0)) return 0.0;
+  const double h = std::max(band_.grid().dx, band_.grid().dy);
+  const double cells =
+      options_.tip_cells +
+      options_.tip_growth_cells * std::max(0.0, std::log2(total / (kTipReferenceCells * h)));
+  return std::min(cells * h, 0.25 * total);
 }
 
 FacePressures GhostFluid::load_pressures(Vec2 xq, Vec2 n) const {

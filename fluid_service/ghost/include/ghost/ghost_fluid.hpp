@@ -31,10 +31,12 @@ struct GhostOptions {
   //    "Second-order ghost values").
   int order = 1;
   // Tip treatment of the load (docs/method.md section 3, "Tip treatment of the load"): within a
-  // window of tip_cells cells of arc length from a tip (at most a quarter of the rod),
-  // load_pressures() gives each face the least-squares line through its pressures over the next
-  // window, extended to the tip; 0: none.
+  // window of arc length from a tip (at most a quarter of the rod), load_pressures() gives each
+  // face the least-squares line through its pressures over the next window, extended to the tip.
+  // The window is tip_cells cells on a grid of kTipReferenceCells cells along the rod or coarser,
+  // and tip_growth_cells more for each halving of h below that (tip_window()); tip_cells 0: none.
   double tip_cells = 0;
+  double tip_growth_cells = 0;
   // Order 2 only: within this many cells of arc length from a tip (at most a quarter of the rod)
   // the normal derivative is zero, so the ghost values there are the constant ones of order 1: the
   // linear ones next to a sharp tip's waves leave a subsonic entropy layer along the face
@@ -47,10 +49,17 @@ struct GhostOptions {
 // waves of a sharp tip disturbs the face pressures (docs/validation.md), and the constant ghost
 // values over the same cells.
 inline constexpr double kTipCells = 12.0;
+// The capture's disturbance along a face decays exponentially in cells, halving about every 4
+// cells (docs/validation.md, "The order at other attached cases"), so the fit's start moves out by
+// 4 cells for each halving of h: what it leaves of the disturbance then falls like h, and the
+// window's error like h^2.
+inline constexpr double kTipGrowthCells = 4.0;
+inline constexpr double kTipReferenceCells = 50.0;  // the paper's coarsest plate: 50 cells a chord
 inline GhostOptions ghost_options_of_order(int order) {
   GhostOptions o;
   o.order = order;
   o.tip_cells = order == 2 ? kTipCells : 0.0;
+  o.tip_growth_cells = order == 2 ? kTipGrowthCells : 0.0;
   o.tip_constant_cells = order == 2 ? kTipCells : 0.0;
   return o;
 }
@@ -93,7 +102,8 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   // The face pressures to integrate the load from: face_pressures(), with the tip treatment of
   // GhostOptions::tip_cells (tip_load.cpp). The same as face_pressures() when tip_cells is 0.
   FacePressures load_pressures(Vec2 xq, Vec2 n) const;
-  // The arc length of the tip treatment's window, min(tip_cells h, L / 4); 0 without it.
+  // The arc length of the tip treatment's window, min(w h, L / 4) with
+  // w = tip_cells + tip_growth_cells max(0, log2(L / (kTipReferenceCells h))); 0 without it.
   double tip_window() const;
   // Force per unit span on the rod, integral of (p_minus - p_plus) n ds by the midpoint rule with
   // `per_cell` points per cell length on each segment (call refresh() first).

@@ -35,6 +35,7 @@ struct PlateSetup {
   double band_cells = 4.0;
   int ghost_order = 1;             // GhostOptions::order
   double tip_cells = -1;           // GhostOptions::tip_cells; < 0: that of ghost_options_of_order
+  double tip_growth_cells = -1;    // GhostOptions::tip_growth_cells; < 0: the same
   double tip_constant_cells = -1;  // GhostOptions::tip_constant_cells; < 0: the same
   // Steady criterion: the relative change of the lift per unit flow time over a window T_w,
   //   |L(t) - L(t - T_w)| / (|L(t)| T_w) < tol,  T_w = window,
@@ -76,6 +77,7 @@ struct PlateResult {
   bool steady = false;  // stopped by the criterion (false: max_time)
   double wall_seconds = 0, band_seconds = 0;
   std::size_t band_size = 0, corrected = 0, covered = 0;
+  double tip_window_cells = 0;  // the tip treatment's window in cells (GhostFluid::tip_window)
   std::vector<Profile> profiles;
   std::vector<double> face_s, face_p_windward, face_p_leeward;  // along the chord, p / p_inf
   // the face samples themselves, without the tip treatment (GhostFluid::face_pressures)
