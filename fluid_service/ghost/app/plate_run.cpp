@@ -109,23 +109,21 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
                  "Ghost values: 1 constant along the normal (the paper), 2 linear with the tip "
                  "treatment of the load")
       ->check(CLI::IsMember({1, 2}));
-  app.add_option("--tip-cells", s.tip_cells,
-                 "Tip treatment of the load over this many cells (-1: 0 with order 1, " +
-                     std::to_string(int(thinfsi::ghost::kTipCells)) + " with order 2)")
-      ->type_name("CELLS")
-      ->check(thinfsi::common::cli::at_least(-1));
-  app.add_option("--tip-growth", s.tip_growth_cells,
-                 "The tip window's cells added per halving of h below 50 cells along the rod "
-                 "(-1: 0 with order 1, " +
-                     std::to_string(int(thinfsi::ghost::kTipGrowthCells)) + " with order 2)")
-      ->type_name("CELLS")
-      ->check(thinfsi::common::cli::at_least(-1));
-  app.add_option("--tip-constant", s.tip_constant_cells,
-                 "Order 2: the constant ghost values of order 1 within this many cells of a tip "
-                 "(-1: 0 with order 1, " +
-                     std::to_string(int(thinfsi::ghost::kTipCells)) + " with order 2)")
-      ->type_name("CELLS")
-      ->check(thinfsi::common::cli::at_least(-1));
+  // The tip options: CELLS, -1 for the order's own (0 with order 1, `order2` with order 2).
+  auto tip_option = [&](const char* name, double& value, const std::string& what, double order2) {
+    app.add_option(name, value,
+                   what + " (-1: 0 with order 1, " + std::to_string(int(order2)) + " with order 2)")
+        ->type_name("CELLS")
+        ->check(thinfsi::common::cli::at_least(-1));
+  };
+  tip_option("--tip-cells", s.tip_cells, "Tip treatment of the load over this many cells",
+             thinfsi::ghost::kTipCells);
+  tip_option("--tip-growth", s.tip_growth_cells,
+             "The tip window's cells added per halving of h below 50 cells along the rod",
+             thinfsi::ghost::kTipGrowthCells);
+  tip_option("--tip-constant", s.tip_constant_cells,
+             "Order 2: the constant ghost values of order 1 within this many cells of a tip",
+             thinfsi::ghost::kTipCells);
   app.add_flag("--reverse-nodes", s.reverse_nodes,
                "Give the rod from the trailing edge to the leading edge (the same plate)");
   app.add_option("--out", out,

@@ -195,7 +195,7 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::vector<double> outside_;
   std::vector<double> arc_before_;  // order 2: the arc length before each segment
   std::vector<Upwind> order_plus_, order_minus_;
-  std::vector<std::pair<double, int>> sort_keys_, sort_scratch_;  // rebuild()'s, kept for reuse
+  std::vector<std::pair<double, int>> sort_keys_, sort_scratch_;   // rebuild()'s, kept for reuse
   std::vector<thinfsi::fluid::Primitive> old_gplus_, old_gminus_;  // move_rod()'s, the same
   std::vector<int> sort_counts_;
   std::vector<char> done_;
