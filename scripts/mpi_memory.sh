@@ -80,12 +80,10 @@ for grid in $grids; do
       # Each rank of several also reports its own peak as it ends (fluid.log: "peak resident
       # memory X MiB"), after the stop's checkpoint, which a sample can miss: the larger counts.
       sed -n 's/^fluid rank \([0-9]*\) of .*peak resident memory \([0-9.]*\) MiB$/\1 \2/p' \
-        "$dir/run/fluid.log" 2>/dev/null | while read -r rank mib; do
-        awk -v r="$rank" -v m="$mib" 'BEGIN { printf "%d %d\n", r, m * 1024 }'
-      done >"$dir/reported.txt"
-      sort -n -k1,1 -k2,2 "$dir/peaks.txt" "$dir/reported.txt" |
-        awk '{ peak[$1] = $2 > peak[$1] ? $2 : peak[$1] } END { for (r in peak) print r, peak[r] }' |
-        sort -n >"$dir/peaks.all"
+        "$dir/run/fluid.log" 2>/dev/null |
+        awk '{ printf "%d %d\n", $1, $2 * 1024 }' >"$dir/reported.txt"
+      awk '$2 > peak[$1] { peak[$1] = $2 } END { for (r in peak) print r, peak[r] }' \
+        "$dir/peaks.txt" "$dir/reported.txt" | sort -n >"$dir/peaks.all"
       while read -r rank kb; do
         awk -v b="$b" -v g="$grid" -v n="$n" -v r="$rank" -v kb="$kb" -v c=$((nx * ny)) \
           'BEGIN { printf "%-28s %-10s %5d %4d %9.1f %11.1f %13.1f\n", b, g, n, r, kb / 1024,

@@ -400,6 +400,7 @@ std::vector<double> MpiTeam::gather_field(const std::vector<double>& mine) {
   std::vector<double> whole(nx * ny);
   std::vector<MPI_Request> requests;
   std::vector<MPI_Datatype> types;
+  requests.reserve(std::size_t(size_)), types.reserve(std::size_t(size_));
   for (int r = 0; r < size_; ++r) {
     const thinfsi::ghost::CellBox b = owned(r, 0);
     double* at = whole.data() + std::size_t(b.j0) * nx + std::size_t(b.i0);

@@ -41,11 +41,11 @@ ArcPoint point_at_arc(const Rod& rod, double arc) {
 }  // namespace
 
 double GhostFluid::tip_window() const {
+  if (!(options_.tip_cells > 0)) return 0.0;
   const Rod& rod = band_.rod();
   double total = 0;
   for (std::size_t k = 0; k < rod.segments(); ++k)
     total += norm(rod.points[k + 1] - rod.points[k]);
-  if (!(options_.tip_cells > 0)) return 0.0;
   const double h = std::max(band_.grid().dx, band_.grid().dy);
   const double cells =
       options_.tip_cells +
