@@ -103,7 +103,7 @@ def measured_step(path, times=False):
 # Measured (docs/performance.md, "Memory per rank"): a process without a field, the bytes of a
 # stored cell (the block and its halo), and rank 0's extra bytes a cell of the grid while it
 # gathers a snapshot's fields and builds the file in memory.
-PROCESS_BYTES, STORED_CELL_BYTES, WRITE_CELL_BYTES = 26 * 2**20, 146, 66
+PROCESS_BYTES, STORED_CELL_BYTES, WRITE_CELL_BYTES = 26 * 2**20, 146, 18
 
 
 def memory(p, q):

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -103,32 +104,112 @@ herr_t udata_free(void*) {
   return 0;
 }
 
+// Writes all of `bytes` to fd, retrying short writes; a failure is an H5Error naming `what`.
+void write_all(int fd, const char* bytes, std::size_t size, const std::string& what) {
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, bytes + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
+      throw H5Error(what + ": cannot write (" + why + "; " + std::to_string(done) + " of " +
+                    std::to_string(size) + " bytes written); the partial file is removed");
+    }
+    done += std::size_t(n);
+  }
+}
+
+// A file access property list for HDF5's core driver, the memory coming from `image`'s callbacks.
+hid_t core_access(H5Writer::Image* image) {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5FD_file_image_callbacks_t callbacks{image_malloc, image_memcpy, image_realloc, image_free,
+                                        udata_copy,   udata_free,   image};
+  if (fapl >= 0 && H5Pset_fapl_core(fapl, 1 << 20, 0) >= 0 &&
+      H5Pset_file_image_callbacks(fapl, &callbacks) >= 0)
+    return fapl;
+  if (fapl >= 0) H5Pclose(fapl);
+  return -1;
+}
+
+// The reservation's margin over the datasets' bytes: HDF5's metadata (the superblock, a few
+// hundred bytes an object) and its allocation blocks.
+constexpr std::size_t kMetadataMargin = std::size_t(1) << 16;
+std::size_t reservation(std::size_t data_bytes) {
+  return data_bytes + data_bytes / 64 + kMetadataMargin;
+}
+
 }  // namespace
 
-// The file is built in memory (HDF5's core driver, no backing store) and written out by commit()
-// with plain checked writes: HDF5 itself never meets a full disk (a close that fails there leaves
-// the file open inside the library, whose clean-up at exit then crashes), and a failed write is
-// reported where it happens, with the reason. The partial file is opened here, so that an
-// unwritable folder is reported before any work.
-H5Writer::H5Writer(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
+// HDF5 itself never meets a full disk (a close that fails there leaves the file open inside the
+// library, whose clean-up at exit then crashes), and a failed write is reported where it happens,
+// with the reason. So the file is either built in memory (HDF5's core driver, no backing store)
+// and written out by commit() with plain checked writes, or, when the writer knows how much it
+// will write, written by HDF5 straight into space reserved for it beforehand (reserve_on_disk).
+// The partial file is opened here, so that an unwritable folder is reported before any work.
+H5Writer::H5Writer(std::string path, std::size_t data_bytes)
+    : path_(std::move(path)), partial_(path_ + ".partial") {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions here
   // O_NOFOLLOW: a symbolic link put at the partial name is refused, never written through.
   fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
   check(fd_ >= 0, partial_ + ": cannot create the file (" + std::strerror(errno) +
                       "; does the folder exist, is it writable?)");
-  Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
-  H5FD_file_image_callbacks_t callbacks{image_malloc, image_memcpy, image_realloc, image_free,
-                                        udata_copy,   udata_free,   &image_};
-  check(fapl.id >= 0 && H5Pset_fapl_core(fapl.id, 1 << 20, 0) >= 0 &&
-            H5Pset_file_image_callbacks(fapl.id, &callbacks) >= 0,
-        partial_ + ": cannot set up the in-memory file");
-  file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
-  if (file_ < 0) {
+  try {
+    if (data_bytes > 0 && reserve_on_disk(data_bytes)) return;
+    Handle fapl{core_access(&image_), H5Pclose};
+    check(fapl.id >= 0, partial_ + ": cannot set up the in-memory file");
+    file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
+    check(file_ >= 0, partial_ + ": cannot create the in-memory HDF5 file");
+  } catch (...) {
+    if (file_ >= 0) H5Fclose(hid_t(file_));
     ::close(fd_);
     std::remove(partial_.c_str());
-    fd_ = -1;
+    throw;
   }
-  check(file_ >= 0, partial_ + ": cannot create the in-memory HDF5 file");
+}
+
+// The file on disk: an empty HDF5 file (made in memory) is written into the partial file with
+// checked writes, the space for the datasets is allocated behind it (fallocate, the size kept),
+// and HDF5 opens that file and writes into it: what it writes lies in the reserved space, so it
+// never meets a full disk. False where the file system cannot reserve space (the caller then
+// builds the file in memory); a disk too small is an H5Error, before HDF5 has the file.
+bool H5Writer::reserve_on_disk(std::size_t data_bytes) {
+  std::vector<char> empty;
+  {
+    Image image;
+    Handle fapl{core_access(&image), H5Pclose};
+    check(fapl.id >= 0, partial_ + ": cannot set up the in-memory file");
+    Handle file{H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id), H5Fclose};
+    check(file.id >= 0 && H5Fflush(file.id, H5F_SCOPE_GLOBAL) >= 0,
+          partial_ + ": cannot create the in-memory HDF5 file");
+    const ssize_t size = H5Fget_file_image(file.id, nullptr, 0);
+    check(size > 0, partial_ + ": cannot take the file's image");
+    empty.resize(std::size_t(size));
+    check(H5Fget_file_image(file.id, empty.data(), empty.size()) == size,
+          partial_ + ": cannot take the file's image");
+  }
+  const std::size_t total = empty.size() + reservation(data_bytes);
+  if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, off_t(total)) != 0) {
+    if (errno == EOPNOTSUPP || errno == ENOSYS) return false;
+    throw H5Error(partial_ + ": cannot write (" + std::strerror(errno) + "; the file needs " +
+                  std::to_string(total) + " bytes); the partial file is removed");
+  }
+  write_all(fd_, empty.data(), empty.size(), partial_);
+  Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  // The partial file is this writer's alone: no lock (which some parallel file systems refuse).
+  check(fapl.id >= 0 && H5Pset_fapl_sec2(fapl.id) >= 0 && H5Pset_file_locking(fapl.id, 0, 1) >= 0,
+        partial_ + ": cannot set up the file's access");
+  file_ = H5Fopen(partial_.c_str(), H5F_ACC_RDWR, fapl.id);
+  check(file_ >= 0, partial_ + ": cannot open the HDF5 file it has just written");
+  // The file HDF5 opened by name must be the one created above (not one put in its place).
+  void* handle = nullptr;
+  struct stat mine {
+  }, theirs{};
+  check(H5Fget_vfd_handle(hid_t(file_), fapl.id, &handle) >= 0 && handle &&
+            ::fstat(fd_, &mine) == 0 && ::fstat(*static_cast<int*>(handle), &theirs) == 0 &&
+            mine.st_dev == theirs.st_dev && mine.st_ino == theirs.st_ino,
+        partial_ + ": the file was replaced while it was being opened");
+  reserved_ = total;
+  return true;
 }
 
 H5Writer::~H5Writer() {
@@ -139,13 +220,31 @@ H5Writer::~H5Writer() {
   }
 }
 
+// A file on disk: the space reserved must hold what the file has allocated (HDF5's end of
+// address space, the metadata not yet written included), this dataset and a metadata margin; where
+// it does not (more datasets than the writer was told of), more is reserved before HDF5 writes.
+void H5Writer::reserve_for(std::size_t bytes) {
+  if (reserved_ == 0) return;
+  hsize_t size = 0;
+  check(H5Fget_filesize(hid_t(file_), &size) >= 0, partial_ + ": cannot read the file's size");
+  const std::size_t need = std::size_t(size) + bytes + kMetadataMargin;
+  if (need <= reserved_) return;
+  const std::size_t more = std::max(need, reserved_ + reserved_ / 8);
+  if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, off_t(more)) != 0)
+    throw H5Error(partial_ + ": cannot write (" + std::strerror(errno) + "; the file needs " +
+                  std::to_string(more) + " bytes); the partial file is removed");
+  reserved_ = more;
+}
+
 void H5Writer::write(const std::string& name, const std::vector<double>& data,
                      const std::vector<std::size_t>& dims) {
+  reserve_for(data.size() * sizeof(double));
   write_dataset(hid_t(file_), path_, name, data.data(), data.size(), dims, H5T_NATIVE_DOUBLE);
 }
 
 void H5Writer::write_int(const std::string& name, const std::vector<long long>& data,
                          const std::vector<std::size_t>& dims) {
+  reserve_for(data.size() * sizeof(long long));
   write_dataset(hid_t(file_), path_, name, data.data(), data.size(), dims, H5T_NATIVE_LLONG);
 }
 
@@ -176,32 +275,32 @@ void H5Writer::write_attr(const std::string& object, const std::string& name,
 void H5Writer::commit() {
   check(file_ >= 0 && fd_ >= 0, path_ + ": commit() called twice");
   check(H5Fflush(hid_t(file_), H5F_SCOPE_GLOBAL) >= 0, partial_ + ": flush failed");
-  const ssize_t size = H5Fget_file_image(hid_t(file_), nullptr, 0);
-  check(size > 0, partial_ + ": cannot take the file's image");
-  // The image is the first `size` bytes of the driver's memory: written from there, no copy
-  // (a file of the whole grid's fields on the rank that writes it). Should the library ever
-  // keep it elsewhere, its own copy is taken instead.
-  std::vector<char> copy;
-  const char* bytes = static_cast<const char*>(image_.data);
-  if (!bytes || image_.size < std::size_t(size)) {
-    copy.resize(std::size_t(size));
-    check(H5Fget_file_image(hid_t(file_), copy.data(), copy.size()) == size,
-          partial_ + ": cannot take the file's image");
-    bytes = copy.data();
-  }
-  std::size_t done = 0;
-  while (done < std::size_t(size)) {
-    const ssize_t n = ::write(fd_, bytes + done, std::size_t(size) - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
-      throw H5Error(partial_ + ": cannot write (" + why + "; " + std::to_string(done) + " of " +
-                    std::to_string(size) + " bytes written); the partial file is removed");
+  if (reserved_ > 0) {  // the datasets are in the file; what is left of the reservation is freed
+    const herr_t closed = H5Fclose(hid_t(file_));
+    file_ = -1;
+    check(closed >= 0, partial_ + ": cannot close the HDF5 file");
+    // A truncation to its own size frees the blocks reserved past the end (ext4 frees none of
+    // them for a hole punched there).
+    struct stat st {};
+    if (::fstat(fd_, &st) == 0) (void)::ftruncate(fd_, st.st_size);
+  } else {
+    const ssize_t size = H5Fget_file_image(hid_t(file_), nullptr, 0);
+    check(size > 0, partial_ + ": cannot take the file's image");
+    // The image is the first `size` bytes of the driver's memory: written from there, no copy
+    // (a file of the whole grid's fields on the rank that writes it). Should the library ever
+    // keep it elsewhere, its own copy is taken instead.
+    std::vector<char> copy;
+    const char* bytes = static_cast<const char*>(image_.data);
+    if (!bytes || image_.size < std::size_t(size)) {
+      copy.resize(std::size_t(size));
+      check(H5Fget_file_image(hid_t(file_), copy.data(), copy.size()) == size,
+            partial_ + ": cannot take the file's image");
+      bytes = copy.data();
     }
-    done += std::size_t(n);
+    write_all(fd_, bytes, std::size_t(size), partial_);
+    H5Fclose(hid_t(file_));
+    file_ = -1;
   }
-  H5Fclose(hid_t(file_));
-  file_ = -1;
   const int closed = ::close(fd_);
   fd_ = -1;
   if (closed != 0) {

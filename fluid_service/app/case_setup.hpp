@@ -92,9 +92,10 @@ thinfsi::common::MemoryPart fluid_memory(int nx, int ny);
 
 // What rank `rank` of a fluid on several ranks takes of an nx x ny grid: its block of mx x my
 // cells with the halo at kFluidBytesPerCell, and on rank 0 the whole grid's fields gathered one at
-// a time while it writes a snapshot or a checkpoint (docs/performance.md, "Memory per rank":
-// measured 66 bytes a cell of the grid).
-inline constexpr int kGatherBytesPerCell = 80;
+// a time while it writes a snapshot or a checkpoint straight into the file (docs/performance.md,
+// "Memory per rank": measured 18 bytes a cell of the grid; 66 on a file system that cannot
+// reserve space, where the file is built in memory).
+inline constexpr int kGatherBytesPerCell = 24;
 std::vector<thinfsi::common::MemoryPart> fluid_rank_memory(int nx, int ny, int mx, int my,
                                                            int rank);
 

@@ -40,7 +40,10 @@ void write_file(const thinfsi::fluid::Grid& g, const thinfsi::fluid::Gas& gas, d
                 long steps, const std::string& path,
                 const std::vector<std::pair<std::string, std::vector<double>>>& extra,
                 Variable variable) {
-  thinfsi::common::H5Writer h5(path);
+  std::size_t bytes = 4 * 8 * std::size_t(g.nx) * std::size_t(g.ny) + 8;
+  for (const auto& x : extra)
+    bytes += 8 * x.second.size();
+  thinfsi::common::H5Writer h5(path, bytes);  // the space reserved, each variable written in turn
   Checksum sum;
   for (int k = 0; k < 4; ++k) {
     const std::vector<double>& a = variable(k);

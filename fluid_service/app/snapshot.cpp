@@ -93,7 +93,12 @@ std::string SnapshotSeries::write_rods(const thinfsi::fluid::Grid& g,
   std::ostringstream name;
   name << "fields_" << std::setw(6) << std::setfill('0') << entries_.size() << ".h5";
   const std::string path = directory_ + "/" + name.str();
-  thinfsi::common::H5Writer h5(path);
+  // The file's size is known: its space is reserved on disk and each field written as it is made.
+  const std::size_t cells = std::size_t(g.nx) * std::size_t(g.ny);
+  std::size_t bytes = 8 * ((kFields + extra.size()) * cells + std::size_t(g.nx + g.ny + 2));
+  for (const std::vector<double>& rod : rods)
+    bytes += 8 * rod.size() + 4 * rod.size();  // the points and their connectivity
+  thinfsi::common::H5Writer h5(path, bytes);
   std::vector<double> xn(std::size_t(g.nx) + 1), yn(std::size_t(g.ny) + 1);
   for (int i = 0; i <= g.nx; ++i)
     xn[std::size_t(i)] = g.x0 + i * g.dx;

@@ -199,9 +199,9 @@ EOF2
     status=$?
     set -e
     [[ $status -eq 2 ]] || fail "a grid too large on 4 ranks: exit $status, not 2"
-    for line in "the case needs about 143 TB of memory" \
+    for line in "the case needs about 86.5 TB of memory" \
       "fluid rank 0's block: 250 bytes per cell x 500004 x 500004 cells (its 500000 x 500000" \
-      "rank 0's gather of the grid while it writes a snapshot: 80 bytes per cell x 1000000 x 1000000"; do
+      "rank 0's gather of the grid while it writes a snapshot: 24 bytes per cell x 1000000 x 1000000"; do
       grep -qF "$line" "$scratch/memory.txt" ||
         fail "a grid too large on 4 ranks: no '$line' in $(cat "$scratch/memory.txt")"
     done

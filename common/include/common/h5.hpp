@@ -2,9 +2,12 @@
 //
 // H5Writer writes into "<path>.partial" and renames it to `path` in commit(), so a crash or an
 // error mid-write never leaves a half-written file under the final name, and never destroys the
-// file that was there before. A writer destroyed without commit() removes its partial file. The
-// file is built in memory and written by commit() with checked writes: a full disk is an H5Error
-// naming the file and the reason, and leaves no partial file.
+// file that was there before. A writer destroyed without commit() removes its partial file. HDF5
+// itself never meets a full disk (h5.cpp): either the file is built in memory and written by
+// commit() with checked writes, or, for a writer told how much it will write, the disk space is
+// reserved first and the datasets go straight to the file, so that a process holds one dataset at
+// a time instead of the whole file. Either way a full disk is an H5Error naming the file and the
+// reason, and leaves no partial file.
 #pragma once
 
 #include <cstddef>
@@ -21,7 +24,11 @@ class H5Error : public std::runtime_error {
 
 class H5Writer {
  public:
-  explicit H5Writer(std::string path);
+  // `data_bytes` > 0: the datasets will hold about that many bytes in all; the file's space is
+  // then reserved on disk first (a disk too small for it is an H5Error here, before anything is
+  // written) and each write() goes to the file. 0, or a file system that cannot reserve space:
+  // the file is built in memory and written out by commit().
+  explicit H5Writer(std::string path, std::size_t data_bytes = 0);
   ~H5Writer();
   H5Writer(const H5Writer&) = delete;
   H5Writer& operator=(const H5Writer&) = delete;
@@ -38,6 +45,7 @@ class H5Writer {
 
   void commit();  // flush, close and rename into place
   const std::string& path() const { return path_; }
+  bool writes_to_disk() const { return reserved_ > 0; }  // space reserved, datasets in the file
 
   // The memory HDF5's core driver builds the file in (h5.cpp).
   struct Image {
@@ -49,7 +57,11 @@ class H5Writer {
   std::string path_, partial_;
   Image image_;
   long long file_ = -1;
-  int fd_ = -1;  // the partial file, written by commit()
+  int fd_ = -1;               // the partial file (written by commit() when built in memory)
+  std::size_t reserved_ = 0;  // bytes reserved on disk: the datasets are written to the file
+
+  bool reserve_on_disk(std::size_t data_bytes);
+  void reserve_for(std::size_t bytes);  // before a dataset of that many bytes is written
 };
 
 // Reads what H5Writer wrote.
