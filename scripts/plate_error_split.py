@@ -1,42 +1,102 @@
 #!/usr/bin/env python3
 """Split of a plate run's lift error along the chord (docs/validation.md, "What limits the rate").
 
-Usage: scripts/plate_error_split.py RUN_DIR [RUN_DIR ...]
+Usage: scripts/plate_error_split.py [--cells E1,E2,...] RUN_DIR [RUN_DIR ...]
 
 Reads faces.csv of each plate_run --out folder (the face pressures the lift is integrated from,
-at equally spaced points of the chord) and prints, in percent of the exact lift, the error of the
-leading-edge 5 % of the chord, of the middle 90 % and of the trailing-edge 5 %, each split into
-its windward and leeward parts.
+at equally spaced points of the chord, two a cell) and prints, in percent of the exact lift, the
+error of the leading-edge 5 % of the chord, of the middle 90 % and of the trailing-edge 5 %, each
+split into its windward and leeward parts.
+
+--cells E1,E2,...: instead, the error by distance from the leading edge in cells, in the bins
+[0, E1), [E1, E2), ... and [En, the trailing edge]: a part of the error that lies at the same
+distance in cells on every grid (a feature the scheme spreads over a number of cells) falls by
+half with each halving of h (first order); one that converges at second order, by four.
 """
 import csv
 import os
 import sys
 
 
-def split(run):
+def load(run):
     with open(os.path.join(run, "faces.csv")) as f:
         rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"plate_error_split: {run}/faces.csv has no rows")
+    exact = sum(float(r["p_windward_exact"]) - float(r["p_leeward_exact"]) for r in rows) / len(rows)
+    return rows, exact
+
+
+def errors(r):
+    """(windward, leeward) contributions of one point to the lift error, before the 1/n."""
+    return (float(r["p_windward"]) - float(r["p_windward_exact"]),
+            -(float(r["p_leeward"]) - float(r["p_leeward_exact"])))
+
+
+def split(run):
+    rows, exact = load(run)
     n = len(rows)
     parts = {"le": [0.0, 0.0], "mid": [0.0, 0.0], "te": [0.0, 0.0]}
-    exact = 0.0
     for r in rows:
         s = float(r["s"])
-        dw = float(r["p_windward"]) - float(r["p_windward_exact"])
-        dl = float(r["p_leeward"]) - float(r["p_leeward_exact"])
-        exact += (float(r["p_windward_exact"]) - float(r["p_leeward_exact"])) / n
         key = "le" if s < 0.05 else ("te" if s > 0.95 else "mid")
-        parts[key][0] += dw / n
-        parts[key][1] -= dl / n
+        w, l = errors(r)
+        parts[key][0] += w / n
+        parts[key][1] += l / n
     return {k: (100 * w / exact, 100 * l / exact) for k, (w, l) in parts.items()}
 
 
+def by_cells(run, edges):
+    """The error in bins of distance from the leading edge, in cells (two points a cell)."""
+    rows, exact = load(run)
+    n = len(rows)
+    bins = [[0.0, 0.0] for _ in range(len(edges) + 1)]
+    for i, r in enumerate(rows):
+        d = (i + 0.5) / 2
+        k = next((j for j, e in enumerate(edges) if d < e), len(edges))
+        w, l = errors(r)
+        bins[k][0] += w / n
+        bins[k][1] += l / n
+    return n // 2, [(100 * w / exact, 100 * l / exact) for w, l in bins]
+
+
 def main():
-    if len(sys.argv) < 2 or sys.argv[1] in ("-h", "--help"):
+    args = sys.argv[1:]
+    if not args or args[0] in ("-h", "--help"):
         print(__doc__.strip())
-        sys.exit(0 if len(sys.argv) >= 2 else 2)
+        sys.exit(0 if args else 2)
+    edges = None
+    if args[0] == "--cells":
+        try:
+            edges = [float(e) for e in args[1].split(",")]
+        except (IndexError, ValueError):
+            sys.exit("plate_error_split: --cells takes increasing distances in cells, e.g. "
+                     "--cells 12,24,48,96")
+        if any(b <= a for a, b in zip(edges, edges[1:])) or edges[0] <= 0:
+            sys.exit(f"plate_error_split: --cells {args[1]}: the distances must be positive "
+                     "and increasing")
+        args = args[2:]
+        if not args:
+            sys.exit("plate_error_split: no RUN_DIR after --cells")
+    for run in args:
+        if not os.path.exists(os.path.join(run, "faces.csv")):
+            sys.exit(f"plate_error_split: {run} has no faces.csv (is it a plate_run --out "
+                     "folder of a run that has ended?)")
+    if edges:
+        names = [f"{a:g}-{b:g}" for a, b in zip([0.0] + edges, edges)] + [f"{edges[-1]:g}-end"]
+        print("| run | cells | " + " | ".join(f"{b} cells (windward leeward)" for b in names) +
+              " | total |")
+        print("|---" * (len(names) + 3) + "|")
+        for run in args:
+            cells, b = by_cells(run, edges)
+            parts = [f"{w + l:+.4f} ({w:+.4f} {l:+.4f})" for w, l in b]
+            total = sum(w + l for w, l in b)
+            print(f"| {os.path.basename(run.rstrip('/'))} | {cells} | " + " | ".join(parts) +
+                  f" | {total:+.4f} |")
+        return
     print("| run | leading-edge 5 % (windward + leeward) | middle 90 % | trailing-edge 5 % |")
     print("|---|---|---|---|")
-    for run in sys.argv[1:]:
+    for run in args:
         p = split(run)
         cells = [f"{w + l:+.3f} ({w:+.3f} {l:+.3f})" for w, l in (p["le"], p["mid"], p["te"])]
         print(f"| {os.path.basename(run.rstrip('/'))} | " + " | ".join(cells) + " |")

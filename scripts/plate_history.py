@@ -5,7 +5,9 @@ Usage: scripts/plate_history.py [--from T0] [--to T1] [--exact LIFT] RUN_DIR [RU
 
 Reads history.csv (t, lift, p_windward, p_leeward every check) and summary.csv of each
 plate_run --out folder and prints, for t in [T0, T1] (default 4 to the end of the run): the range
-of the lift and of the two plateaus, the lift at the last check, the period of the lift's swing (the mean spacing of its
+of the lift and of the two plateaus, the lift at the last check, its time mean over [T0, T1] (the same times on every grid
+make a grid study's errors comparable where the lift swings or settles late), the period of the
+lift's swing (the mean spacing of its
 upward crossings of its mean, with a hysteresis of a tenth of its half-range so that the 1e-5
 flicker is not counted; none where the lift stays within 1e-5 of its mean) and the lift's mean over the whole periods between the first and the
 last upward crossing, with its error in percent of the exact lift (docs/validation.md, "The slow
@@ -64,7 +66,7 @@ def analyse(run, t0, t1, exact):
     half = 0.5 * (max(lift) - min(lift))
     ups = upward_crossings(ts, lift, mean, 0.1 * half)
     res = {"run": os.path.basename(run.rstrip("/")), "t": (ts[0], ts[-1]),
-           "lift": (min(lift), max(lift)), "exact": exact, "last": lift[-1]}
+           "lift": (min(lift), max(lift)), "exact": exact, "last": lift[-1], "time_mean": mean}
     for k in ("p_windward", "p_leeward"):
         if k in cols:
             v = [cols[k][i] for i in sel]
@@ -98,8 +100,8 @@ def main():
         else:
             runs.append(a)
     print("| run | t | lift at the last t (error %) | lift range (error %) | p_windward range | "
-          "p_leeward range | period | whole periods | mean lift | error % |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "p_leeward range | time mean (error %) | period | whole periods | mean lift | error % |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for run in runs:
         r = analyse(run, t0, t1, exact)
         e = lambda v: 100 * (v - r["exact"]) / abs(r["exact"])  # noqa: E731
@@ -113,7 +115,8 @@ def main():
             tail = "- | none (steady to 1e-5, or fewer than two crossings) | - | -"
         print(f"| {r['run']} | {r['t'][0]:.2f}-{r['t'][1]:.2f} | {r['last']:.5f} "
               f"({e(r['last']):+.3f}) | {lo:.5f}-{hi:.5f} "
-              f"({e(lo):+.3f} {e(hi):+.3f}) | {pw} | {pl} | {tail} |")
+              f"({e(lo):+.3f} {e(hi):+.3f}) | {pw} | {pl} | {r['time_mean']:.6f} "
+              f"({e(r['time_mean']):+.4f}) | {tail} |")
 
 
 if __name__ == "__main__":

@@ -189,7 +189,9 @@ bool H5Writer::reserve_on_disk(std::size_t data_bytes) {
   }
   const std::size_t total = empty.size() + reservation(data_bytes);
   if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, off_t(total)) != 0) {
-    if (errno == EOPNOTSUPP || errno == ENOSYS) return false;
+    // Only a disk (or quota) too small is an error; a file system that cannot reserve space
+    // (EOPNOTSUPP, ENOSYS, or whatever else it answers) gets the file built in memory.
+    if (errno != ENOSPC && errno != EDQUOT && errno != EFBIG) return false;
     throw H5Error(partial_ + ": cannot write (" + std::strerror(errno) + "; the file needs " +
                   std::to_string(total) + " bytes); the partial file is removed");
   }
