@@ -52,7 +52,8 @@ inline constexpr double kTipCells = 12.0;
 // The capture's disturbance along a face decays exponentially in cells, halving about every 4
 // cells (docs/validation.md, "The order at other attached cases"), so the fit's start moves out by
 // 4 cells for each halving of h: what it leaves of the disturbance then falls like h, and the
-// window's error like h^2.
+// window's error like h^2. A small excess further out, the same in cells on every grid, is not
+// removed (first order: docs/validation.md, "Past 340 cells").
 inline constexpr double kTipGrowthCells = 4.0;
 inline constexpr double kTipReferenceCells = 50.0;  // the paper's coarsest plate: 50 cells a chord
 inline GhostOptions ghost_options_of_order(int order) {
