@@ -138,6 +138,16 @@ std::size_t reservation(std::size_t data_bytes) {
   return data_bytes + data_bytes / 64 + kMetadataMargin;
 }
 
+// Reserves the first `bytes` of fd's file on disk, its size kept: 0, or the failure's errno.
+int reserve(int fd, std::size_t bytes) {
+  return ::fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, off_t(bytes)) == 0 ? 0 : errno;
+}
+
+H5Error no_room(const std::string& what, int err, std::size_t bytes) {
+  return H5Error(what + ": cannot write (" + std::strerror(err) + "; the file needs " +
+                 std::to_string(bytes) + " bytes); the partial file is removed");
+}
+
 }  // namespace
 
 // HDF5 itself never meets a full disk (a close that fails there leaves the file open inside the
@@ -188,12 +198,11 @@ bool H5Writer::reserve_on_disk(std::size_t data_bytes) {
           partial_ + ": cannot take the file's image");
   }
   const std::size_t total = empty.size() + reservation(data_bytes);
-  if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, off_t(total)) != 0) {
+  if (const int err = reserve(fd_, total)) {
     // Only a disk (or quota) too small is an error; a file system that cannot reserve space
     // (EOPNOTSUPP, ENOSYS, or whatever else it answers) gets the file built in memory.
-    if (errno != ENOSPC && errno != EDQUOT && errno != EFBIG) return false;
-    throw H5Error(partial_ + ": cannot write (" + std::strerror(errno) + "; the file needs " +
-                  std::to_string(total) + " bytes); the partial file is removed");
+    if (err != ENOSPC && err != EDQUOT && err != EFBIG) return false;
+    throw no_room(partial_, err, total);
   }
   write_all(fd_, empty.data(), empty.size(), partial_);
   Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
@@ -204,8 +213,8 @@ bool H5Writer::reserve_on_disk(std::size_t data_bytes) {
   check(file_ >= 0, partial_ + ": cannot open the HDF5 file it has just written");
   // The file HDF5 opened by name must be the one created above (not one put in its place).
   void* handle = nullptr;
-  struct stat mine {
-  }, theirs{};
+  struct stat mine {};
+  struct stat theirs {};
   check(H5Fget_vfd_handle(hid_t(file_), fapl.id, &handle) >= 0 && handle &&
             ::fstat(fd_, &mine) == 0 && ::fstat(*static_cast<int*>(handle), &theirs) == 0 &&
             mine.st_dev == theirs.st_dev && mine.st_ino == theirs.st_ino,
@@ -232,9 +241,7 @@ void H5Writer::reserve_for(std::size_t bytes) {
   const std::size_t need = std::size_t(size) + bytes + kMetadataMargin;
   if (need <= reserved_) return;
   const std::size_t more = std::max(need, reserved_ + reserved_ / 8);
-  if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, off_t(more)) != 0)
-    throw H5Error(partial_ + ": cannot write (" + std::strerror(errno) + "; the file needs " +
-                  std::to_string(more) + " bytes); the partial file is removed");
+  if (const int err = reserve(fd_, more)) throw no_room(partial_, err, more);
   reserved_ = more;
 }
 
