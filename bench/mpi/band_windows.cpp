@@ -12,10 +12,11 @@
 // the paper's 1 m rod through (2, 4.8) at DEG degrees to the vertical. For each rank whose block
 // the rod's band reaches it prints a CSV line: the rank's block, the cells of its band window,
 // those the block does not store (they come from other ranks each stage), the cells whose
-// residuals it corrects, and the CPU seconds of one build of the window (GhostFluid's
-// construction), of one extrapolation of it (refresh) and of one move of the rod by a third of a
-// cell (move_rod, a step's rebuild), the fastest of --repeats (default 3); --rank: that rank only.
-// Exit 2 on bad input.
+// residuals it corrects, the ghost values each extrapolation solves (the closure of what the block
+// reads, GhostFluid::extrapolated_cells), and the CPU seconds of one build of the window
+// (GhostFluid's construction), of one extrapolation of it (refresh) and of one move of the rod by a
+// third of a cell (move_rod, a step's rebuild), the fastest of --repeats (default 3); --rank: that
+// rank only. Exit 2 on bad input.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -159,7 +160,9 @@ int main(int argc, char** argv) {
   options.threads = 1;
   std::printf("# %d x %d cells, %d x %d ranks, rod of %zu points, thickness %g m\n", a.nx, a.ny,
               a.p, a.q, rod.points.size(), rod.thickness);
-  std::printf("rank,i0,i1,j0,j1,window_cells,not_stored,corrected,build_s,extrapolate_s,move_s\n");
+  std::printf(
+      "rank,i0,i1,j0,j1,window_cells,not_stored,corrected,extrapolated,build_s,extrapolate_s,"
+      "move_s\n");
   for (int bq = 0; bq < a.q; ++bq)
     for (int bp = 0; bp < a.p; ++bp) {
       if (a.only >= 0 && bq * a.p + bp != a.only) continue;
@@ -200,8 +203,9 @@ int main(int argc, char** argv) {
                                        share();
                                      }) /
                           2;
-      std::printf("%d,%d,%d,%d,%d,%zu,%zu,%zu,%.3e,%.3e,%.3e\n", bq * a.p + bp, i0, i1, j0, j1,
-                  band.size(), outside, ghost->corrected_cells(), build, extrapolate, move);
+      std::printf("%d,%d,%d,%d,%d,%zu,%zu,%zu,%zu,%.3e,%.3e,%.3e\n", bq * a.p + bp, i0, i1, j0, j1,
+                  band.size(), outside, ghost->corrected_cells(), ghost->extrapolated_cells(),
+                  build, extrapolate, move);
     }
   return 0;
 }

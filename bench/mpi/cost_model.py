@@ -84,12 +84,15 @@ def measured_step(path, times=False):
     worst = None
     for r in csv.DictReader(x for x in lines if not x.startswith("#")):
         window, shared, corrected = (int(r[k]) for k in ("window_cells", "not_stored", "corrected"))
+        # the ghost values each extrapolation solves: the closure of the block's reads (older
+        # CSVs without the column: the whole window, one a cell)
+        solved = int(r.get("extrapolated") or window)
         if times:
             build, extrapolate, move = (float(r[k]) for k in ("build_s", "extrapolate_s", "move_s"))
             band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window + extrapolate)
             band += move + (build - move) / 32
         else:
-            band = 4 * (8 * ALPHA + 32 * shared / BETA + (T_PACK + T_EXTRAPOLATE) * window)
+            band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window + T_EXTRAPOLATE * solved)
             band += T_REBUILD * window
         parts = dict(compute=compute, ghost=2 * T_GHOST * corrected, halo=halo, band=band,
                      sums=sums, other=other)

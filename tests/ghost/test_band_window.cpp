@@ -58,9 +58,19 @@ std::vector<CellBox> blocks(int nx, int ny, int p, int q) {
   return out;
 }
 
+// The (cell, side) pairs of a band whose ghost value an extrapolation could solve: every cell's
+// for the side it is not on, a covered cell's for both.
+std::size_t ghost_pairs(const thinfsi::ghost::Band& band) {
+  std::size_t n = 0;
+  for (const thinfsi::ghost::BandCell& c : band.cells())
+    n += c.covered() ? 2 : 1;
+  return n;
+}
+
 // Compares one block's ghost fluid with the whole grid's on the same flow; whether the block's
-// window kept fewer cells than the whole band.
-bool check_block(const Case& s, const Rod& rod, const Rod& moved, const CellBox& block) {
+// window kept fewer cells than the whole band. `cut` counts the blocks whose sweeps solved fewer
+// ghost values than their window holds (the closure: GhostFluid::keep_closure).
+bool check_block(const Case& s, const Rod& rod, const Rod& moved, const CellBox& block, int& cut) {
   const thinfsi::fluid::Grid& g = s.grid;
   const auto whole_solver = s.solver(), part_solver = s.solver();
   thinfsi::fluid::Solver &whole = *whole_solver, &part = *part_solver;
@@ -76,6 +86,8 @@ bool check_block(const Case& s, const Rod& rod, const Rod& moved, const CellBox&
     for (int i = -e.ng; i < e.nx + e.ng; ++i)
       W.set_prim(i, j, whole.primitive(i, j));
   gw.before_fluxes(g, W), gp.before_fluxes(g, W);
+  EXPECT_EQ(gw.extrapolated_cells(), ghost_pairs(gw.band())) << "the whole grid solves every ghost";
+  cut += gp.extrapolated_cells() < ghost_pairs(gp.band());
   // Ghost values within radius + 3 cells of the block (what its residuals and samples read).
   const int reach = int(std::ceil(gw.band().radius() / g.dx)) + 3;
   const CellBox near{block.i0 - reach, block.i1 + reach, block.j0 - reach, block.j1 + reach};
@@ -129,17 +141,18 @@ bool check_block(const Case& s, const Rod& rod, const Rod& moved, const CellBox&
 // upwind chains of a rod along an axis run its whole length: a window then spans the rod).
 void check_rod(const Rod& rod, const Rod& moved, bool oblique) {
   const Case s;
-  int smaller = 0;
+  int smaller = 0, cut = 0;
   for (const auto& [p, q] : {std::pair{2, 2}, std::pair{4, 1}, std::pair{1, 4}, std::pair{4, 3}})
     for (const CellBox& b : blocks(s.grid.nx, s.grid.ny, p, q)) {
       // blocks the band does not reach have nothing to compare
       const auto part = s.solver();
       part->set_block(b.j0, b.j1, b.i0, b.i1, nullptr);
       if (GhostFluid(*part, rod).band().size() == 0) continue;
-      smaller += check_block(s, rod, moved, b);
+      smaller += check_block(s, rod, moved, b, cut);
     }
   if (oblique) {
     EXPECT_GT(smaller, 4) << "the windows kept the whole band: the test shows nothing";
+    EXPECT_GT(cut, 4) << "every block solved its whole window: the closure cut nothing";
   }
 }
 
@@ -198,7 +211,8 @@ TEST(BandWindow, VerticalRodAtRestKeepsItsFirstWindow) {
       EXPECT_TRUE(w == first) << "block rows [" << b.j0 << ", " << b.j1 << "): window rows ["
                               << w.j0 << ", " << w.j1 << "), first [" << first.j0 << ", "
                               << first.j1 << ")";
-      EXPECT_TRUE(check_block(s, rod, moved, b)) << "rows [" << b.j0 << ", " << b.j1 << ")";
+      int cut = 0;
+      EXPECT_TRUE(check_block(s, rod, moved, b, cut)) << "rows [" << b.j0 << ", " << b.j1 << ")";
       ++checked;
     }
   EXPECT_GE(checked, 8);

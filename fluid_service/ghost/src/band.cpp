@@ -156,12 +156,23 @@ bool Band::crosses(Vec2 a, Vec2 b) const {
 
 bool Band::crosses_near(Vec2 a, Vec2 b, int seg_a, int seg_b) const {
   const double hr = 0.5 * rod_.thickness;
+  // Two segments are at least as far apart as their bounding boxes along x and along y, so a
+  // segment whose box is farther than h_s / 2 from a-b's cannot reach it: skipped before the
+  // distance. (The margin covers the rounding of segment_distance, about 1e-16 relative, so
+  // the answer is the distance test's own.)
+  const double reach = hr * (1 + 1e-9);
+  const double ax0 = std::min(a.x, b.x), ax1 = std::max(a.x, b.x);
+  const double ay0 = std::min(a.y, b.y), ay1 = std::max(a.y, b.y);
   const int last = int(rod_.segments()) - 1;
   const int k0 = std::max(0, std::min(seg_a, seg_b) - 2);
   const int k1 = std::min(last, std::max(seg_a, seg_b) + 2);
-  for (int k = k0; k <= k1; ++k)
-    if (segment_distance(a, b, rod_.points[std::size_t(k)], rod_.points[std::size_t(k) + 1]) <= hr)
-      return true;
+  for (int k = k0; k <= k1; ++k) {
+    const Vec2 p = rod_.points[std::size_t(k)], q = rod_.points[std::size_t(k) + 1];
+    if (std::min(p.x, q.x) - ax1 > reach || ax0 - std::max(p.x, q.x) > reach ||
+        std::min(p.y, q.y) - ay1 > reach || ay0 - std::max(p.y, q.y) > reach)
+      continue;
+    if (segment_distance(a, b, p, q) <= hr) return true;
+  }
   return false;
 }
 

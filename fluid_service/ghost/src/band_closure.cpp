@@ -20,11 +20,12 @@ namespace thinfsi::ghost {
 // along an axis: tests/ghost/test_band_window.cpp), so a side the closure leaves is
 // widened (its distance from the block doubled) and the window tried again; a cell that falls back
 // to the side's mean over the whole band needs the whole band.
-CellBox GhostFluid::needed_window() const {
+CellBox GhostFluid::needed_window() {
   const CellBox& w = band_.window();
   const thinfsi::fluid::Grid& g = band_.grid();
   const thinfsi::fluid::Extent& e = band_.extent();
   const CellBox padded{-e.ng, g.nx + e.ng, -e.ng, g.ny + e.ng};
+  closure_plus_.clear(), closure_minus_.clear();  // every cell, unless a closure is found below
   if (w == padded) return w;
   if (options_.order != 1) return padded;  // the linear extrapolation's stencils: not traced
   const CellBox own = own_block();
@@ -33,13 +34,15 @@ CellBox GhostFluid::needed_window() const {
   const std::vector<BandCell>& cells = band_.cells();
   const std::size_t n = cells.size();
   bool left = false, right = false, below = false, above = false, whole = false;
-  std::vector<char> done(n), fell(n), seen(n);
+  std::vector<char> done(n), fell(n);
   std::vector<int> stack, pending, still;
   for (int s : {1, -1}) {
+    std::vector<char>& seen = s > 0 ? closure_plus_ : closure_minus_;
+    seen.assign(n, 0);
     // The sweep's done flags without values (ordered_sweep.hpp): which cells fall back.
     const std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
     for (std::size_t b = 0; b < n; ++b)
-      done[b] = real_on(b, s), fell[b] = 0, seen[b] = 0;
+      done[b] = real_on(b, s), fell[b] = 0;
     pending.clear();
     for (const Upwind& u : order) {
       if ((u.nx >= 0 && done[std::size_t(u.nx)]) || (u.ny >= 0 && done[std::size_t(u.ny)]))
@@ -95,13 +98,29 @@ CellBox GhostFluid::needed_window() const {
             if (di != 0 || dj != 0) visit(c.i + di, c.j + dj);
     }
   }
-  if (whole) return padded;
+  if (whole) return padded;  // (whose try finds no closure: every cell)
   CellBox wider = w;
   if (left) wider.i0 = std::max(padded.i0, own.i0 - 2 * (own.i0 - w.i0));
   if (right) wider.i1 = std::min(padded.i1, own.i1 + 2 * (w.i1 - own.i1));
   if (below) wider.j0 = std::max(padded.j0, own.j0 - 2 * (own.j0 - w.j0));
   if (above) wider.j1 = std::min(padded.j1, own.j1 + 2 * (w.j1 - own.j1));
   return wider;
+}
+
+// The closure holds, with each of its cells, the upwind neighbours the sweep solves it from and,
+// where it falls back, its 8-neighbours; the real cells end it. So the sweep over the closure's
+// cells alone, in their order, meets each of them with the same done neighbours and the same
+// values as the sweep over the whole window, and the cells the block reads are among them.
+// (The pending cells of the fallback stay in their order too: they are the closure's pending
+// cells of the whole sweep, in its order.) Eq. (23) is per cell. Without a closure (the whole
+// grid, order 2, a window that needs the whole band) every cell stays.
+void GhostFluid::keep_closure() {
+  for (int s : {1, -1}) {
+    const std::vector<char>& keep = s > 0 ? closure_plus_ : closure_minus_;
+    if (keep.empty()) continue;
+    std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
+    std::erase_if(order, [&](const Upwind& u) { return !keep[std::size_t(u.self)]; });
+  }
 }
 
 }  // namespace thinfsi::ghost

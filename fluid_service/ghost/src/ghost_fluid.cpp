@@ -55,7 +55,7 @@ void GhostFluid::place(const Rod& rod, const CellBox& start) {
     band_.build(g, e, rod, options_.band_cells, window);
     rebuild();
     const CellBox wider = needed_window();
-    if (wider == band_.window()) return;
+    if (wider == band_.window()) return keep_closure();
     window = wider;
   }
 }

@@ -124,6 +124,10 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::size_t ghost_faces() const { return jobs_.size(); }     // face fluxes recomputed per stage
   std::size_t ghost_slopes() const { return slopes_.size(); }  // MUSCL slopes per stage
   std::size_t covered_cells() const { return covered_.size(); }
+  // The ghost values (cell, side) each extrapolation solves: on a block's window those of the
+  // closure of what the block reads (keep_closure), else every band cell's for its other side and
+  // a covered cell's for both.
+  std::size_t extrapolated_cells() const { return order_plus_.size() + order_minus_.size(); }
   std::size_t swept_cells() const { return swept_; }  // repaired by the last move_rod
   const GhostTimers& timers() const { return timers_; }
   void reset_timers() { timers_ = {}; }
@@ -169,9 +173,15 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   CellBox own_block() const;
   // band_ around `rod` in the own block's window (band_window) or, when given, the smallest box
   // that holds it and `start`, widened until needed_window() keeps it, then rebuild(): the
-  // block's ghost values are the whole band's bits, whatever window needed_window() keeps.
+  // block's ghost values are the whole band's bits, whatever window needed_window() keeps. The
+  // sweeps then take the cells of the closure alone (keep_closure()).
   void place(const Rod& rod, const CellBox& start = {});
-  CellBox needed_window() const;  // band_closure.cpp
+  // The window the block's reads need (band_closure.cpp); on a block's window, the cells of each
+  // side's closure into closure_plus_ / closure_minus_ (empty: every cell).
+  CellBox needed_window();
+  // Each side's causal order cut to the cells of its closure, in the same order: the ghost
+  // values of those cells are the same bits, and no other cell's is read (band_closure.cpp).
+  void keep_closure();
   // The ordered upwind sweep of one side shared by both orders (src/ordered_sweep.hpp).
   template <class Solve, class Fallback>
   void ordered_sweep(int s, std::vector<thinfsi::fluid::Primitive>& g, Solve solve,
@@ -196,6 +206,7 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::vector<double> outside_;
   std::vector<double> arc_before_;  // order 2: the arc length before each segment
   std::vector<Upwind> order_plus_, order_minus_;
+  std::vector<char> closure_plus_, closure_minus_;  // needed_window()'s, per band cell
   std::vector<std::pair<double, int>> sort_keys_, sort_scratch_;   // rebuild()'s, kept for reuse
   std::vector<thinfsi::fluid::Primitive> old_gplus_, old_gminus_;  // move_rod()'s, the same
   std::vector<int> sort_counts_;
