@@ -27,7 +27,7 @@ T_CELL = 29e-9  # fluxes and update, a cell and a stage
 T_1 = 5.81  # the one-core step, ghost work included
 ROD_LENGTH, ROD_WIDTH, THICKNESS = 1414, 0, 4.2  # the 1 m rod in cells (vertical); h_s in cells
 BAND_CELLS = 4  # ghost::GhostOptions::band_cells
-T_GHOST, T_EXTRAPOLATE, T_REBUILD, T_PACK = 200e-9, 9.3e-9, 131e-9, 5e-9
+T_GHOST, T_EXTRAPOLATE, T_REBUILD, T_PACK = 67e-9, 9.3e-9, 131e-9, 5e-9
 
 
 def common_parts(p, q):

@@ -10,7 +10,7 @@ namespace {
 // One core's costs (docs/performance.md: bench_fluid, bench_ghost) and a cluster network's
 // latency and bandwidth (an InfiniBand-class one).
 constexpr double kCell = 29e-9;                        // fluxes and update, a cell and a stage
-constexpr double kCorrect = 200e-9;                    // a corrected residual, a cell and a stage
+constexpr double kCorrect = 67e-9;                     // a corrected residual, a cell and a stage
 constexpr double kExtrapolate = 9.3e-9, kPack = 5e-9;  // a band cell, each of 4 a step
 constexpr double kRebuild = 131e-9;                    // a band cell, once a step (the rod moved)
 constexpr double kAlpha = 2e-6, kBeta = 12.5e9;

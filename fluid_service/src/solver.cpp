@@ -679,6 +679,36 @@ Slopes Solver::limited_slopes(const Primitive& m, const Primitive& c, const Prim
   });
 }
 
+namespace {
+template <class Flux>
+THINFSI_FLATTEN void flux_loop(const Primitive* left, const Primitive* right, Conserved* out,
+                               std::size_t n, const Gas& gas) {
+  const Flux flux;
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k)
+    out[k] = flux(left[k], right[k], gas);
+}
+template <class Limit>
+THINFSI_FLATTEN void slope_loop(const Primitive* m, const Primitive* c, const Primitive* p,
+                                Slopes* out, std::size_t n, const Gas& gas) {
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k)
+    out[k] = fluid::limited_slopes<Limit>(m[k], c[k], p[k], gas);
+}
+}  // namespace
+
+void Solver::face_fluxes(const Primitive* left, const Primitive* right, Conserved* out,
+                         std::size_t n) const {
+  with_flux(options_.flux,
+            [&](auto flux) { flux_loop<decltype(flux)>(left, right, out, n, gas_); });
+}
+
+void Solver::limited_slopes(const Primitive* m, const Primitive* c, const Primitive* p, Slopes* out,
+                            std::size_t n) const {
+  with_limiter(options_.limiter,
+               [&](auto limit) { slope_loop<decltype(limit)>(m, c, p, out, n, gas_); });
+}
+
 void Solver::step(double dt) {
   if (!(dt > 0) || !std::isfinite(dt))
     throw std::invalid_argument("Solver::step: dt must be positive and finite, got " +

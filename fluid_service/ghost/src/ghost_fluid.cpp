@@ -170,8 +170,6 @@ void GhostFluid::rebuild() {
     }
   }
   job_flux_.assign(jobs_.size(), {});
-  slope_val_.assign(slopes_.size(), {}), slope_d_.assign(slopes_.size(), {});
-  slope_dl_.assign(slopes_.size(), {});
 }
 
 void GhostFluid::extrapolate_side(int s, std::vector<Primitive>& gv) {
@@ -269,30 +267,33 @@ void GhostFluid::correct_residual(const thinfsi::fluid::Grid& grid, const thinfs
   // MUSCL as in fluid/muscl.hpp, each distinct (cell, direction, side view) slope once:
   //   W_L = W_1 + dW_1 / 2,  W_R = W_2 - dW_2 / 2,  flux = face_flux(W_L, W_R).
   // (A solver that keeps a block of the grid has the fixes of its own cells only: rebuild().)
-  for (std::size_t n = 0; n < slopes_.size(); ++n) {
+  // The stencils are gathered first, then the slopes and the fluxes run as the solver's vector
+  // loops (Solver::limited_slopes and face_fluxes on arrays: the bits of one call each).
+  const std::size_t ns = slopes_.size(), nf = jobs_.size();
+  slope_in_.resize(3 * ns), slope_out_.resize(ns), face_in_.resize(2 * nf);
+  Primitive *vm = slope_in_.data(), *vc = vm + ns, *vp = vc + ns;
+  for (std::size_t n = 0; n < ns; ++n) {
     const SlopeJob& sj = slopes_[n];
     const std::vector<Primitive>& g = sj.side > 0 ? gplus_ : gminus_;
-    Primitive v[3];
+    Primitive* v[3] = {vm + n, vc + n, vp + n};
     for (int r = 0; r < 3; ++r) {
       const int i = sj.i + (sj.dir == 0 ? r - 1 : 0), j = sj.j + (sj.dir == 1 ? r - 1 : 0);
-      v[r] = sj.sub[r] >= 0 ? g[std::size_t(sj.sub[r])] : W.prim(i, j);
-      if (sj.dir == 1) v[r] = thinfsi::fluid::swap_uv(v[r]);
+      *v[r] = sj.sub[r] >= 0 ? g[std::size_t(sj.sub[r])] : W.prim(i, j);
+      if (sj.dir == 1) *v[r] = thinfsi::fluid::swap_uv(*v[r]);
     }
-    slope_val_[n] = v[1];
-    const thinfsi::fluid::Slopes d = solver_.limited_slopes(v[0], v[1], v[2]);
-    slope_d_[n] = d.right, slope_dl_[n] = d.left;
   }
-  for (std::size_t n = 0; n < jobs_.size(); ++n) {
+  solver_.limited_slopes(vm, vc, vp, slope_out_.data(), ns);
+  Primitive *left = face_in_.data(), *right = left + nf;
+  for (std::size_t n = 0; n < nf; ++n) {
     const FaceJob& job = jobs_[n];
     const std::size_t a = std::size_t(job.slope[0]), b = std::size_t(job.slope[1]);
-    const Primitive &wa = slope_val_[a], &da = slope_d_[a], &wb = slope_val_[b], &db = slope_dl_[b];
-    const Primitive left{wa.rho + 0.5 * da.rho, wa.u + 0.5 * da.u, wa.v + 0.5 * da.v,
-                         wa.p + 0.5 * da.p};
-    const Primitive right{wb.rho - 0.5 * db.rho, wb.u - 0.5 * db.u, wb.v - 0.5 * db.v,
-                          wb.p - 0.5 * db.p};
-    const thinfsi::fluid::Conserved f = solver_.face_flux(left, right);
-    job_flux_[n] = job.dir == 1 ? thinfsi::fluid::swap_uv(f) : f;
+    const Primitive &wa = vc[a], &da = slope_out_[a].right, &wb = vc[b], &db = slope_out_[b].left;
+    left[n] = {wa.rho + 0.5 * da.rho, wa.u + 0.5 * da.u, wa.v + 0.5 * da.v, wa.p + 0.5 * da.p};
+    right[n] = {wb.rho - 0.5 * db.rho, wb.u - 0.5 * db.u, wb.v - 0.5 * db.v, wb.p - 0.5 * db.p};
   }
+  solver_.face_fluxes(left, right, job_flux_.data(), nf);
+  for (std::size_t n = 0; n < nf; ++n)
+    if (jobs_[n].dir == 1) job_flux_[n] = thinfsi::fluid::swap_uv(job_flux_[n]);
   for (const Fix& f : fixes_) {
     const auto& F = job_flux_;
     R.set_cons(f.i, f.j,

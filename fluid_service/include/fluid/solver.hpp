@@ -186,6 +186,12 @@ class Solver {
   // The limited slopes of cell c toward its two faces from its neighbours m and p (x frame),
   // this solver's limiter (the same two for a one-sided limiter).
   Slopes limited_slopes(const Primitive& m, const Primitive& c, const Primitive& p) const;
+  // The same for n faces or cells at once, as vector loops with the same bits as one call each:
+  // out[k] = face_flux(left[k], right[k]); out[k] = limited_slopes(m[k], c[k], p[k]).
+  void face_fluxes(const Primitive* left, const Primitive* right, Conserved* out,
+                   std::size_t n) const;
+  void limited_slopes(const Primitive* m, const Primitive* c, const Primitive* p, Slopes* out,
+                      std::size_t n) const;
   // Residual of one face direction from a 4-cell stencil (s0, s1 | s2, s3) in the x frame.
   Conserved stencil_flux(const Primitive& s0, const Primitive& s1, const Primitive& s2,
                          const Primitive& s3) const;

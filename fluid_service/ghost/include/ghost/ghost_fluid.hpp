@@ -217,9 +217,10 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::vector<SlopeJob> slopes_;
   KeyIndex<8> face_keys_;  // de-duplication of the jobs (storage kept between rebuilds)
   KeyIndex<7> slope_keys_;
-  // Centre value and slopes toward the face on the + and on the - side (dir frame; the same
-  // for a one-sided limiter).
-  std::vector<thinfsi::fluid::Primitive> slope_val_, slope_d_, slope_dl_;
+  // correct_residual()'s: the slopes' stencils (all m, then all c, then all p; dir frame) and
+  // their slopes, the faces' left and right states (storage kept between stages).
+  std::vector<thinfsi::fluid::Primitive> slope_in_, face_in_;
+  std::vector<thinfsi::fluid::Slopes> slope_out_;
   std::vector<int> covered_;  // band indices of covered interior cells
   std::size_t swept_ = 0;
   long moves_ = 0;  // move_rod calls, for kFreshWindow
