@@ -680,6 +680,8 @@ Slopes Solver::limited_slopes(const Primitive& m, const Primitive& c, const Prim
 }
 
 namespace {
+// One call of the flux a face, not the sweeps' face_fluxes (a flux in two halves as two loops):
+// on faces given as arrays that takes 3 x as long (bench_ghost BM_GhostFluxes, 160 against 55 us).
 template <class Flux>
 THINFSI_FLATTEN void flux_loop(const Primitive* left, const Primitive* right, Conserved* out,
                                std::size_t n, const Gas& gas) {

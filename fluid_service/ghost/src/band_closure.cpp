@@ -98,7 +98,7 @@ CellBox GhostFluid::needed_window() {
             if (di != 0 || dj != 0) visit(c.i + di, c.j + dj);
     }
   }
-  if (whole) return padded;  // (whose try finds no closure: every cell)
+  if (whole) return padded;  // the whole band, swept whole (the next try leaves no closure)
   CellBox wider = w;
   if (left) wider.i0 = std::max(padded.i0, own.i0 - 2 * (own.i0 - w.i0));
   if (right) wider.i1 = std::min(padded.i1, own.i1 + 2 * (w.i1 - own.i1));

@@ -97,7 +97,7 @@ void GhostFluid::rebuild() {
   // The fixes and covered cells of the own block only (the whole grid on one process).
   fixes_.clear(), covered_.clear();
   const CellBox own = own_block();
-  const double far = 2 * std::max(g.dx, g.dy) * (1 + 1e-9);
+  const double hr = 0.5 * band_.rod().thickness, far = 2 * std::max(g.dx, g.dy) * (1 + 1e-9);
   for (std::size_t b = 0; b < n; ++b) {
     const BandCell& c = cells[b];
     if (!own.contains(c.i, c.j)) continue;
@@ -108,7 +108,6 @@ void GhostFluid::rebuild() {
     // The stencil's cells lie within len <= 2 h of c along an axis, and a centre's distance from
     // the centerline changes by at most that between them: farther than h_s / 2 + 2 h (and a
     // margin for the distances' rounding), no cell of it is covered or near the rod, no fix.
-    const double hr = 0.5 * band_.rod().thickness;
     if (c.dist > hr + far) continue;
     Fix f;
     f.i = c.i, f.j = c.j, f.side = c.sign;
