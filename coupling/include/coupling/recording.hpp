@@ -14,7 +14,8 @@
 // The records are gathered in memory and written with one system call at the end of each step
 // (Recorder::flush(), which the coordinator's run loop calls after every step) or when more than
 // the buffer's size is gathered: a coordinator killed mid-run leaves every record up to its last
-// whole step in the file.
+// whole step in the file, and, if the kill lands inside that write, the pages of the step being
+// written that went out before it (Linux stops a killed process's write between pages).
 #pragma once
 
 #include <atomic>
