@@ -16,7 +16,8 @@
 // reads, GhostFluid::extrapolated_cells), and the CPU seconds of one build of the window
 // (GhostFluid's construction), of one extrapolation of it (refresh) and of one move of the rod by a
 // third of a cell (move_rod, a step's rebuild), the fastest of --repeats (default 3); --rank: that
-// rank only. Exit 2 on bad input.
+// rank only. The rod file's comment lines follow the first line, each after "# rod file: ".
+// Exit 2 on bad input.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -86,7 +87,9 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
-Rod read_rod(const Args& a) {
+// The rod, and into `notes` the comment lines of its file (a structure output's "# t = T, step
+// N", which bench/mpi/cost_model.py weighs the run's shapes by).
+Rod read_rod(const Args& a, std::vector<std::string>& notes) {
   Rod rod;
   rod.thickness = a.thickness;
   if (a.has_angle) {  // the paper's rod, 1 m through (2, 4.8), tilted from the vertical
@@ -101,6 +104,7 @@ Rod read_rod(const Args& a) {
   if (!in) throw std::invalid_argument("--rod: cannot read '" + a.rod_file + "'");
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line[0] == '#') notes.push_back(line);
     if (line.empty() || line[0] == '#') continue;
     std::istringstream cols(line);
     std::string x, y;
@@ -134,9 +138,10 @@ double seconds_of(int repeats, const auto& f) {
 int main(int argc, char** argv) {
   Args a;
   Rod rod;
+  std::vector<std::string> notes;
   try {
     a = parse(argc, argv);
-    rod = read_rod(a);
+    rod = read_rod(a, notes);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_band_windows: %s\n", e.what());
     return 2;
@@ -160,6 +165,8 @@ int main(int argc, char** argv) {
   options.threads = 1;
   std::printf("# %d x %d cells, %d x %d ranks, rod of %zu points, thickness %g m\n", a.nx, a.ny,
               a.p, a.q, rod.points.size(), rod.thickness);
+  for (const std::string& note : notes)
+    std::printf("# rod file: %s\n", note.c_str() + 1 + (note.size() > 1 && note[1] == ' '));
   std::printf(
       "rank,i0,i1,j0,j1,window_cells,not_stored,corrected,extrapolated,build_s,extrapolate_s,"
       "move_s\n");

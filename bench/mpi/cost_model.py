@@ -52,7 +52,7 @@ def step(p, q, whole_band=False, angle=0.0):
     ghost = 2 * T_GHOST * corrected / crossed
     if whole_band:  # every rank: an allgather of the band, the whole band extrapolated, rebuilt
         band = 4 * (ALPHA * math.log2(n) + 32 * cells / BETA + T_PACK * cells)
-        band += 4 * T_EXTRAPOLATE * cells + T_REBUILD * cells
+        band += 3 * T_EXTRAPOLATE * cells + T_REBUILD * cells  # (and the rebuild's own)
     else:  # the window: the rod's part in the block and a margin at each end (process_grid.cpp)
         radius = 0.5 * THICKNESS + BAND_CELLS
         chain = 2 * radius / math.sin(math.radians(angle)) if angle > 0 else 0.0
@@ -60,8 +60,10 @@ def step(p, q, whole_band=False, angle=0.0):
         window = min(cells, across * (ROD_LENGTH / crossed + 2 * margin))
         peers = 8 if n > 1 else 0
         shared = min(cells, across * 2 * margin)  # the margin's cells, from the neighbours
-        band = 4 * (peers * ALPHA + 32 * shared / BETA + (T_PACK + T_EXTRAPOLATE) * window)
-        band += T_REBUILD * window
+        # four shares a step, each packed; three extrapolations beside the rebuild's own
+        # (T_REBUILD is a move_rod, which extrapolates the flow after the step at the old place)
+        band = 4 * (peers * ALPHA + 32 * shared / BETA + T_PACK * window)
+        band += (3 * T_EXTRAPOLATE + T_REBUILD) * window
     parts = dict(compute=compute, ghost=ghost, halo=halo, band=band, sums=sums, other=other)
     total = sum(parts.values())
     return parts, total, T_1 / (n * total)
@@ -89,11 +91,11 @@ def measured_step(path, times=False):
         solved = int(r.get("extrapolated") or window)
         if times:
             build, extrapolate, move = (float(r[k]) for k in ("build_s", "extrapolate_s", "move_s"))
-            band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window + extrapolate)
-            band += move + (build - move) / 32
+            band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window) + 3 * extrapolate
+            band += move + (build - move) / 32  # the move holds the fourth extrapolation
         else:
-            band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window + T_EXTRAPOLATE * solved)
-            band += T_REBUILD * window
+            band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window)
+            band += 3 * T_EXTRAPOLATE * solved + T_REBUILD * window
         parts = dict(compute=compute, ghost=2 * T_GHOST * corrected, halo=halo, band=band,
                      sums=sums, other=other)
         if worst is None or sum(parts.values()) > sum(worst[0].values()):
@@ -102,6 +104,34 @@ def measured_step(path, times=False):
         worst = (dict(compute=compute, ghost=0, halo=halo, band=0, sums=sums, other=other), None)
     total = sum(worst[0].values())
     return (p, q), worst, total, T_1 / (p * q * total)
+
+def step_of(path):
+    """The step of the run whose rod shape a bench_band_windows output took ("# t = T, step N" of
+    the structure output), or None."""
+    with open(path) as f:
+        for line in f:
+            if not line.startswith("#"):
+                break
+            m = re.search(r"\bstep (\d+)", line)
+            if m:
+                return int(m[1])
+    return None
+
+
+def run_efficiency(n, runs):
+    """T_1 / (N T_run) for a run whose steps take the slowest rank's T_N of the nearest sampled
+    shape: `runs` the (step, T_N) of each shape; each stands for half the steps to the shape
+    before it and half to the one after. None without step numbers or with fewer than 2 shapes."""
+    if len(runs) < 2 or any(k is None for k, _ in runs):
+        return None
+    runs = sorted(runs)
+    weights = [(runs[min(k + 1, len(runs) - 1)][0] - runs[max(k - 1, 0)][0]) / 2
+               for k in range(len(runs))]
+    steps = sum(weights)
+    if steps <= 0:
+        return None
+    return T_1 * steps / (n * sum(w * t for w, (_, t) in zip(weights, runs)))
+
 
 # Measured (docs/performance.md, "Memory per rank"): a process without a field, the bytes of a
 # stored cell (the block and its halo), and rank 0's extra bytes a cell of the grid while it
@@ -135,6 +165,7 @@ def main():
                         help="with --windows: the band's times as bench_band_windows measured them")
     args = parser.parse_args()
     if args.windows:
+        shapes = {}
         print("| windows | P x Q | slowest rank: window, from others, corrected | compute | ghost | "
               "halo | band | sums | other | T_N | efficiency |")
         for path in args.windows:
@@ -143,6 +174,13 @@ def main():
                      if r else "none")
             ms = " | ".join(f"{1e3 * v:.2f} ms" for v in parts.values())
             print(f"| {path} | {p}x{q} | {cells} | {ms} | {1e3 * total:.2f} ms | {100 * eff:.0f} % |")
+            shapes.setdefault((p, q), []).append((step_of(path), total))
+        for (p, q), runs in shapes.items():
+            eff = run_efficiency(p * q, runs)
+            if eff is not None:
+                print(f"the run on {p}x{q}: {100 * eff:.1f} % (T_1 / (N T_N) over its steps, each "
+                      f"of the {len(runs)} shapes standing for the steps half way to its "
+                      f"neighbours)")
         return
     rows = []
     for n, grids in [(64, [(8, 8), (1, 64)]), (1024, [(32, 32), (16, 64), (1, 1024)]),

@@ -11,8 +11,9 @@ namespace {
 // latency and bandwidth (an InfiniBand-class one).
 constexpr double kCell = 29e-9;                        // fluxes and update, a cell and a stage
 constexpr double kCorrect = 67e-9;                     // a corrected residual, a cell and a stage
-constexpr double kExtrapolate = 9.3e-9, kPack = 5e-9;  // a band cell, each of 4 a step
-constexpr double kRebuild = 131e-9;                    // a band cell, once a step (the rod moved)
+constexpr double kExtrapolate = 9.3e-9, kPack = 5e-9;  // a band cell, each of 3 or 4 a step
+constexpr double kRebuild = 131e-9;  // a band cell, once a step (the rod moved; bench_ghost's
+                                     // BM_BandBuild, a move_rod, with its extrapolation)
 constexpr double kAlpha = 2e-6, kBeta = 12.5e9;
 constexpr double kBandCells = 4;  // ghost::GhostOptions::band_cells
 
@@ -42,10 +43,12 @@ double model_step_seconds(int p, int q, int nx, int ny, const RodCells& rod) {
     const double shared = std::min(cells, across * 2 * margin);  // from the neighbours
     ghost = 2 * kCorrect * corrected / crossed;
     // four shares a step (two stages, after the step, after the move) with the neighbours
-    // (the margin's cells from up to 8 of them), each packed and extrapolated; one rebuild
+    // (the margin's cells from up to 8 of them), each packed; three extrapolations beside the
+    // rebuild's own (the flow after the step at the old position, in the move): after the
+    // move and at each stage
     const double peers = n > 1 ? 8 : 0;
-    band = 4 * (peers * kAlpha + 32 * shared / kBeta + (kPack + kExtrapolate) * window) +
-           kRebuild * window;
+    band = 4 * (peers * kAlpha + 32 * shared / kBeta + kPack * window) +
+           (3 * kExtrapolate + kRebuild) * window;
   }
   return compute + halo + sums + other + ghost + band;
 }

@@ -96,8 +96,10 @@ void GhostFluid::rebuild() {
   }
   // The fixes and covered cells of the own block only (the whole grid on one process).
   fixes_.clear(), covered_.clear();
+  fix_of_.assign(n, -1);
   const CellBox own = own_block();
   const double hr = 0.5 * band_.rod().thickness, far = 2 * std::max(g.dx, g.dy) * (1 + 1e-9);
+  const double reach = hr * (1 + 1e-9);
   for (std::size_t b = 0; b < n; ++b) {
     const BandCell& c = cells[b];
     if (!own.contains(c.i, c.j)) continue;
@@ -118,25 +120,28 @@ void GhostFluid::rebuild() {
       f.sub[k] = -1;
       if (m < 0) continue;
       const BandCell& cm = cells[std::size_t(m)];
-      // every point of the segment c-m lies within |c - m| of both ends, so it cannot reach
-      // the thickened rod when either end is farther than h_s / 2 + |c - m| from it
+      // A point of the segment c-m at t from c and len - t from m is at least c.dist - t and
+      // cm.dist - (len - t) from the centerline (the distance is 1-Lipschitz; a band cell's is
+      // to the whole centerline), so at least (c.dist + cm.dist - len) / 2: farther than h_s / 2
+      // (with the margin of crosses_near for rounding), the segment cannot reach the rod.
       const double len = std::abs(kOffsets[k][0]) * g.dx + std::abs(kOffsets[k][1]) * g.dy;
-      const bool near = std::max(c.dist, cm.dist) - len <= hr;
+      const bool near = c.dist + cm.dist - len <= 2 * reach;
       if (cm.covered() ||
           (near && band_.crosses_near(pc, {g.xc(cm.i), g.yc(cm.j)}, c.seg, cm.seg))) {
         f.sub[k] = m;
         any = true;
       }
     }
-    if (any) fixes_.push_back(f);
+    if (any) fix_of_[b] = int(fixes_.size()), fixes_.push_back(f);
   }
   // The four faces of each corrected cell as flux jobs. Two cells of one side with no crossing
   // between them see the same four stencil values at their common face (the stencil is a
-  // straight line), so their face flux is computed once.
+  // straight line), so their face flux is computed once: a face is shared by its two cells
+  // alone, so the job of a cell's face is its neighbour's across it (a fix made before it) when
+  // that one has the same side and the same stencil values, else a new one.
   jobs_.clear(), slopes_.clear();
-  KeyIndex<8>& seen = face_keys_;
   KeyIndex<7>& seen_slope = slope_keys_;
-  seen.reset(4 * fixes_.size()), seen_slope.reset(4 * fixes_.size());
+  seen_slope.reset(4 * fixes_.size());
   auto slope_of = [&](const FaceJob& job, int q) {  // slope of stencil cell q (1 or 2)
     SlopeJob sj;
     sj.dir = job.dir, sj.side = job.side;
@@ -149,7 +154,8 @@ void GhostFluid::rebuild() {
     if (fresh) slopes_.push_back(sj);
     return at;
   };
-  for (Fix& f : fixes_) {
+  for (std::size_t fi = 0; fi < fixes_.size(); ++fi) {
+    Fix& f = fixes_[fi];
     for (int k = 0; k < 4; ++k) {
       const int dir = k / 2, plus = k % 2;
       FaceJob job;
@@ -161,13 +167,18 @@ void GhostFluid::rebuild() {
         const int off = first + q;  // offset of stencil cell q from the cell
         job.sub[q] = off == 0 ? -1 : f.sub[4 * dir + (off < 0 ? off + 2 : off + 1)];
       }
-      // key: face position, direction, side and the substitution pattern
-      const std::array<int, 8> key{job.i,      job.j,      dir,        f.side,
-                                   job.sub[0], job.sub[1], job.sub[2], job.sub[3]};
-      bool fresh = false;
-      const int at = seen.find_or_insert(key, int(jobs_.size()), fresh);
-      if (fresh) {
+      const int step = plus ? 1 : -1;  // the cell across the face, its face k ^ 1
+      const int m = band_.find(f.i + (dir == 0 ? step : 0), f.j + (dir == 1 ? step : 0));
+      const int o = m >= 0 ? fix_of_[std::size_t(m)] : -1;
+      int at = -1;
+      if (o >= 0 && std::size_t(o) < fi && fixes_[std::size_t(o)].side == f.side) {
+        const int shared = fixes_[std::size_t(o)].face[k ^ 1];
+        const FaceJob& other = jobs_[std::size_t(shared)];
+        if (std::equal(job.sub, job.sub + 4, other.sub)) at = shared;
+      }
+      if (at < 0) {
         job.slope[0] = slope_of(job, 1), job.slope[1] = slope_of(job, 2);
+        at = int(jobs_.size());
         jobs_.push_back(job);
       }
       f.face[k] = at;

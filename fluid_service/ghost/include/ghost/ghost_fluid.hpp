@@ -215,8 +215,8 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::vector<FaceJob> jobs_;
   std::vector<thinfsi::fluid::Conserved> job_flux_;
   std::vector<SlopeJob> slopes_;
-  KeyIndex<8> face_keys_;  // de-duplication of the jobs (storage kept between rebuilds)
-  KeyIndex<7> slope_keys_;
+  std::vector<int> fix_of_;  // per band cell, its index in fixes_, -1 if it has none
+  KeyIndex<7> slope_keys_;   // de-duplication of the slope jobs (storage kept between rebuilds)
   // correct_residual()'s: the slopes' stencils (all m, then all c, then all p; dir frame) and
   // their slopes, the faces' left and right states (storage kept between stages).
   std::vector<thinfsi::fluid::Primitive> slope_in_, face_in_;
