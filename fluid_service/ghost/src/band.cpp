@@ -83,6 +83,9 @@ void Band::build(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Extent&
   visited_ = 0;
   window_ = clipped;
   const int ilo = window_.i0, ihi = window_.i1 - 1, jlo = window_.j0, jhi = window_.j1 - 1;
+  normals_.resize(rod.segments());  // each segment's, once (visit() takes one per cell)
+  for (std::size_t k = 0; k < rod.segments(); ++k)
+    normals_[k] = rod.normal(k);
   for (std::size_t k = 0; k < rod.segments(); ++k) {
     const Vec2 a = rod.points[k], b = rod.points[k + 1];
     const bool by_columns = std::abs(b.x - a.x) >= std::abs(b.y - a.y);
@@ -139,7 +142,7 @@ void Band::visit(int i, int j, std::size_t seg) {
     cells_.emplace_back();
   }
   BandCell& c = cells_[std::size_t(slot)];
-  const Vec2 n = rod_.normal(seg);
+  const Vec2 n = normals_[seg];
   c.i = i, c.j = j, c.dist = dist, c.phi = dist - 0.5 * rod_.thickness;
   c.sign = dot(d, n) >= 0 ? 1 : -1;  // eq. (25)
   c.seg = int(seg), c.s = s, c.cp = cp;

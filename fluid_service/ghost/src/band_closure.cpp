@@ -70,6 +70,11 @@ CellBox GhostFluid::needed_window() {
     for (int b : pending)
       fell[std::size_t(b)] = 2;  // the side's mean over the band
     // The closure of the cells the block reads.
+    auto push = [&](int m) {  // band cell m
+      if (seen[std::size_t(m)] || real_on(std::size_t(m), s)) return;
+      seen[std::size_t(m)] = 1;
+      stack.push_back(m);
+    };
     auto visit = [&](int i, int j) {
       if (!w.contains(i, j)) {
         left = left || i < w.i0, right = right || i >= w.i1;
@@ -77,20 +82,22 @@ CellBox GhostFluid::needed_window() {
         return;
       }
       const int m = band_.find(i, j);
-      if (m < 0 || seen[std::size_t(m)] || real_on(std::size_t(m), s)) return;
-      seen[std::size_t(m)] = 1;
-      stack.push_back(m);
+      if (m >= 0) push(m);
     };
-    for (const BandCell& c : cells)
-      if (reads.contains(c.i, c.j)) visit(c.i, c.j);
+    for (std::size_t b = 0; b < n; ++b)
+      if (reads.contains(cells[b].i, cells[b].j)) push(int(b));
+    const std::vector<int>& at = s > 0 ? at_plus_ : at_minus_;
     while (!stack.empty()) {
       const std::size_t b = std::size_t(stack.back());
       stack.pop_back();
       const BandCell& c = cells[b];
+      const Upwind& u = order[std::size_t(at[b])];  // b is not real on s: it has its entry
       const double side = c.sign == s ? 1.0 : -1.0;
       const double gx = side * c.dir.x, gy = side * c.dir.y;  // as in rebuild()
-      if (gx != 0) visit(c.i + (gx > 0 ? 1 : -1), c.j);
-      if (gy != 0) visit(c.i, c.j + (gy > 0 ? 1 : -1));
+      // the upwind neighbours rebuild() found (a band cell, so in the window), else the cell
+      // itself: out of the window (which widens it) or out of the band
+      if (gx != 0) u.nx >= 0 ? push(u.nx) : visit(c.i + (gx > 0 ? 1 : -1), c.j);
+      if (gy != 0) u.ny >= 0 ? push(u.ny) : visit(c.i, c.j + (gy > 0 ? 1 : -1));
       whole = whole || fell[b] == 2;
       if (fell[b])
         for (int dj = -1; dj <= 1; ++dj)

@@ -68,12 +68,19 @@ CellBox GhostFluid::own_block() const {
 void GhostFluid::rebuild() {
   const auto& cells = band_.cells();
   const std::size_t n = cells.size();
-  real_.assign(n, {}), gplus_.assign(n, {}), gminus_.assign(n, {});
-  dplus_.assign(n, {}), dminus_.assign(n, {});
+  // Each gather writes real_ whole, and each extrapolation every ghost value the block reads (on
+  // a block's window, its closure's: keep_closure()), so these are only sized here, not cleared;
+  // order 1 never writes the normal derivatives (zero), order 2 starts them from zero.
+  real_.resize(n), gplus_.resize(n), gminus_.resize(n);
+  if (options_.order == 2)
+    dplus_.assign(n, {}), dminus_.assign(n, {});
+  else
+    dplus_.resize(n), dminus_.resize(n);
   const thinfsi::fluid::Grid& g = band_.grid();
   for (int s : {1, -1}) {
     std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
-    order.clear();
+    std::vector<int>& at = s > 0 ? at_plus_ : at_minus_;
+    order.clear(), at.assign(n, -1);
     std::vector<KeyPair>& keys = sort_keys_;
     keys.clear();
     for (std::size_t b = 0; b < n; ++b)
@@ -91,6 +98,7 @@ void GhostFluid::rebuild() {
       u.self = b;
       if (gx != 0) u.nx = band_.find(c.i + (gx > 0 ? 1 : -1), c.j), u.wx = std::abs(gx) / g.dx;
       if (gy != 0) u.ny = band_.find(c.i, c.j + (gy > 0 ? 1 : -1)), u.wy = std::abs(gy) / g.dy;
+      at[std::size_t(b)] = int(order.size());
       order.push_back(u);
     }
   }
@@ -140,19 +148,32 @@ void GhostFluid::rebuild() {
   // alone, so the job of a cell's face is its neighbour's across it (a fix made before it) when
   // that one has the same side and the same stencil values, else a new one.
   jobs_.clear(), slopes_.clear();
-  KeyIndex<7>& seen_slope = slope_keys_;
-  seen_slope.reset(4 * fixes_.size());
+  for (Fix& f : fixes_)
+    std::fill(f.face, f.face + 4, -1);
+  // The slope of a stencil cell P along dir, one side's view, is taken by the jobs of the faces
+  // on either side of P, so by the fixes of P and of its two neighbours along dir: the slope is
+  // one of theirs made before when it has the same side and stencil values, else a new one.
   auto slope_of = [&](const FaceJob& job, int q) {  // slope of stencil cell q (1 or 2)
+    const int dir = job.dir, pi = job.i + (dir == 0 ? q : 0), pj = job.j + (dir == 1 ? q : 0);
+    for (int off = -1; off <= 1; ++off) {
+      const int m = band_.find(pi + (dir == 0 ? off : 0), pj + (dir == 1 ? off : 0));
+      const int o = m >= 0 ? fix_of_[std::size_t(m)] : -1;
+      if (o < 0 || fixes_[std::size_t(o)].side != job.side) continue;
+      for (int plus = 0; plus < 2; ++plus) {
+        const int k = fixes_[std::size_t(o)].face[2 * dir + plus];
+        if (k < 0) continue;
+        const FaceJob& other = jobs_[std::size_t(k)];
+        const int r = dir == 0 ? pi - other.i : pj - other.j;  // P in the other's stencil
+        if ((r == 1 || r == 2) && std::equal(job.sub + q - 1, job.sub + q + 2, other.sub + r - 1))
+          return other.slope[r - 1];
+      }
+    }
     SlopeJob sj;
-    sj.dir = job.dir, sj.side = job.side;
-    sj.i = job.i + (job.dir == 0 ? q : 0), sj.j = job.j + (job.dir == 1 ? q : 0);
+    sj.dir = dir, sj.side = job.side, sj.i = pi, sj.j = pj;
     for (int r = 0; r < 3; ++r)
       sj.sub[r] = job.sub[q - 1 + r];
-    const std::array<int, 7> key{sj.i, sj.j, sj.dir, sj.side, sj.sub[0], sj.sub[1], sj.sub[2]};
-    bool fresh = false;
-    const int at = seen_slope.find_or_insert(key, int(slopes_.size()), fresh);
-    if (fresh) slopes_.push_back(sj);
-    return at;
+    slopes_.push_back(sj);
+    return int(slopes_.size()) - 1;
   };
   for (std::size_t fi = 0; fi < fixes_.size(); ++fi) {
     Fix& f = fixes_[fi];

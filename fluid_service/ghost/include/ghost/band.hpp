@@ -90,7 +90,8 @@ class Band {
   CellBox window_;
   CellBox map_;  // the cells of the window near the rod, which index_ covers
   std::vector<BandCell> cells_;
-  std::vector<int> index_;  // dense map (i, j) of map_ -> band index, -1 elsewhere
+  std::vector<int> index_;     // dense map (i, j) of map_ -> band index, -1 elsewhere
+  std::vector<Vec2> normals_;  // the rod's segment normals (Rod::normal), for build()
   std::size_t visited_ = 0;
 };
 

@@ -19,7 +19,6 @@
 #include "fluid/solver.hpp"
 #include "ghost/band.hpp"
 #include "ghost/interface.hpp"
-#include "ghost/key_index.hpp"
 
 namespace thinfsi::ghost {
 
@@ -206,6 +205,9 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::vector<double> outside_;
   std::vector<double> arc_before_;  // order 2: the arc length before each segment
   std::vector<Upwind> order_plus_, order_minus_;
+  // rebuild()'s: each band cell's entry in order_plus_ / order_minus_, -1 where real on that
+  // side (for needed_window(); keep_closure() cuts the orders after it)
+  std::vector<int> at_plus_, at_minus_;
   std::vector<char> closure_plus_, closure_minus_;  // needed_window()'s, per band cell
   std::vector<std::pair<double, int>> sort_keys_, sort_scratch_;   // rebuild()'s, kept for reuse
   std::vector<thinfsi::fluid::Primitive> old_gplus_, old_gminus_;  // move_rod()'s, the same
@@ -216,7 +218,6 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   std::vector<thinfsi::fluid::Conserved> job_flux_;
   std::vector<SlopeJob> slopes_;
   std::vector<int> fix_of_;  // per band cell, its index in fixes_, -1 if it has none
-  KeyIndex<7> slope_keys_;   // de-duplication of the slope jobs (storage kept between rebuilds)
   // correct_residual()'s: the slopes' stencils (all m, then all c, then all p; dir frame) and
   // their slopes, the faces' left and right states (storage kept between stages).
   std::vector<thinfsi::fluid::Primitive> slope_in_, face_in_;
