@@ -16,7 +16,11 @@
 // reads, GhostFluid::extrapolated_cells), and the CPU seconds of one build of the window
 // (GhostFluid's construction), of one extrapolation of it (refresh) and of one move of the rod by a
 // third of a cell (move_rod, a step's rebuild), the fastest of --repeats (default 3); --rank: that
-// rank only. The rod file's comment lines follow the first line, each after "# rod file: ".
+// rank only. Then its band exchange each stage (fluid_parallel::make_band_plan, as
+// MpiTeam::share_band makes it): the ranks it sends band cells to or takes them from, the cells it
+// sends (one for each window that holds it) and takes, and the CPU seconds of making that plan
+// (once a move); all -1 with --rank (the other ranks' windows are not built). The rod file's
+// comment lines follow the first line, each after "# rod file: ".
 // Exit 2 on bad input.
 #include <algorithm>
 #include <array>
@@ -30,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "band_plan.hpp"
 #include "common/cli.hpp"
 #include "fluid/solver.hpp"
 #include "ghost/ghost_fluid.hpp"
@@ -169,7 +174,16 @@ int main(int argc, char** argv) {
     std::printf("# rod file: %s\n", note.c_str() + 1 + (note.size() > 1 && note[1] == ' '));
   std::printf(
       "rank,i0,i1,j0,j1,window_cells,not_stored,corrected,extrapolated,build_s,extrapolate_s,"
-      "move_s\n");
+      "move_s,peers,sent,received,plan_s\n");
+  // Each rank's line waits for the others' windows: its exchange plan (MpiTeam::share_band) needs
+  // them. A rank the rod's band does not reach keeps an empty window here (its band has no cell).
+  struct Line {
+    int rank;
+    thinfsi::ghost::Band band;
+    std::string text;
+  };
+  std::vector<Line> lines;
+  std::vector<thinfsi::ghost::CellBox> windows(std::size_t(a.p) * std::size_t(a.q));
   for (int bq = 0; bq < a.q; ++bq)
     for (int bp = 0; bp < a.p; ++bp) {
       if (a.only >= 0 && bq * a.p + bp != a.only) continue;
@@ -210,9 +224,27 @@ int main(int argc, char** argv) {
                                        share();
                                      }) /
                           2;
-      std::printf("%d,%d,%d,%d,%d,%zu,%zu,%zu,%zu,%.3e,%.3e,%.3e\n", bq * a.p + bp, i0, i1, j0, j1,
-                  band.size(), outside, ghost->corrected_cells(), ghost->extrapolated_cells(),
-                  build, extrapolate, move);
+      char text[256];
+      std::snprintf(text, sizeof text, "%d,%d,%d,%d,%d,%zu,%zu,%zu,%zu,%.3e,%.3e,%.3e",
+                    bq * a.p + bp, i0, i1, j0, j1, band.size(), outside, ghost->corrected_cells(),
+                    ghost->extrapolated_cells(), build, extrapolate, move);
+      windows[std::size_t(bq * a.p + bp)] = band.window();
+      lines.push_back({bq * a.p + bp, band, text});
     }
+  const thinfsi::fluid_parallel::BlockLayout blocks(cols, rows);
+  for (const Line& l : lines) {
+    if (a.only >= 0) {  // the other ranks' windows were not built
+      std::printf("%s,-1,-1,-1,-1\n", l.text.c_str());
+      continue;
+    }
+    thinfsi::fluid_parallel::BandPlan plan;
+    const double made = seconds_of(a.repeats, [&] {
+      plan = thinfsi::fluid_parallel::make_band_plan(l.band, l.rank, blocks, fl::kHalo, windows);
+    });
+    std::size_t peers = 0;  // those it sends to or takes from
+    for (std::size_t k = 0; k < plan.peers.size(); ++k)
+      peers += !plan.sends[k].empty() || !plan.recvs[k].empty();
+    std::printf("%s,%zu,%zu,%zu,%.3e\n", l.text.c_str(), peers, plan.sent(), plan.received(), made);
+  }
   return 0;
 }

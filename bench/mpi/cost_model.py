@@ -9,25 +9,65 @@ rod cells) of the fluid on N = P x Q ranks, and the parallel efficiency T_1 / (N
     bench/mpi/cost_model.py --windows W.csv # each rank's band as the code builds it for a rod
                                             # of any shape (build/bin/bench_band_windows);
                                             # --times: with the times it measured
+    bench/mpi/cost_model.py --costs C.json  # (with any of the above) calibrate.py's costs
 
 The same model as fluid_service/parallel/process_grid.cpp (model_step_seconds), which picks the
 default process grid: the split whose slowest rank's step is shortest ("weighed" below).
-Constants: one core's costs from bench_fluid and bench_ghost (docs/performance.md), a network of
-latency alpha and bandwidth beta.
+Constants: one core's costs a cell, from one run of bench/mpi/calibrate.py (bench_fluid and
+bench_ghost; --costs JSON takes another run's), and a network of latency alpha and bandwidth beta.
 """
 import argparse
 import csv
+import json
 import math
 import re
 import sys
 
 ALPHA, BETA = 2e-6, 12.5e9  # s, bytes/s
 NX, NY = 7354, 13576  # 10^8 cells, the paper's domain at h = 0.71 mm
-T_CELL = 29e-9  # fluxes and update, a cell and a stage
-T_1 = 5.81  # the one-core step, ghost work included
 ROD_LENGTH, ROD_WIDTH, THICKNESS = 1414, 0, 4.2  # the 1 m rod in cells (vertical); h_s in cells
 BAND_CELLS = 4  # ghost::GhostOptions::band_cells
-T_GHOST, T_EXTRAPOLATE, T_REBUILD, T_PACK = 67e-9, 9.3e-9, 131e-9, 5e-9
+# One core's costs, all from one run of bench/mpi/calibrate.py (the same as process_grid.cpp's;
+# --costs FILE takes another run's): the fluxes and update of a cell and stage, a corrected
+# residual a cell and stage, an extrapolation and a rebuild a band cell; packing a band cell.
+T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD = 24.8e-9, 75e-9, 18.6e-9, 143e-9
+T_PLAN = 12e-9  # a band exchange's plan, a window cell, once a move (calibrate.py)
+T_PACK = 5e-9  # a band cell sent or taken, each share (packed or unpacked)
+
+
+def share_parts(n, peers, moved, window):
+    """A step's band exchange on a rank of N: four shares (after the move, at each stage, after
+    the step) of the band cells it sends and takes (`moved`, both ways) with `peers` ranks, and
+    once a move the windows' allgather and the plan (MpiTeam::share_band)."""
+    if n == 1:
+        return 0.0
+    shares = 4 * (peers * ALPHA + 32 * moved / BETA + T_PACK * moved)
+    return shares + ALPHA * math.log2(n) + 16 * n / BETA + T_PLAN * window
+
+
+def one_core_step():
+    """T_1: the step of the whole grid on one core, its band and corrected cells included."""
+    cells = (THICKNESS + 2 * BAND_CELLS) * ROD_LENGTH
+    return (2 * T_CELL * NX * NY + 2 * T_GHOST * 0.64 * cells +
+            (3 * T_EXTRAPOLATE + T_REBUILD) * cells)
+
+
+T_1 = one_core_step()
+
+
+def use_costs(path):
+    """The costs a cell of a calibrate.py run, and T_1 from them."""
+    global T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD, T_PLAN, T_1
+    try:
+        with open(path) as f:
+            c = json.load(f)
+        T_CELL, T_GHOST = float(c["t_cell"]), float(c["t_ghost"])
+        T_EXTRAPOLATE, T_REBUILD = float(c["t_extrapolate"]), float(c["t_rebuild"])
+        T_PLAN = float(c["t_plan"])
+    except (OSError, ValueError, KeyError) as e:
+        sys.exit(f"cost_model: --costs {path}: {e} (make it with bench/mpi/calibrate.py)")
+    T_1 = one_core_step()
+    return c.get("cpu", "")
 
 
 def common_parts(p, q):
@@ -53,16 +93,17 @@ def step(p, q, whole_band=False, angle=0.0):
     if whole_band:  # every rank: an allgather of the band, the whole band extrapolated, rebuilt
         band = 4 * (ALPHA * math.log2(n) + 32 * cells / BETA + T_PACK * cells)
         band += 3 * T_EXTRAPOLATE * cells + T_REBUILD * cells  # (and the rebuild's own)
+        peers = shared = window = 0  # (no windows)
     else:  # the window: the rod's part in the block and a margin at each end (process_grid.cpp)
         radius = 0.5 * THICKNESS + BAND_CELLS
         chain = 2 * radius / math.sin(math.radians(angle)) if angle > 0 else 0.0
         margin = min(ROD_LENGTH, max(3 * radius + 5, 2 * chain))
         window = min(cells, across * (ROD_LENGTH / crossed + 2 * margin))
-        peers = 8 if n > 1 else 0
-        shared = min(cells, across * 2 * margin)  # the margin's cells, from the neighbours
-        # four shares a step, each packed; three extrapolations beside the rebuild's own
-        # (T_REBUILD is a move_rod, which extrapolates the flow after the step at the old place)
-        band = 4 * (peers * ALPHA + 32 * shared / BETA + T_PACK * window)
+        # the margin's cells, taken from the neighbours and as many sent to them, up to 8 of them
+        shared = min(cells, across * 2 * margin)
+        band = share_parts(n, 8, 2 * shared, window)
+        # three extrapolations beside the rebuild's own (T_REBUILD is a move_rod, which
+        # extrapolates the flow after the step at the old place)
         band += (3 * T_EXTRAPOLATE + T_REBUILD) * window
     parts = dict(compute=compute, ghost=ghost, halo=halo, band=band, sums=sums, other=other)
     total = sum(parts.values())
@@ -89,12 +130,19 @@ def measured_step(path, times=False):
         # the ghost values each extrapolation solves: the closure of the block's reads (older
         # CSVs without the column: the whole window, one a cell)
         solved = int(r.get("extrapolated") or window)
+        # the band exchange as the code plans it (older CSVs: up to 8 peers, the cells taken
+        # from them as many as sent, the plan from T_PLAN)
+        if r.get("peers") not in (None, "", "-1"):
+            peers, moved = int(r["peers"]), int(r["sent"]) + int(r["received"])
+        else:
+            peers, moved = 8, 2 * shared
+        band = share_parts(p * q, peers, moved, window)
         if times:
             build, extrapolate, move = (float(r[k]) for k in ("build_s", "extrapolate_s", "move_s"))
-            band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window) + 3 * extrapolate
-            band += move + (build - move) / 32  # the move holds the fourth extrapolation
+            if r.get("plan_s") not in (None, "", "-1"):
+                band += float(r["plan_s"]) - T_PLAN * window  # the plan as timed
+            band += 3 * extrapolate + move + (build - move) / 32  # the move holds the fourth
         else:
-            band = 4 * (8 * ALPHA + 32 * shared / BETA + T_PACK * window)
             band += 3 * T_EXTRAPOLATE * solved + T_REBUILD * window
         parts = dict(compute=compute, ghost=2 * T_GHOST * corrected, halo=halo, band=band,
                      sums=sums, other=other)
@@ -163,7 +211,15 @@ def main():
                         help="bench_band_windows outputs: one line each, its slowest rank")
     parser.add_argument("--times", action="store_true",
                         help="with --windows: the band's times as bench_band_windows measured them")
+    parser.add_argument("--costs", metavar="JSON",
+                        help="the costs a cell of a bench/mpi/calibrate.py run instead of the "
+                        "built-in ones (with --times: one made beside the windows' run)")
     args = parser.parse_args()
+    if args.costs:
+        cpu = use_costs(args.costs)
+        print(f"costs a cell from {args.costs} ({cpu}): t_c {1e9 * T_CELL:.1f} ns, t_g "
+              f"{1e9 * T_GHOST:.1f} ns, t_e {1e9 * T_EXTRAPOLATE:.1f} ns, t_b "
+              f"{1e9 * T_REBUILD:.1f} ns, t_plan {1e9 * T_PLAN:.1f} ns; T_1 {T_1:.2f} s")
     if args.windows:
         shapes = {}
         print("| windows | P x Q | slowest rank: window, from others, corrected | compute | ghost | "

@@ -56,13 +56,7 @@ MpiTeam::MpiTeam(MPI_Comm comm, int nx, int ny, std::array<int, 2> grid, Periodi
         "fluid ranks: a grid of one row is not split along x; use "
         "--process-grid 1x" +
         std::to_string(size_));
-  row_block_.resize(std::size_t(ny)), col_block_.resize(std::size_t(nx));
-  for (int r = 0; r < nq_; ++r)
-    std::fill(row_block_.begin() + starts_[std::size_t(r)],
-              row_block_.begin() + starts_[std::size_t(r) + 1], r);
-  for (int r = 0; r < np_; ++r)
-    std::fill(col_block_.begin() + cols_[std::size_t(r)],
-              col_block_.begin() + cols_[std::size_t(r) + 1], r);
+  blocks_.emplace(cols_, starts_);
   // One block along a direction: the domain's halo there is filled by the boundaries alone.
   if (q_ > 0 || (periodic.y && nq_ > 1)) below_ = rank_of(p_, (q_ + nq_ - 1) % nq_);
   if (q_ + 1 < nq_ || (periodic.y && nq_ > 1)) above_ = rank_of(p_, (q_ + 1) % nq_);
@@ -99,9 +93,7 @@ MpiTeam::~MpiTeam() {
 }
 
 int MpiTeam::owner(int i, int j) const {
-  const int p = col_block_[std::size_t(std::clamp(i, 0, cols_.back() - 1))];
-  const int q = row_block_[std::size_t(std::clamp(j, 0, starts_.back() - 1))];
-  return rank_of(p, q);
+  return blocks_->owner(i, j);
 }
 
 // Phase 1: columns [i1 - ng, i1) go right and [i0, i0 + ng) left, over rows [j0 - ng, j1 + ng)
@@ -173,90 +165,78 @@ void MpiTeam::primitives(thinfsi::fluid::Field4& W) {
   band_s_ += MPI_Wtime() - t0;
 }
 
-// A rank's own cells: its block, with the domain's halo beyond the sides it lies on (owner()).
-thinfsi::ghost::CellBox MpiTeam::owned(int r, int ng) const {
-  const int p = r % np_, q = r / np_;
-  return {cols_[std::size_t(p)] - (p == 0 ? ng : 0),
-          cols_[std::size_t(p) + 1] + (p == np_ - 1 ? ng : 0),
-          starts_[std::size_t(q)] - (q == 0 ? ng : 0),
-          starts_[std::size_t(q) + 1] + (q == nq_ - 1 ? ng : 0)};
-}
-
 // Each rank keeps the band in its window only (ghost::GhostFluid::place). A band cell of the
 // window that another rank owns comes from that rank; the ranks tell one another their windows
 // (one allgather of four numbers), and both sides list the cells in band order (a window's band
 // lists its cells in the whole band's order), so the counts need no message. A rank exchanges
 // with those whose own cells meet its window and those whose window meets its own cells.
-void MpiTeam::share_band(const thinfsi::ghost::Band& band, thinfsi::fluid::Field4& F,
-                         std::vector<double>& outside) {
-  using thinfsi::ghost::CellBox;
-  const std::vector<thinfsi::ghost::BandCell>& cells = band.cells();
-  const int ng = F.ext.ng;
-  const CellBox& mine = band.window();
-  last_window_ = mine, last_cells_ = cells.size();
+//
+// Those lists (the plan) change only when the bands do, which is when set_bands() is called, on
+// every rank at the same point (after a rod is set or moved, after a restore): so a band's plan is
+// made at its first share after set_bands() and kept for the shares after it (four a step: after
+// the move, at each stage, after the step), and the allgather is done once a move, not once a
+// share. A band rebuilt without set_bands() would leave its plan stale: refused (logic_error).
+const MpiTeam::Plan& MpiTeam::plan_for(const thinfsi::ghost::Band& band, int ng) {
+  for (const Plan& p : plans_) {
+    if (p.band != &band) continue;
+    if (p.generation != band.generation())
+      throw std::logic_error(
+          "share_band: the band was rebuilt after its exchange plan was made "
+          "but set_bands() was not called (every rank must call it after it "
+          "sets or moves a rod)");
+    return p;
+  }
+  const thinfsi::ghost::CellBox& mine = band.window();
   const int box[4] = {mine.i0, mine.i1, mine.j0, mine.j1};
   all_windows_.resize(4 * std::size_t(size_));
   MPI_Request gather;
   MPI_Iallgather(box, 4, MPI_INT, all_windows_.data(), 4, MPI_INT, comm_, &gather);
   wait_all(1, &gather);
-  const CellBox own = owned(rank_, ng);
-  peers_.clear(), windows_.clear();
-  for (int r = 0; r < size_; ++r) {
+  windows_.resize(std::size_t(size_));
+  for (std::size_t r = 0; r < windows_.size(); ++r) {
     const int* b = all_windows_.data() + 4 * r;
-    const CellBox theirs{b[0], b[1], b[2], b[3]};
-    if (r == rank_ || (!owned(r, ng).meets(mine) && !theirs.meets(own))) continue;
-    peers_.push_back(r);
-    windows_.push_back(theirs);
+    windows_[r] = {b[0], b[1], b[2], b[3]};
   }
-  const std::size_t n = peers_.size();
-  peer_of_.assign(std::size_t(size_), -1);
-  for (std::size_t k = 0; k < n; ++k)
-    peer_of_[std::size_t(peers_[k])] = int(k);
-  sends_.assign(n, {}), recvs_.assign(n, {});
-  for (std::size_t b = 0; b < cells.size(); ++b) {
-    const thinfsi::ghost::BandCell& c = cells[b];
-    const int r = owner(c.i, c.j);
-    if (r != rank_) {
-      const int k = peer_of_[std::size_t(r)];
-      if (k < 0)
-        throw std::logic_error("share_band: cell (" + std::to_string(c.i) + ", " +
-                               std::to_string(c.j) + ") of rank " + std::to_string(rank_) +
-                               "'s band window has owner " + std::to_string(r) +
-                               ", which is not among its peers");
-      recvs_[std::size_t(k)].push_back(int(b));
-      continue;
-    }
-    for (std::size_t k = 0; k < n; ++k)
-      if (windows_[k].contains(c.i, c.j)) sends_[k].push_back(int(b));
-  }
+  plans_.push_back({&band, band.generation(), make_band_plan(band, rank_, *blocks_, ng, windows_)});
+  return plans_.back();
+}
+
+void MpiTeam::share_band(const thinfsi::ghost::Band& band, thinfsi::fluid::Field4& F,
+                         std::vector<double>& outside) {
+  const std::vector<thinfsi::ghost::BandCell>& cells = band.cells();
+  last_window_ = band.window(), last_cells_ = cells.size();
+  const BandPlan& plan = plan_for(band, F.ext.ng).exchange;
+  const std::vector<std::vector<int>>&sends = plan.sends, &recvs = plan.recvs;
+  const std::size_t n = plan.peers.size();
   std::size_t total_send = 0, total_recv = 0;
   for (std::size_t k = 0; k < n; ++k)
-    total_send += 4 * sends_[k].size(), total_recv += 4 * recvs_[k].size();
+    total_send += 4 * sends[k].size(), total_recv += 4 * recvs[k].size();
   send_.resize(total_send), recv_.resize(total_recv);
   std::vector<MPI_Request> requests;
   requests.reserve(2 * n);
   double *out = send_.data(), *in = recv_.data();
   for (std::size_t k = 0; k < n; ++k) {
-    if (!recvs_[k].empty()) {
+    if (!recvs[k].empty()) {
       requests.emplace_back();
-      MPI_Irecv(in, int(4 * recvs_[k].size()), MPI_DOUBLE, peers_[k], 7, comm_, &requests.back());
-      in += 4 * recvs_[k].size();
+      MPI_Irecv(in, int(4 * recvs[k].size()), MPI_DOUBLE, plan.peers[k], 7, comm_,
+                &requests.back());
+      in += 4 * recvs[k].size();
     }
-    if (sends_[k].empty()) continue;
+    if (sends[k].empty()) continue;
     double* start = out;
-    for (int b : sends_[k]) {
+    for (int b : sends[k]) {
       const std::size_t at = F.ext.idx(cells[std::size_t(b)].i, cells[std::size_t(b)].j);
       for (int v = 0; v < 4; ++v)
         *out++ = F[v][at];
     }
     requests.emplace_back();
-    MPI_Isend(start, int(out - start), MPI_DOUBLE, peers_[k], 7, comm_, &requests.back());
+    MPI_Isend(start, int(out - start), MPI_DOUBLE, plan.peers[k], 7, comm_, &requests.back());
   }
   wait_all(int(requests.size()), requests.data());
   outside.resize(4 * cells.size());
   in = recv_.data();
   for (std::size_t k = 0; k < n; ++k)
-    for (int b : recvs_[k]) {
+    for (int b : recvs[k]) {
       const thinfsi::ghost::BandCell& c = cells[std::size_t(b)];
       if (!F.ext.stores(c.i, c.j)) {  // beyond the halo: into the band's own values
         std::copy_n(in, 4, outside.data() + 4 * std::size_t(b));

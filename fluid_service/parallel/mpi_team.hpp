@@ -18,10 +18,13 @@
 #include <mpi.h>
 
 #include <array>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "band_plan.hpp"
 #include "team.hpp"
 
 namespace thinfsi::fluid_parallel {
@@ -59,8 +62,10 @@ class MpiTeam final : public thinfsi::fluid_service::Team, public thinfsi::fluid
   int col_end() const override { return cols_[std::size_t(p_) + 1]; }
   std::array<int, 2> process_grid() const { return {np_, nq_}; }
   thinfsi::fluid::RowExchange* exchange() override { return this; }
+  // Also forgets the bands' exchange plans: call it on every rank after a band changes.
   void set_bands(std::vector<thinfsi::fluid_service::SharedBand> bands) override {
     bands_ = std::move(bands);
+    plans_.clear();
   }
   void share_band(const thinfsi::ghost::Band& band, thinfsi::fluid::Field4& F,
                   std::vector<double>& outside) override;
@@ -92,16 +97,26 @@ class MpiTeam final : public thinfsi::fluid_service::Team, public thinfsi::fluid
   int rank_ = 0, size_ = 1, np_ = 1, nq_ = 1, p_ = 0, q_ = 0;
   int below_ = MPI_PROC_NULL, above_ = MPI_PROC_NULL, left_ = MPI_PROC_NULL, right_ = MPI_PROC_NULL;
   std::vector<int> starts_, cols_;                         // row and column starts of the blocks
-  std::vector<int> row_block_, col_block_;                 // q of each row, p of each column
+  std::optional<BlockLayout> blocks_;                      // the same, for owner() and the plans
   std::vector<thinfsi::fluid_service::SharedBand> bands_;  // every rod's, in rod order
-  thinfsi::ghost::CellBox owned(int r, int ng) const;      // rank r's block and domain halo
-  thinfsi::ghost::CellBox stored(int r, int ng) const;     // rank r's stored interior cells
+  thinfsi::ghost::CellBox owned(int r, int ng) const {     // rank r's block and domain halo
+    return blocks_->owned(r, ng);
+  }
+  thinfsi::ghost::CellBox stored(int r, int ng) const;  // rank r's stored interior cells
   std::vector<double> send_, recv_;
-  // share_band: the ranks it exchanges with, their band windows, the band cells for each
-  std::vector<int> peers_, peer_of_, all_windows_;
-  std::vector<thinfsi::ghost::CellBox> windows_;
-  std::vector<std::vector<int>> sends_, recvs_;
-  thinfsi::ghost::CellBox last_window_;  // the last band's, for the account at the end
+  // share_band's plan for a band: the ranks it exchanges with and the band cells for each (in
+  // band order), made by plan_for() from the ranks' windows at the band's first share after
+  // set_bands(), for the band of that build (Band::generation)
+  struct Plan {
+    const thinfsi::ghost::Band* band = nullptr;
+    std::uint64_t generation = 0;
+    BandPlan exchange;
+  };
+  const Plan& plan_for(const thinfsi::ghost::Band& band, int ng);
+  std::vector<Plan> plans_;
+  std::vector<int> all_windows_;                  // plan_for()'s: every rank's window, gathered
+  std::vector<thinfsi::ghost::CellBox> windows_;  // the same as boxes
+  thinfsi::ghost::CellBox last_window_;           // the last band's, for the account at the end
   std::size_t last_cells_ = 0;
   double halo_s_ = 0, band_s_ = 0;  // wall time in the exchanges of the stages
   long stages_ = 0;

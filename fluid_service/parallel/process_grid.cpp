@@ -7,13 +7,16 @@
 namespace thinfsi::fluid_parallel {
 namespace {
 
-// One core's costs (docs/performance.md: bench_fluid, bench_ghost) and a cluster network's
-// latency and bandwidth (an InfiniBand-class one).
-constexpr double kCell = 29e-9;                        // fluxes and update, a cell and a stage
-constexpr double kCorrect = 67e-9;                     // a corrected residual, a cell and a stage
-constexpr double kExtrapolate = 9.3e-9, kPack = 5e-9;  // a band cell, each of 3 or 4 a step
-constexpr double kRebuild = 131e-9;  // a band cell, once a step (the rod moved; bench_ghost's
-                                     // BM_BandBuild, a move_rod, with its extrapolation)
+// One core's costs, from one run of bench/mpi/calibrate.py (the same as bench/mpi/cost_model.py's;
+// docs/performance.md, "Scaling"), and a cluster network's latency and bandwidth (an
+// InfiniBand-class one).
+constexpr double kCell = 24.8e-9;         // fluxes and update, a cell and a stage
+constexpr double kCorrect = 75e-9;        // a corrected residual, a cell and a stage
+constexpr double kExtrapolate = 18.6e-9;  // a band cell, each of 3 extrapolations a step
+constexpr double kRebuild = 143e-9;       // a band cell, once a step (the rod moved; bench_ghost's
+                                          // BM_BandBuild, a move_rod, with its extrapolation)
+constexpr double kPlan = 12e-9;           // a window cell, the band exchange's plan, once a move
+constexpr double kPack = 5e-9;            // a band cell sent or taken, each of 4 shares a step
 constexpr double kAlpha = 2e-6, kBeta = 12.5e9;
 constexpr double kBandCells = 4;  // ghost::GhostOptions::band_cells
 
@@ -43,12 +46,14 @@ double model_step_seconds(int p, int q, int nx, int ny, const RodCells& rod) {
     const double shared = std::min(cells, across * 2 * margin);  // from the neighbours
     ghost = 2 * kCorrect * corrected / crossed;
     // four shares a step (two stages, after the step, after the move) with the neighbours
-    // (the margin's cells from up to 8 of them), each packed; three extrapolations beside the
-    // rebuild's own (the flow after the step at the old position, in the move): after the
-    // move and at each stage
-    const double peers = n > 1 ? 8 : 0;
-    band = 4 * (peers * kAlpha + 32 * shared / kBeta + kPack * window) +
-           (3 * kExtrapolate + kRebuild) * window;
+    // (the margin's cells taken from up to 8 of them and as many sent), and once a move the
+    // windows' allgather and the exchange's plan (MpiTeam::share_band); three extrapolations
+    // beside the rebuild's own (the flow after the step at the old position, in the move):
+    // after the move and at each stage
+    if (n > 1)
+      band = 4 * (8 * kAlpha + 32 * 2 * shared / kBeta + kPack * 2 * shared) +
+             kAlpha * std::log2(n) + 16 * n / kBeta + kPlan * window;
+    band += (3 * kExtrapolate + kRebuild) * window;
   }
   return compute + halo + sums + other + ghost + band;
 }

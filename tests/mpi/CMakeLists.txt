@@ -7,6 +7,10 @@ if(TARGET thinfsi_fluid_parallel)
   target_link_libraries(mpi_process_grid_tests PRIVATE thinfsi_fluid_parallel GTest::gtest_main
                                                        thinfsi_warnings)
   gtest_discover_tests(mpi_process_grid_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
+  add_executable(mpi_band_plan_tests band_plan_test.cpp)
+  target_link_libraries(mpi_band_plan_tests PRIVATE thinfsi_fluid_parallel thinfsi_ghost
+                                                    GTest::gtest_main thinfsi_warnings)
+  gtest_discover_tests(mpi_band_plan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "mpi;ghost")
 endif()
 if(THINFSI_MPIRUN AND TARGET fluid_service AND TARGET rigid_structure_service)
   foreach(what flexible oblique plate restart probes obstacles order2 rods implicit errors)

@@ -2,6 +2,7 @@
 #include "ghost/band.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace thinfsi::ghost {
@@ -81,6 +82,8 @@ void Band::build(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Extent&
   grid_ = grid, ext_ = ext, rod_ = rod;
   radius_ = r;
   visited_ = 0;
+  static std::atomic<std::uint64_t> builds{0};
+  generation_ = ++builds;
   window_ = clipped;
   const int ilo = window_.i0, ihi = window_.i1 - 1, jlo = window_.j0, jhi = window_.j1 - 1;
   normals_.resize(rod.segments());  // each segment's, once (visit() takes one per cell)

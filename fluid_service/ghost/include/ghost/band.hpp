@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "fluid/grid.hpp"
@@ -68,6 +69,9 @@ class Band {
   double radius() const { return radius_; }
   const CellBox& window() const { return window_; }  // the cells it was built over
   std::size_t visited() const { return visited_; }   // cells examined by the last build
+  // Which build this band's cells come from: a number no other build of any band has had, so
+  // that what was derived from a band (MpiTeam's exchange plan) can tell it is still the same.
+  std::uint64_t generation() const { return generation_; }
 
   // Does the segment a-b meet the thickened rod (distance to some centerline segment <= h_s/2)?
   // This version tests every segment; crosses_near() tests those near two closest segments.
@@ -93,6 +97,7 @@ class Band {
   std::vector<int> index_;     // dense map (i, j) of map_ -> band index, -1 elsewhere
   std::vector<Vec2> normals_;  // the rod's segment normals (Rod::normal), for build()
   std::size_t visited_ = 0;
+  std::uint64_t generation_ = 0;
 };
 
 // Distance between the segments a0-a1 and b0-b1 (0 when they intersect).
