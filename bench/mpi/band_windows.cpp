@@ -18,10 +18,10 @@
 // third of a cell (move_rod, a step's rebuild), the fastest of --repeats (default 3); --rank: that
 // rank only. Then its band exchange each stage (fluid_parallel::make_band_plan, as
 // MpiTeam::share_band makes it): the ranks it sends band cells to or takes them from, the cells it
-// sends (one for each window that holds it) and takes, and the CPU seconds of making that plan
-// (once a move); all -1 with --rank (the other ranks' windows are not built). The rod file's
-// comment lines follow the first line, each after "# rod file: ".
-// Exit 2 on bad input.
+// sends (one for each window that holds it) and takes, the CPU seconds of making that plan
+// (once a move) and of a share's packing and unpacking (four a step); all -1 with --rank (the other
+// ranks' windows are not built). The rod file's comment lines follow the first line, each after "#
+// rod file: ". Exit 2 on bad input.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -174,12 +174,13 @@ int main(int argc, char** argv) {
     std::printf("# rod file: %s\n", note.c_str() + 1 + (note.size() > 1 && note[1] == ' '));
   std::printf(
       "rank,i0,i1,j0,j1,window_cells,not_stored,corrected,extrapolated,build_s,extrapolate_s,"
-      "move_s,peers,sent,received,plan_s\n");
+      "move_s,peers,sent,received,plan_s,pack_s\n");
   // Each rank's line waits for the others' windows: its exchange plan (MpiTeam::share_band) needs
   // them. A rank the rod's band does not reach keeps an empty window here (its band has no cell).
   struct Line {
     int rank;
     thinfsi::ghost::Band band;
+    fl::Extent block;
     std::string text;
   };
   std::vector<Line> lines;
@@ -229,12 +230,12 @@ int main(int argc, char** argv) {
                     bq * a.p + bp, i0, i1, j0, j1, band.size(), outside, ghost->corrected_cells(),
                     ghost->extrapolated_cells(), build, extrapolate, move);
       windows[std::size_t(bq * a.p + bp)] = band.window();
-      lines.push_back({bq * a.p + bp, band, text});
+      lines.push_back({bq * a.p + bp, band, block, text});
     }
   const thinfsi::fluid_parallel::BlockLayout blocks(cols, rows);
   for (const Line& l : lines) {
     if (a.only >= 0) {  // the other ranks' windows were not built
-      std::printf("%s,-1,-1,-1,-1\n", l.text.c_str());
+      std::printf("%s,-1,-1,-1,-1,-1\n", l.text.c_str());
       continue;
     }
     thinfsi::fluid_parallel::BandPlan plan;
@@ -244,7 +245,15 @@ int main(int argc, char** argv) {
     std::size_t peers = 0;  // those it sends to or takes from
     for (std::size_t k = 0; k < plan.peers.size(); ++k)
       peers += !plan.sends[k].empty() || !plan.recvs[k].empty();
-    std::printf("%s,%zu,%zu,%zu,%.3e\n", l.text.c_str(), peers, plan.sent(), plan.received(), made);
+    // a share's own work: the values it sends packed, those it took put in place
+    fl::Field4 field(l.block);
+    std::vector<double> out, outside, in(4 * plan.received(), 1.0);
+    const double packed = seconds_of(a.repeats, [&] {
+      thinfsi::fluid_parallel::pack_sends(plan, l.band, field, out);
+      thinfsi::fluid_parallel::unpack_recvs(plan, l.band, in.data(), field, outside);
+    });
+    std::printf("%s,%zu,%zu,%zu,%.3e,%.3e\n", l.text.c_str(), peers, plan.sent(), plan.received(),
+                made, packed);
   }
   return 0;
 }

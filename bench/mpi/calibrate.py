@@ -4,13 +4,14 @@ measured now on this machine, one thread, in one go: the fluxes and update of a 
 (bench_fluid's Roe step on the 400 x 400 four-quadrant problem), the ghost fluid's corrected
 residual, extrapolation and rebuild (bench_ghost on the 340 x 200 plate: 804 corrected cells,
 1844 band cells) and the plan of a band window's exchange (bench_band_windows: the paper's rod at
-20 degrees on 2 x 512 blocks of the 10^8-cell grid, the median rank's, a window cell). A VM's speed drifts by tens of percent within minutes, so the model's parts
+20 degrees on 2 x 512 blocks of the 10^8-cell grid, the median rank's, a window cell), and the
+packing of a share's cells (the same ranks, a cell sent or taken). A VM's speed drifts by tens of percent within minutes, so the model's parts
 are only consistent when they come from one such run (docs/performance.md, "Scaling").
 
     bench/mpi/calibrate.py [--build DIR] > costs.json      # then cost_model.py --costs costs.json
 
 Run it pinned as the other measurements are (taskset -c 1 ...). Prints JSON: the CPU, t_cell,
-t_ghost, t_extrapolate, t_rebuild and t_plan in seconds. Exit 2 when a benchmark is missing or fails.
+t_ghost, t_extrapolate, t_rebuild, t_plan and t_pack in seconds. Exit 2 when a benchmark is missing or fails.
 """
 import argparse
 import csv
@@ -57,6 +58,8 @@ def main():
         sys.exit(f"calibrate: {windows} failed ({out.returncode}): {out.stderr.strip()[-400:]}")
     ranks = list(csv.DictReader(x for x in out.stdout.splitlines() if not x.startswith("#")))
     plans = sorted(float(r["plan_s"]) / int(r["window_cells"]) for r in ranks)
+    packs = sorted(float(r["pack_s"]) / (int(r["sent"]) + int(r["received"])) for r in ranks
+                   if int(r["sent"]) + int(r["received"]) > 0)
     step = per["BM_StepGhost"]
     corrected, band = step["corrected"], step["band_cells"]
     costs = {
@@ -67,6 +70,7 @@ def main():
         "t_extrapolate": seconds("BM_Extrapolate") / band,  # a band cell, each extrapolation
         "t_rebuild": seconds("BM_BandBuild") / band,  # a band cell, each move (with its own)
         "t_plan": plans[len(plans) // 2],  # a window cell, each move: the median rank's
+        "t_pack": packs[len(packs) // 2],  # a cell sent or taken, each share: the median's
     }
     json.dump(costs, sys.stdout, indent=1)
     print()

@@ -30,9 +30,9 @@ BAND_CELLS = 4  # ghost::GhostOptions::band_cells
 # One core's costs, all from one run of bench/mpi/calibrate.py (the same as process_grid.cpp's;
 # --costs FILE takes another run's): the fluxes and update of a cell and stage, a corrected
 # residual a cell and stage, an extrapolation and a rebuild a band cell; packing a band cell.
-T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD = 24.8e-9, 75e-9, 18.6e-9, 143e-9
-T_PLAN = 12e-9  # a band exchange's plan, a window cell, once a move (calibrate.py)
-T_PACK = 5e-9  # a band cell sent or taken, each share (packed or unpacked)
+T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD = 21.4e-9, 64e-9, 15.1e-9, 103e-9
+T_PLAN = 8.5e-9  # a band exchange's plan, a window cell, once a move (calibrate.py)
+T_PACK = 1.9e-9  # a band cell sent or taken, each share (packed or unpacked; calibrate.py)
 
 
 def share_parts(n, peers, moved, window):
@@ -57,13 +57,13 @@ T_1 = one_core_step()
 
 def use_costs(path):
     """The costs a cell of a calibrate.py run, and T_1 from them."""
-    global T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD, T_PLAN, T_1
+    global T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD, T_PLAN, T_PACK, T_1
     try:
         with open(path) as f:
             c = json.load(f)
         T_CELL, T_GHOST = float(c["t_cell"]), float(c["t_ghost"])
         T_EXTRAPOLATE, T_REBUILD = float(c["t_extrapolate"]), float(c["t_rebuild"])
-        T_PLAN = float(c["t_plan"])
+        T_PLAN, T_PACK = float(c["t_plan"]), float(c["t_pack"])
     except (OSError, ValueError, KeyError) as e:
         sys.exit(f"cost_model: --costs {path}: {e} (make it with bench/mpi/calibrate.py)")
     T_1 = one_core_step()
@@ -141,6 +141,8 @@ def measured_step(path, times=False):
             build, extrapolate, move = (float(r[k]) for k in ("build_s", "extrapolate_s", "move_s"))
             if r.get("plan_s") not in (None, "", "-1"):
                 band += float(r["plan_s"]) - T_PLAN * window  # the plan as timed
+            if r.get("pack_s") not in (None, "", "-1"):
+                band += 4 * (float(r["pack_s"]) - T_PACK * moved)  # the packing as timed
             band += 3 * extrapolate + move + (build - move) / 32  # the move holds the fourth
         else:
             band += 3 * T_EXTRAPOLATE * solved + T_REBUILD * window
@@ -219,7 +221,8 @@ def main():
         cpu = use_costs(args.costs)
         print(f"costs a cell from {args.costs} ({cpu}): t_c {1e9 * T_CELL:.1f} ns, t_g "
               f"{1e9 * T_GHOST:.1f} ns, t_e {1e9 * T_EXTRAPOLATE:.1f} ns, t_b "
-              f"{1e9 * T_REBUILD:.1f} ns, t_plan {1e9 * T_PLAN:.1f} ns; T_1 {T_1:.2f} s")
+              f"{1e9 * T_REBUILD:.1f} ns, t_plan {1e9 * T_PLAN:.1f} ns, t_pack {1e9 * T_PACK:.1f} "
+              f"ns; T_1 {T_1:.2f} s")
     if args.windows:
         shapes = {}
         print("| windows | P x Q | slowest rank: window, from others, corrected | compute | ghost | "

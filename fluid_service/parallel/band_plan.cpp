@@ -1,5 +1,6 @@
 #include "band_plan.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -38,6 +39,37 @@ std::size_t BandPlan::received() const {
   for (const std::vector<int>& r : recvs)
     n += r.size();
   return n;
+}
+
+void pack_sends(const BandPlan& plan, const thinfsi::ghost::Band& band,
+                const thinfsi::fluid::Field4& F, std::vector<double>& out) {
+  const std::vector<thinfsi::ghost::BandCell>& cells = band.cells();
+  out.resize(4 * plan.sent());
+  double* o = out.data();
+  for (const std::vector<int>& list : plan.sends)
+    for (int b : list) {
+      const std::size_t at = F.ext.idx(cells[std::size_t(b)].i, cells[std::size_t(b)].j);
+      for (int v = 0; v < 4; ++v)
+        *o++ = F[v][at];
+    }
+}
+
+void unpack_recvs(const BandPlan& plan, const thinfsi::ghost::Band& band, const double* in,
+                  thinfsi::fluid::Field4& F, std::vector<double>& outside) {
+  const std::vector<thinfsi::ghost::BandCell>& cells = band.cells();
+  outside.resize(4 * cells.size());
+  for (const std::vector<int>& list : plan.recvs)
+    for (int b : list) {
+      const thinfsi::ghost::BandCell& c = cells[std::size_t(b)];
+      if (!F.ext.stores(c.i, c.j)) {  // beyond the halo: into the band's own values
+        std::copy_n(in, 4, outside.data() + 4 * std::size_t(b));
+        in += 4;
+        continue;
+      }
+      const std::size_t at = F.ext.idx(c.i, c.j);
+      for (int v = 0; v < 4; ++v)
+        F[v][at] = *in++;
+    }
 }
 
 BandPlan make_band_plan(const thinfsi::ghost::Band& band, int rank, const BlockLayout& blocks,

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "fluid/grid.hpp"
 #include "ghost/band.hpp"
 
 namespace thinfsi::fluid_parallel {
@@ -41,6 +42,15 @@ struct BandPlan {
   std::size_t sent() const;      // band cells sent, over all peers
   std::size_t received() const;  // band cells taken
 };
+
+// The values a share sends: 4 numbers of `F` for each cell of plan.sends, peer after peer, into
+// `out` (resized).
+void pack_sends(const BandPlan& plan, const thinfsi::ghost::Band& band,
+                const thinfsi::fluid::Field4& F, std::vector<double>& out);
+// The values a share took, as pack_sends() of the peers made them, peer after peer: into `F`
+// where it stores the cell, else into `outside` (4 numbers a band cell, in band order; resized).
+void unpack_recvs(const BandPlan& plan, const thinfsi::ghost::Band& band, const double* in,
+                  thinfsi::fluid::Field4& F, std::vector<double>& outside);
 
 // `band` is rank `rank`'s, `windows` every rank's band window (its band's window(), in rank
 // order). Throws std::logic_error when a cell of the window has an owner that is not a peer

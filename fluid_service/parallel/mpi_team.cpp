@@ -203,50 +203,28 @@ const MpiTeam::Plan& MpiTeam::plan_for(const thinfsi::ghost::Band& band, int ng)
 
 void MpiTeam::share_band(const thinfsi::ghost::Band& band, thinfsi::fluid::Field4& F,
                          std::vector<double>& outside) {
-  const std::vector<thinfsi::ghost::BandCell>& cells = band.cells();
-  last_window_ = band.window(), last_cells_ = cells.size();
+  last_window_ = band.window(), last_cells_ = band.size();
   const BandPlan& plan = plan_for(band, F.ext.ng).exchange;
-  const std::vector<std::vector<int>>&sends = plan.sends, &recvs = plan.recvs;
-  const std::size_t n = plan.peers.size();
-  std::size_t total_send = 0, total_recv = 0;
-  for (std::size_t k = 0; k < n; ++k)
-    total_send += 4 * sends[k].size(), total_recv += 4 * recvs[k].size();
-  send_.resize(total_send), recv_.resize(total_recv);
+  pack_sends(plan, band, F, send_);
+  recv_.resize(4 * plan.received());
   std::vector<MPI_Request> requests;
-  requests.reserve(2 * n);
+  requests.reserve(2 * plan.peers.size());
   double *out = send_.data(), *in = recv_.data();
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!recvs[k].empty()) {
+  for (std::size_t k = 0; k < plan.peers.size(); ++k) {
+    const int peer = plan.peers[k];
+    if (const int m = int(4 * plan.recvs[k].size()); m > 0) {
       requests.emplace_back();
-      MPI_Irecv(in, int(4 * recvs[k].size()), MPI_DOUBLE, plan.peers[k], 7, comm_,
-                &requests.back());
-      in += 4 * recvs[k].size();
+      MPI_Irecv(in, m, MPI_DOUBLE, peer, 7, comm_, &requests.back());
+      in += m;
     }
-    if (sends[k].empty()) continue;
-    double* start = out;
-    for (int b : sends[k]) {
-      const std::size_t at = F.ext.idx(cells[std::size_t(b)].i, cells[std::size_t(b)].j);
-      for (int v = 0; v < 4; ++v)
-        *out++ = F[v][at];
+    if (const int m = int(4 * plan.sends[k].size()); m > 0) {
+      requests.emplace_back();
+      MPI_Isend(out, m, MPI_DOUBLE, peer, 7, comm_, &requests.back());
+      out += m;
     }
-    requests.emplace_back();
-    MPI_Isend(start, int(out - start), MPI_DOUBLE, plan.peers[k], 7, comm_, &requests.back());
   }
   wait_all(int(requests.size()), requests.data());
-  outside.resize(4 * cells.size());
-  in = recv_.data();
-  for (std::size_t k = 0; k < n; ++k)
-    for (int b : recvs[k]) {
-      const thinfsi::ghost::BandCell& c = cells[std::size_t(b)];
-      if (!F.ext.stores(c.i, c.j)) {  // beyond the halo: into the band's own values
-        std::copy_n(in, 4, outside.data() + 4 * std::size_t(b));
-        in += 4;
-        continue;
-      }
-      const std::size_t at = F.ext.idx(c.i, c.j);
-      for (int v = 0; v < 4; ++v)
-        F[v][at] = *in++;
-    }
+  unpack_recvs(plan, band, recv_.data(), F, outside);
 }
 
 bool MpiTeam::all_ok(bool ok) {

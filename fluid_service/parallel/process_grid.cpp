@@ -10,13 +10,13 @@ namespace {
 // One core's costs, from one run of bench/mpi/calibrate.py (the same as bench/mpi/cost_model.py's;
 // docs/performance.md, "Scaling"), and a cluster network's latency and bandwidth (an
 // InfiniBand-class one).
-constexpr double kCell = 24.8e-9;         // fluxes and update, a cell and a stage
-constexpr double kCorrect = 75e-9;        // a corrected residual, a cell and a stage
-constexpr double kExtrapolate = 18.6e-9;  // a band cell, each of 3 extrapolations a step
-constexpr double kRebuild = 143e-9;       // a band cell, once a step (the rod moved; bench_ghost's
+constexpr double kCell = 21.4e-9;         // fluxes and update, a cell and a stage
+constexpr double kCorrect = 64e-9;        // a corrected residual, a cell and a stage
+constexpr double kExtrapolate = 15.1e-9;  // a band cell, each of 3 extrapolations a step
+constexpr double kRebuild = 103e-9;       // a band cell, once a step (the rod moved; bench_ghost's
                                           // BM_BandBuild, a move_rod, with its extrapolation)
-constexpr double kPlan = 12e-9;           // a window cell, the band exchange's plan, once a move
-constexpr double kPack = 5e-9;            // a band cell sent or taken, each of 4 shares a step
+constexpr double kPlan = 8.5e-9;          // a window cell, the band exchange's plan, once a move
+constexpr double kPack = 1.9e-9;          // a band cell sent or taken, each of 4 shares a step
 constexpr double kAlpha = 2e-6, kBeta = 12.5e9;
 constexpr double kBandCells = 4;  // ghost::GhostOptions::band_cells
 
