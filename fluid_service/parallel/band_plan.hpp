@@ -4,6 +4,7 @@
 // of every rank of a process grid on one core.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "fluid/grid.hpp"
