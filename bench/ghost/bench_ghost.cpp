@@ -4,7 +4,8 @@
 //   BM_StepPlain        one RK2 step without the hook
 //   BM_StepGhost        one RK2 step with the hook; band_share = hook time / step time
 //   BM_BandBuild        narrow band + causal order + stencil flags (once per rod position)
-//   BM_Extrapolate      gather + extrapolation of both sides + eq. (23) (twice per step)
+//   BM_Extrapolate      gather + extrapolation of both sides + eq. (23) (3 a step, one in the move)
+//   BM_Regather         a gather that brings the last one's bits (a step's first stage): no sweep
 //   BM_GhostFluxes      residual of the cells next to the rod (twice per step)
 #include <benchmark/benchmark.h>
 
@@ -93,14 +94,33 @@ void BM_BandBuild(benchmark::State& st) {
 }
 BENCHMARK(BM_BandBuild)->Unit(benchmark::kMicrosecond);
 
+// Two fields that differ in one band cell's pressure by a part in 10^12, taken in turn, so that
+// each gather brings new bits and is extrapolated (the same W again is not: BM_Regather).
 void BM_Extrapolate(benchmark::State& st) {
   Case c = make_case();
   thinfsi::ghost::GhostFluid gf(*c.solver, c.rod);
   const thinfsi::fluid::Field4 W = primitives(*c.solver);
+  thinfsi::fluid::Field4 W2 = W;
+  const thinfsi::ghost::BandCell& cell = gf.band().cells()[0];
+  W2[3][W2.ext.idx(cell.i, cell.j)] *= 1 + 1e-12;
+  bool second = false;
+  for (auto _ : st) {
+    gf.before_fluxes(c.solver->grid(), second ? W2 : W);
+    second = !second;
+  }
+}
+BENCHMARK(BM_Extrapolate)->Unit(benchmark::kMicrosecond);
+
+// A step's first stage after the refresh: the gather of the same bits, then no extrapolation.
+void BM_Regather(benchmark::State& st) {
+  Case c = make_case();
+  thinfsi::ghost::GhostFluid gf(*c.solver, c.rod);
+  const thinfsi::fluid::Field4 W = primitives(*c.solver);
+  gf.before_fluxes(c.solver->grid(), W);
   for (auto _ : st)
     gf.before_fluxes(c.solver->grid(), W);
 }
-BENCHMARK(BM_Extrapolate)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Regather)->Unit(benchmark::kMicrosecond);
 
 void BM_GhostFluxes(benchmark::State& st) {
   Case c = make_case();

@@ -19,9 +19,10 @@
 // rank only. Then its band exchange each stage (fluid_parallel::make_band_plan, as
 // MpiTeam::share_band makes it): the ranks it sends band cells to or takes them from, the cells it
 // sends (one for each window that holds it) and takes, the CPU seconds of making that plan
-// (once a move) and of a share's packing and unpacking (four a step); all -1 with --rank (the other
-// ranks' windows are not built). The rod file's comment lines follow the first line, each after "#
-// rod file: ". Exit 2 on bad input.
+// (once a move) and of a share's packing and unpacking (four a step), all -1 with --rank (the other
+// ranks' windows are not built); last, the CPU seconds of a refresh that brings the last one's
+// bits (a step's first stage: a gather, no extrapolation). The rod file's comment lines follow the
+// first line, each after "# rod file: ". Exit 2 on bad input.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -174,7 +175,7 @@ int main(int argc, char** argv) {
     std::printf("# rod file: %s\n", note.c_str() + 1 + (note.size() > 1 && note[1] == ' '));
   std::printf(
       "rank,i0,i1,j0,j1,window_cells,not_stored,corrected,extrapolated,build_s,extrapolate_s,"
-      "move_s,peers,sent,received,plan_s,pack_s\n");
+      "move_s,peers,sent,received,plan_s,pack_s,regather_s\n");
   // Each rank's line waits for the others' windows: its exchange plan (MpiTeam::share_band) needs
   // them. A rank the rod's band does not reach keeps an empty window here (its band has no cell).
   struct Line {
@@ -182,6 +183,7 @@ int main(int argc, char** argv) {
     thinfsi::ghost::Band band;
     fl::Extent block;
     std::string text;
+    double regather;
   };
   std::vector<Line> lines;
   std::vector<thinfsi::ghost::CellBox> windows(std::size_t(a.p) * std::size_t(a.q));
@@ -212,7 +214,22 @@ int main(int argc, char** argv) {
           values[4 * k] = 1.0, values[4 * k + 1] = 0.5, values[4 * k + 3] = 2.5 + 0.125;
       };
       share();
-      const double extrapolate = seconds_of(a.repeats, [&] { ghost->refresh(solver.state()); });
+      // An extrapolation: two flows that differ in one band cell by a part in 10^12, in turn, so
+      // that each refresh brings new bits; a regather: the same flow again (a step's first
+      // stage), which extrapolates nothing.
+      fl::Field4 other = solver.state();
+      for (const thinfsi::ghost::BandCell& c : band.cells())
+        if (block.stores(c.i, c.j)) {
+          other[3][other.ext.idx(c.i, c.j)] *= 1 + 1e-12;
+          break;
+        }
+      bool second = false;
+      const double extrapolate = seconds_of(a.repeats, [&] {
+        ghost->refresh(second ? other : solver.state());
+        second = !second;
+      });
+      ghost->refresh(solver.state());
+      const double regather = seconds_of(a.repeats, [&] { ghost->refresh(solver.state()); });
       // A step's move: the rod a third of a cell to the right and back, each move timed.
       Rod moved = rod;
       for (Vec2& v : moved.points)
@@ -230,12 +247,12 @@ int main(int argc, char** argv) {
                     bq * a.p + bp, i0, i1, j0, j1, band.size(), outside, ghost->corrected_cells(),
                     ghost->extrapolated_cells(), build, extrapolate, move);
       windows[std::size_t(bq * a.p + bp)] = band.window();
-      lines.push_back({bq * a.p + bp, band, block, text});
+      lines.push_back({bq * a.p + bp, band, block, text, regather});
     }
   const thinfsi::fluid_parallel::BlockLayout blocks(cols, rows);
   for (const Line& l : lines) {
     if (a.only >= 0) {  // the other ranks' windows were not built
-      std::printf("%s,-1,-1,-1,-1,-1\n", l.text.c_str());
+      std::printf("%s,-1,-1,-1,-1,-1,%.3e\n", l.text.c_str(), l.regather);
       continue;
     }
     thinfsi::fluid_parallel::BandPlan plan;
@@ -252,8 +269,8 @@ int main(int argc, char** argv) {
       thinfsi::fluid_parallel::pack_sends(plan, l.band, field, out);
       thinfsi::fluid_parallel::unpack_recvs(plan, l.band, in.data(), field, outside);
     });
-    std::printf("%s,%zu,%zu,%zu,%.3e,%.3e\n", l.text.c_str(), peers, plan.sent(), plan.received(),
-                made, packed);
+    std::printf("%s,%zu,%zu,%zu,%.3e,%.3e,%.3e\n", l.text.c_str(), peers, plan.sent(),
+                plan.received(), made, packed, l.regather);
   }
   return 0;
 }

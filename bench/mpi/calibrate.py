@@ -2,7 +2,7 @@
 """The cost model's costs a cell (bench/mpi/cost_model.py, fluid_service/parallel/process_grid.cpp),
 measured now on this machine, one thread, in one go: the fluxes and update of a cell and stage
 (bench_fluid's Roe step on the 400 x 400 four-quadrant problem), the ghost fluid's corrected
-residual, extrapolation and rebuild (bench_ghost on the 340 x 200 plate: 804 corrected cells,
+residual, extrapolation, regather and rebuild (bench_ghost on the 340 x 200 plate: 804 corrected cells,
 1844 band cells) and the plan of a band window's exchange (bench_band_windows: the paper's rod at
 20 degrees on 2 x 512 blocks of the 10^8-cell grid, the median rank's, a window cell), and the
 packing of a share's cells (the same ranks, a cell sent or taken). A VM's speed drifts by tens of percent within minutes, so the model's parts
@@ -11,7 +11,7 @@ are only consistent when they come from one such run (docs/performance.md, "Scal
     bench/mpi/calibrate.py [--build DIR] > costs.json      # then cost_model.py --costs costs.json
 
 Run it pinned as the other measurements are (taskset -c 1 ...). Prints JSON: the CPU, t_cell,
-t_ghost, t_extrapolate, t_rebuild, t_plan and t_pack in seconds. Exit 2 when a benchmark is missing or fails.
+t_ghost, t_extrapolate, t_regather, t_rebuild, t_plan and t_pack in seconds. Exit 2 when a benchmark is missing or fails.
 """
 import argparse
 import csv
@@ -39,7 +39,7 @@ def main():
     args = parser.parse_args()
     fluid = run(os.path.join(args.build, "bin", "bench_fluid"), "^roe/n:400/threads:1")
     ghost = run(os.path.join(args.build, "bin", "bench_ghost"),
-                "BM_StepGhost|BM_BandBuild|BM_Extrapolate|BM_GhostFluxes")
+                "BM_StepGhost|BM_BandBuild|BM_Extrapolate|BM_Regather|BM_GhostFluxes")
     roe = next(b for b in fluid["benchmarks"] if b["name"].startswith("roe/n:400/threads:1"))
     per = {b["name"]: b for b in ghost["benchmarks"]}
     unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
@@ -68,6 +68,7 @@ def main():
         "t_cell": 1.0 / (2.0 * roe["cell_updates_per_s"]),
         "t_ghost": seconds("BM_GhostFluxes") / corrected,  # a corrected cell and stage
         "t_extrapolate": seconds("BM_Extrapolate") / band,  # a band cell, each extrapolation
+        "t_regather": seconds("BM_Regather") / band,  # a band cell, a step's first stage
         "t_rebuild": seconds("BM_BandBuild") / band,  # a band cell, each move (with its own)
         "t_plan": plans[len(plans) // 2],  # a window cell, each move: the median rank's
         "t_pack": packs[len(packs) // 2],  # a cell sent or taken, each share: the median's

@@ -30,9 +30,10 @@ BAND_CELLS = 4  # ghost::GhostOptions::band_cells
 # One core's costs, all from one run of bench/mpi/calibrate.py (the same as process_grid.cpp's;
 # --costs FILE takes another run's): the fluxes and update of a cell and stage, a corrected
 # residual a cell and stage, an extrapolation and a rebuild a band cell; packing a band cell.
-T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD = 21.4e-9, 64e-9, 15.1e-9, 103e-9
-T_PLAN = 8.5e-9  # a band exchange's plan, a window cell, once a move (calibrate.py)
-T_PACK = 1.9e-9  # a band cell sent or taken, each share (packed or unpacked; calibrate.py)
+T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD = 22.7e-9, 66e-9, 15.9e-9, 110e-9
+T_REGATHER = 7.5e-9  # a band cell, a step's first stage: the gather, no extrapolation
+T_PLAN = 8.8e-9  # a band exchange's plan, a window cell, once a move (calibrate.py)
+T_PACK = 1.8e-9  # a band cell sent or taken, each share (packed or unpacked; calibrate.py)
 
 
 def share_parts(n, peers, moved, window):
@@ -49,7 +50,7 @@ def one_core_step():
     """T_1: the step of the whole grid on one core, its band and corrected cells included."""
     cells = (THICKNESS + 2 * BAND_CELLS) * ROD_LENGTH
     return (2 * T_CELL * NX * NY + 2 * T_GHOST * 0.64 * cells +
-            (3 * T_EXTRAPOLATE + T_REBUILD) * cells)
+            (2 * T_EXTRAPOLATE + T_REGATHER + T_REBUILD) * cells)
 
 
 T_1 = one_core_step()
@@ -57,12 +58,13 @@ T_1 = one_core_step()
 
 def use_costs(path):
     """The costs a cell of a calibrate.py run, and T_1 from them."""
-    global T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD, T_PLAN, T_PACK, T_1
+    global T_CELL, T_GHOST, T_EXTRAPOLATE, T_REGATHER, T_REBUILD, T_PLAN, T_PACK, T_1
     try:
         with open(path) as f:
             c = json.load(f)
         T_CELL, T_GHOST = float(c["t_cell"]), float(c["t_ghost"])
         T_EXTRAPOLATE, T_REBUILD = float(c["t_extrapolate"]), float(c["t_rebuild"])
+        T_REGATHER = float(c["t_regather"])
         T_PLAN, T_PACK = float(c["t_plan"]), float(c["t_pack"])
     except (OSError, ValueError, KeyError) as e:
         sys.exit(f"cost_model: --costs {path}: {e} (make it with bench/mpi/calibrate.py)")
@@ -92,7 +94,7 @@ def step(p, q, whole_band=False, angle=0.0):
     ghost = 2 * T_GHOST * corrected / crossed
     if whole_band:  # every rank: an allgather of the band, the whole band extrapolated, rebuilt
         band = 4 * (ALPHA * math.log2(n) + 32 * cells / BETA + T_PACK * cells)
-        band += 3 * T_EXTRAPOLATE * cells + T_REBUILD * cells  # (and the rebuild's own)
+        band += (2 * T_EXTRAPOLATE + T_REGATHER + T_REBUILD) * cells  # (and the rebuild's own)
         peers = shared = window = 0  # (no windows)
     else:  # the window: the rod's part in the block and a margin at each end (process_grid.cpp)
         radius = 0.5 * THICKNESS + BAND_CELLS
@@ -102,9 +104,10 @@ def step(p, q, whole_band=False, angle=0.0):
         # the margin's cells, taken from the neighbours and as many sent to them, up to 8 of them
         shared = min(cells, across * 2 * margin)
         band = share_parts(n, 8, 2 * shared, window)
-        # three extrapolations beside the rebuild's own (T_REBUILD is a move_rod, which
-        # extrapolates the flow after the step at the old place)
-        band += (3 * T_EXTRAPOLATE + T_REBUILD) * window
+        # beside the rebuild's own extrapolation (T_REBUILD is a move_rod, which extrapolates the
+        # flow after the step at the old place): after the move and at the second stage, and the
+        # first stage's gather, which brings the bits of the one after the move
+        band += (2 * T_EXTRAPOLATE + T_REGATHER + T_REBUILD) * window
     parts = dict(compute=compute, ghost=ghost, halo=halo, band=band, sums=sums, other=other)
     total = sum(parts.values())
     return parts, total, T_1 / (n * total)
@@ -143,9 +146,10 @@ def measured_step(path, times=False):
                 band += float(r["plan_s"]) - T_PLAN * window  # the plan as timed
             if r.get("pack_s") not in (None, "", "-1"):
                 band += 4 * (float(r["pack_s"]) - T_PACK * moved)  # the packing as timed
-            band += 3 * extrapolate + move + (build - move) / 32  # the move holds the fourth
+            regather = float(r["regather_s"]) if r.get("regather_s") else extrapolate
+            band += 2 * extrapolate + regather + move + (build - move) / 32  # (the move: a third)
         else:
-            band += 3 * T_EXTRAPOLATE * solved + T_REBUILD * window
+            band += 2 * T_EXTRAPOLATE * solved + T_REGATHER * window + T_REBUILD * window
         parts = dict(compute=compute, ghost=2 * T_GHOST * corrected, halo=halo, band=band,
                      sums=sums, other=other)
         if worst is None or sum(parts.values()) > sum(worst[0].values()):
@@ -221,7 +225,7 @@ def main():
         cpu = use_costs(args.costs)
         print(f"costs a cell from {args.costs} ({cpu}): t_c {1e9 * T_CELL:.1f} ns, t_g "
               f"{1e9 * T_GHOST:.1f} ns, t_e {1e9 * T_EXTRAPOLATE:.1f} ns, t_b "
-              f"{1e9 * T_REBUILD:.1f} ns, t_plan {1e9 * T_PLAN:.1f} ns, t_pack {1e9 * T_PACK:.1f} "
+              f"{1e9 * T_REBUILD:.1f} ns, t_regather {1e9 * T_REGATHER:.1f} ns, t_plan {1e9 * T_PLAN:.1f} ns, t_pack {1e9 * T_PACK:.1f} "
               f"ns; T_1 {T_1:.2f} s")
     if args.windows:
         shapes = {}

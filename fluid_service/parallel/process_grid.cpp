@@ -10,13 +10,14 @@ namespace {
 // One core's costs, from one run of bench/mpi/calibrate.py (the same as bench/mpi/cost_model.py's;
 // docs/performance.md, "Scaling"), and a cluster network's latency and bandwidth (an
 // InfiniBand-class one).
-constexpr double kCell = 21.4e-9;         // fluxes and update, a cell and a stage
-constexpr double kCorrect = 64e-9;        // a corrected residual, a cell and a stage
-constexpr double kExtrapolate = 15.1e-9;  // a band cell, each of 3 extrapolations a step
-constexpr double kRebuild = 103e-9;       // a band cell, once a step (the rod moved; bench_ghost's
+constexpr double kCell = 22.7e-9;         // fluxes and update, a cell and a stage
+constexpr double kCorrect = 66e-9;        // a corrected residual, a cell and a stage
+constexpr double kExtrapolate = 15.9e-9;  // a band cell, each of 2 extrapolations a step
+constexpr double kRegather = 7.5e-9;      // a band cell, a step's first stage (no extrapolation)
+constexpr double kRebuild = 110e-9;       // a band cell, once a step (the rod moved; bench_ghost's
                                           // BM_BandBuild, a move_rod, with its extrapolation)
-constexpr double kPlan = 8.5e-9;          // a window cell, the band exchange's plan, once a move
-constexpr double kPack = 1.9e-9;          // a band cell sent or taken, each of 4 shares a step
+constexpr double kPlan = 8.8e-9;          // a window cell, the band exchange's plan, once a move
+constexpr double kPack = 1.8e-9;          // a band cell sent or taken, each of 4 shares a step
 constexpr double kAlpha = 2e-6, kBeta = 12.5e9;
 constexpr double kBandCells = 4;  // ghost::GhostOptions::band_cells
 
@@ -47,13 +48,14 @@ double model_step_seconds(int p, int q, int nx, int ny, const RodCells& rod) {
     ghost = 2 * kCorrect * corrected / crossed;
     // four shares a step (two stages, after the step, after the move) with the neighbours
     // (the margin's cells taken from up to 8 of them and as many sent), and once a move the
-    // windows' allgather and the exchange's plan (MpiTeam::share_band); three extrapolations
-    // beside the rebuild's own (the flow after the step at the old position, in the move):
-    // after the move and at each stage
+    // windows' allgather and the exchange's plan (MpiTeam::share_band); two extrapolations
+    // beside the rebuild's own (the flow after the step at the old position, in the move), after
+    // the move and at the second stage, and the first stage's gather of the same bits as the
+    // one after the move (GhostFluid::extrapolate_gathered)
     if (n > 1)
       band = 4 * (8 * kAlpha + 32 * 2 * shared / kBeta + kPack * 2 * shared) +
              kAlpha * std::log2(n) + 16 * n / kBeta + kPlan * window;
-    band += (3 * kExtrapolate + kRebuild) * window;
+    band += (2 * kExtrapolate + kRegather + kRebuild) * window;
   }
   return compute + halo + sums + other + ghost + band;
 }

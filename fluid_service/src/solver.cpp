@@ -39,13 +39,13 @@ void resize(Row4& r, int n) {
 }
 
 // The primitives of `len` cells from a conserved row: W = (rho, u, v, p), p from rho E; one
-// division a cell (1/rho).
+// division a cell (1/rho): stage_primitive() of each cell.
 void to_primitive_row(const double* r, const double* mu, const double* mv, const double* E,
                       double* wr, double* wu, double* wv, double* wp, int len, double g1) {
 #pragma omp simd
   for (int i = 0; i < len; ++i) {
-    const double ir = 1.0 / r[i], u = mu[i] * ir, v = mv[i] * ir;
-    wr[i] = r[i], wu[i] = u, wv[i] = v, wp[i] = g1 * (E[i] - 0.5 * r[i] * (u * u + v * v));
+    const Primitive w = stage_primitive({r[i], mu[i], mv[i], E[i]}, g1);
+    wr[i] = w.rho, wu[i] = w.u, wv[i] = w.v, wp[i] = w.p;
   }
 }
 

@@ -2,10 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <numbers>
 
+#include "fluid/boundary.hpp"
 #include "fluid/solver.hpp"
 #include "ghost/ghost_fluid.hpp"
 
@@ -144,6 +146,44 @@ TEST(Extrapolation, PressureSamplesSeeOnlyTheirOwnSide) {
     EXPECT_DOUBLE_EQ(fp.p_plus, 3.0);
     EXPECT_DOUBLE_EQ(fp.p_minus, 0.5);
   }
+}
+
+// A step's first stage gathers the stage_primitive() of the U that refresh() extrapolated from,
+// on the same band: its ghost values stand, and no extrapolation is done; the second stage's
+// flow differs and is extrapolated. The ghost values the first stage uses are those an
+// extrapolation from its W gives, bit for bit (checked against a second ghost fluid made to
+// extrapolate from that W).
+TEST(Extrapolation, TheFirstStageOfAStepAfterARefreshReusesItsGhostValues) {
+  thinfsi::ghost::Rod rod = spanning_rod();
+  rod.velocity = {{0.1, -0.2}, {0.1, -0.2}};
+  Case s = make(40, rod);
+  s.solver->set_initial([](double x, double y) {
+    return thinfsi::fluid::Primitive{1 + 0.2 * std::sin(6 * x), 0.3 * std::cos(5 * y),
+                                     0.1 * std::sin(7 * y), 1 + 0.3 * std::cos(4 * x + 3 * y)};
+  });
+  thinfsi::ghost::GhostFluid gf(*s.solver, rod);
+  s.solver->set_stage_hook(&gf);
+  // the halo as the boundaries make it, as the fluid service has it before it refreshes
+  thinfsi::fluid::fill_halo(s.solver->boundaries(), s.solver->gas(), s.solver->state());
+  gf.refresh(s.solver->state());
+  EXPECT_EQ(gf.timers().solved, 1);
+  // What the first stage's ghosts must be: an extrapolation from the stage's W, done apart.
+  thinfsi::ghost::GhostFluid apart(*s.solver, rod);
+  std::vector<thinfsi::fluid::Primitive> w(apart.band().size());
+  const double g1 = s.solver->gas().gamma - 1;
+  for (std::size_t b = 0; b < w.size(); ++b) {
+    const thinfsi::ghost::BandCell& c = apart.band().cells()[b];
+    w[b] = thinfsi::fluid::stage_primitive(s.solver->state().cons(c.i, c.j), g1);
+  }
+  apart.extrapolate_from(w);
+  for (std::size_t b = 0; b < w.size(); ++b)
+    for (int side : {1, -1}) {
+      const thinfsi::fluid::Primitive a = gf.ghost(b, side), e = apart.ghost(b, side);
+      EXPECT_EQ(std::memcmp(&a, &e, sizeof a), 0) << "cell " << b << " side " << side;
+    }
+  s.solver->step(0.2 * s.solver->stable_dt());
+  EXPECT_EQ(gf.timers().stages, 2);
+  EXPECT_EQ(gf.timers().solved, 2) << "the first stage extrapolated again, or the second did not";
 }
 
 // The force integrates (p_minus - p_plus) n over a plate with tips, each face seeing its side.

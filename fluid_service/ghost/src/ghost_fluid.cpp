@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 namespace thinfsi::ghost {
@@ -72,6 +73,7 @@ void GhostFluid::rebuild() {
   // a block's window, its closure's: keep_closure()), so these are only sized here, not cleared;
   // order 1 never writes the normal derivatives (zero), order 2 starts them from zero.
   real_.resize(n), gplus_.resize(n), gminus_.resize(n);
+  solved_for_ = 0;  // no ghost values yet on this band
   if (options_.order == 2)
     dplus_.assign(n, {}), dminus_.assign(n, {});
   else
@@ -254,6 +256,24 @@ void GhostFluid::extrapolate_from(const std::vector<Primitive>& real) {
   real_ = real;
   extrapolate(1);
   extrapolate(-1);
+  solved_for_ = 0;  // (not from a gather)
+}
+
+// The ghost values are a function of the band (its build: Band::generation, the rod and its
+// velocities with it) and of the real values alone, so when a gather brings the same bits as
+// those of the last extrapolation on the same band, its values stand. That is so at each step's
+// first stage, whose W is the stage_primitive() of the U that the refresh after the move
+// extrapolated from: one extrapolation a step fewer, the same bits.
+void GhostFluid::extrapolate_gathered() {
+  const std::size_t n = band_.size();
+  if (solved_for_ == band_.generation() && real_.size() == n &&
+      std::memcmp(gathered_.data(), real_.data(), n * sizeof(Primitive)) == 0)
+    return;
+  real_.swap(gathered_);
+  extrapolate(1);
+  extrapolate(-1);
+  solved_for_ = band_.generation();
+  ++timers_.solved;
 }
 
 std::array<double, 4> GhostFluid::field_value(const thinfsi::fluid::Field4& F,
@@ -275,25 +295,25 @@ void GhostFluid::before_fluxes(const thinfsi::fluid::Grid& grid, const thinfsi::
   (void)grid;
   const auto t0 = Clock::now();
   const auto& cells = band_.cells();
+  gathered_.resize(cells.size());
   for (std::size_t b = 0; b < cells.size(); ++b) {
     const std::array<double, 4> w = field_value(W, b);
-    real_[b] = {w[0], w[1], w[2], w[3]};
+    gathered_[b] = {w[0], w[1], w[2], w[3]};
   }
-  extrapolate(1);
-  extrapolate(-1);
+  extrapolate_gathered();
   timers_.extrapolate += seconds_since(t0);
   ++timers_.stages;
 }
 
 void GhostFluid::refresh(const thinfsi::fluid::Field4& U) {
   const auto& cells = band_.cells();
-  const thinfsi::fluid::Gas& gas = solver_.gas();
+  const double g1 = solver_.gas().gamma - 1;  // (as the solver's stages have it)
+  gathered_.resize(cells.size());
   for (std::size_t b = 0; b < cells.size(); ++b) {
     const std::array<double, 4> q = field_value(U, b);
-    real_[b] = thinfsi::fluid::to_primitive({q[0], q[1], q[2], q[3]}, gas);
+    gathered_[b] = thinfsi::fluid::stage_primitive({q[0], q[1], q[2], q[3]}, g1);
   }
-  extrapolate(1);
-  extrapolate(-1);
+  extrapolate_gathered();
 }
 
 void GhostFluid::correct_residual(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Field4& W,

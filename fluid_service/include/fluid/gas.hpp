@@ -49,6 +49,14 @@ inline Primitive to_primitive(const Conserved& q, const Gas& gas) {
   return {q.rho, u, v, (gas.gamma - 1) * (q.E - 0.5 * q.rho * (u * u + v * v))};
 }
 
+// The primitives as the solver's stages make them (one division, 1 / rho, where to_primitive
+// divides twice; solver.cpp's to_primitive_row, the same bits): what the ghost fluid extrapolates
+// from, so that its extrapolation from U and a stage's from the W of the same U agree bit for bit.
+inline Primitive stage_primitive(const Conserved& q, double gamma_minus_1) {
+  const double ir = 1.0 / q.rho, u = q.mu * ir, v = q.mv * ir;
+  return {q.rho, u, v, gamma_minus_1 * (q.E - 0.5 * q.rho * (u * u + v * v))};
+}
+
 // Physical flux in the normal (x) direction: F = (rho u, rho u^2 + p, rho u v, (rho E + p) u).
 inline Conserved physical_flux(const Primitive& w, const Gas& gas) {
   const double E = w.p / (gas.gamma - 1) + 0.5 * w.rho * (w.u * w.u + w.v * w.v);

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -72,6 +73,7 @@ struct FacePressures {
 struct GhostTimers {
   double build = 0, extrapolate = 0, fluxes = 0;
   long stages = 0;
+  long solved = 0;  // extrapolations done (a gather that brings the last one's bits does none)
 };
 
 class GhostFluid final : public thinfsi::fluid::StageHook {
@@ -191,6 +193,9 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
                                std::vector<thinfsi::fluid::Primitive>& d);
   thinfsi::fluid::Primitive real_gradient(std::size_t b, int s, int dir) const;
   void extrapolate(int s);  // the chosen order into gplus_ or gminus_
+  // Both sides from gathered_, unless it holds the bits real_ held for the ghost values there
+  // now (on the same band): then they stand (ghost_fluid.cpp).
+  void extrapolate_gathered();
   bool real_on(std::size_t b, int s) const {
     const BandCell& c = band_.cells()[b];
     return c.sign == s && !c.covered();
@@ -202,6 +207,8 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   // Band cell b's four values from the field, or from outside_ where the field does not store it.
   std::array<double, 4> field_value(const thinfsi::fluid::Field4& F, std::size_t b) const;
   std::vector<thinfsi::fluid::Primitive> real_, gplus_, gminus_, dplus_, dminus_;
+  std::vector<thinfsi::fluid::Primitive> gathered_;  // a gather's real values, before the test
+  std::uint64_t solved_for_ = 0;  // the band build the ghost values are of (0: none)
   std::vector<double> outside_;
   std::vector<double> arc_before_;  // order 2: the arc length before each segment
   std::vector<Upwind> order_plus_, order_minus_;
