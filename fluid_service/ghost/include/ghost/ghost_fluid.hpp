@@ -2,7 +2,9 @@
 // as a thinfsi::fluid::StageHook. Each RK stage:
 //   before_fluxes:    gather the real (rho, u, v, p) of the band cells; extrapolate each side
 //                     across the rod (eq. 22) into a sparse ghost store; reconstruct the ghost
-//                     velocities (eq. 23) with the rod's velocity at the closest point.
+//                     velocities (eq. 23) with the rod's velocity at the closest point. (A
+//                     gather of the last extrapolation's bits on the same band keeps its values:
+//                     a step's first stage after refresh().)
 //   correct_residual: recompute the residual of the cells whose stencil (i-2..i+2, j-2..j+2)
 //                     holds a covered cell or a cell across the rod, with that cell's ghost value
 //                     for the own side; the residual of covered cells is zero.
