@@ -267,8 +267,8 @@ void GhostFluid::extrapolate_from(const std::vector<Primitive>& real) {
 void GhostFluid::extrapolate_gathered() {
   const std::size_t n = band_.size();
   if (solved_for_ == band_.generation() && real_.size() == n &&
-      std::memcmp(gathered_.data(), real_.data(), n * sizeof(Primitive)) == 0)
-    return;
+      (n == 0 || std::memcmp(gathered_.data(), real_.data(), n * sizeof(Primitive)) == 0))
+    return;  // (an empty band's vectors may have no storage: memcmp takes no null pointer)
   real_.swap(gathered_);
   extrapolate(1);
   extrapolate(-1);
