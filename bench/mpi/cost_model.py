@@ -36,14 +36,21 @@ T_PLAN = 8.8e-9  # a band exchange's plan, a window cell, once a move (calibrate
 T_PACK = 1.8e-9  # a band cell sent or taken, each share (packed or unpacked; calibrate.py)
 
 
-def share_parts(n, peers, moved, window):
+def share_parts(n, peers, moved, plan, pack):
     """A step's band exchange on a rank of N: four shares (after the move, at each stage, after
-    the step) of the band cells it sends and takes (`moved`, both ways) with `peers` ranks, and
-    once a move the windows' allgather and the plan (MpiTeam::share_band)."""
+    the step) of the band cells it sends and takes (`moved`, both ways) with `peers` ranks, each
+    packed and unpacked in `pack` seconds, and once a move the windows' allgather and the plan,
+    `plan` seconds (MpiTeam::share_band)."""
     if n == 1:
         return 0.0
-    shares = 4 * (peers * ALPHA + 32 * moved / BETA + T_PACK * moved)
-    return shares + ALPHA * math.log2(n) + 16 * n / BETA + T_PLAN * window
+    shares = 4 * (peers * ALPHA + 32 * moved / BETA + pack)
+    return shares + ALPHA * math.log2(n) + 16 * n / BETA + plan
+
+
+def timed(row, key):
+    """A bench_band_windows time, or None where the CSV has none (older, or --rank: -1)."""
+    value = row.get(key)
+    return None if value in (None, "", "-1") else float(value)
 
 
 def one_core_step():
@@ -95,7 +102,6 @@ def step(p, q, whole_band=False, angle=0.0):
     if whole_band:  # every rank: an allgather of the band, the whole band extrapolated, rebuilt
         band = 4 * (ALPHA * math.log2(n) + 32 * cells / BETA + T_PACK * cells)
         band += (2 * T_EXTRAPOLATE + T_REGATHER + T_REBUILD) * cells  # (and the rebuild's own)
-        peers = shared = window = 0  # (no windows)
     else:  # the window: the rod's part in the block and a margin at each end (process_grid.cpp)
         radius = 0.5 * THICKNESS + BAND_CELLS
         chain = 2 * radius / math.sin(math.radians(angle)) if angle > 0 else 0.0
@@ -103,7 +109,7 @@ def step(p, q, whole_band=False, angle=0.0):
         window = min(cells, across * (ROD_LENGTH / crossed + 2 * margin))
         # the margin's cells, taken from the neighbours and as many sent to them, up to 8 of them
         shared = min(cells, across * 2 * margin)
-        band = share_parts(n, 8, 2 * shared, window)
+        band = share_parts(n, 8, 2 * shared, T_PLAN * window, T_PACK * 2 * shared)
         # beside the rebuild's own extrapolation (T_REBUILD is a move_rod, which extrapolates the
         # flow after the step at the old place): after the move and at the second stage, and the
         # first stage's gather, which brings the bits of the one after the move
@@ -139,14 +145,13 @@ def measured_step(path, times=False):
             peers, moved = int(r["peers"]), int(r["sent"]) + int(r["received"])
         else:
             peers, moved = 8, 2 * shared
-        band = share_parts(p * q, peers, moved, window)
+        plan, pack = T_PLAN * window, T_PACK * moved
+        if times:  # the plan and the packing as timed, where the CSV has them
+            plan, pack = timed(r, "plan_s") or plan, timed(r, "pack_s") or pack
+        band = share_parts(p * q, peers, moved, plan, pack)
         if times:
             build, extrapolate, move = (float(r[k]) for k in ("build_s", "extrapolate_s", "move_s"))
-            if r.get("plan_s") not in (None, "", "-1"):
-                band += float(r["plan_s"]) - T_PLAN * window  # the plan as timed
-            if r.get("pack_s") not in (None, "", "-1"):
-                band += 4 * (float(r["pack_s"]) - T_PACK * moved)  # the packing as timed
-            regather = float(r["regather_s"]) if r.get("regather_s") else extrapolate
+            regather = timed(r, "regather_s") or extrapolate
             band += 2 * extrapolate + regather + move + (build - move) / 32  # (the move: a third)
         else:
             band += 2 * T_EXTRAPOLATE * solved + T_REGATHER * window + T_REBUILD * window
@@ -158,6 +163,7 @@ def measured_step(path, times=False):
         worst = (dict(compute=compute, ghost=0, halo=halo, band=0, sums=sums, other=other), None)
     total = sum(worst[0].values())
     return (p, q), worst, total, T_1 / (p * q * total)
+
 
 def step_of(path):
     """The step of the run whose rod shape a bench_band_windows output took ("# t = T, step N" of
@@ -224,9 +230,9 @@ def main():
     if args.costs:
         cpu = use_costs(args.costs)
         print(f"costs a cell from {args.costs} ({cpu}): t_c {1e9 * T_CELL:.1f} ns, t_g "
-              f"{1e9 * T_GHOST:.1f} ns, t_e {1e9 * T_EXTRAPOLATE:.1f} ns, t_b "
-              f"{1e9 * T_REBUILD:.1f} ns, t_regather {1e9 * T_REGATHER:.1f} ns, t_plan {1e9 * T_PLAN:.1f} ns, t_pack {1e9 * T_PACK:.1f} "
-              f"ns; T_1 {T_1:.2f} s")
+              f"{1e9 * T_GHOST:.1f} ns, t_e {1e9 * T_EXTRAPOLATE:.1f} ns, t_regather "
+              f"{1e9 * T_REGATHER:.1f} ns, t_b {1e9 * T_REBUILD:.1f} ns, t_plan "
+              f"{1e9 * T_PLAN:.1f} ns, t_pack {1e9 * T_PACK:.1f} ns; T_1 {T_1:.2f} s")
     if args.windows:
         shapes = {}
         print("| windows | P x Q | slowest rank: window, from others, corrected | compute | ghost | "

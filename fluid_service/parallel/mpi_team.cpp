@@ -188,16 +188,14 @@ const MpiTeam::Plan& MpiTeam::plan_for(const thinfsi::ghost::Band& band, int ng)
   }
   const thinfsi::ghost::CellBox& mine = band.window();
   const int box[4] = {mine.i0, mine.i1, mine.j0, mine.j1};
-  all_windows_.resize(4 * std::size_t(size_));
+  std::vector<int> all(4 * std::size_t(size_));
   MPI_Request gather;
-  MPI_Iallgather(box, 4, MPI_INT, all_windows_.data(), 4, MPI_INT, comm_, &gather);
+  MPI_Iallgather(box, 4, MPI_INT, all.data(), 4, MPI_INT, comm_, &gather);
   wait_all(1, &gather);
-  windows_.resize(std::size_t(size_));
-  for (std::size_t r = 0; r < windows_.size(); ++r) {
-    const int* b = all_windows_.data() + 4 * r;
-    windows_[r] = {b[0], b[1], b[2], b[3]};
-  }
-  plans_.push_back({&band, band.generation(), make_band_plan(band, rank_, *blocks_, ng, windows_)});
+  std::vector<thinfsi::ghost::CellBox> windows(static_cast<std::size_t>(size_));
+  for (std::size_t r = 0; r < windows.size(); ++r)
+    windows[r] = {all[4 * r], all[4 * r + 1], all[4 * r + 2], all[4 * r + 3]};
+  plans_.push_back({&band, band.generation(), make_band_plan(band, rank_, *blocks_, ng, windows)});
   return plans_.back();
 }
 

@@ -114,9 +114,7 @@ class MpiTeam final : public thinfsi::fluid_service::Team, public thinfsi::fluid
   };
   const Plan& plan_for(const thinfsi::ghost::Band& band, int ng);
   std::vector<Plan> plans_;
-  std::vector<int> all_windows_;                  // plan_for()'s: every rank's window, gathered
-  std::vector<thinfsi::ghost::CellBox> windows_;  // the same as boxes
-  thinfsi::ghost::CellBox last_window_;           // the last band's, for the account at the end
+  thinfsi::ghost::CellBox last_window_;  // the last band's, for the account at the end
   std::size_t last_cells_ = 0;
   double halo_s_ = 0, band_s_ = 0;  // wall time in the exchanges of the stages
   long stages_ = 0;
