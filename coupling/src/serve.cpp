@@ -26,6 +26,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// How long a service's exit may wait for its SHUTDOWN reply to go out (normally microseconds).
+constexpr Duration kShutdownLinger{1000};
+
 std::string origin_of(const SolverInfo& info) {
   return std::string(role_name(info.role)) + " '" + info.name + "'";
 }
@@ -207,7 +210,12 @@ ServeResult serve_loop(Session& session, ServerSocket& socket, const ServeOption
     std::this_thread::yield();
     last = Clock::now();
     idle = options.idle_timeout;
-    if (session.finished()) return ServeResult::shutdown;
+    if (session.finished()) {
+      // The socket drops unsent replies when it closes; the SHUTDOWN reply must go out, or the
+      // coordinator sees this service gone instead of its ack.
+      socket.linger_on_close(kShutdownLinger);
+      return ServeResult::shutdown;
+    }
   }
 }
 

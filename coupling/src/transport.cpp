@@ -141,6 +141,17 @@ std::string Connection::receive(Duration timeout) {
   return out;
 }
 
+void Connection::take_replies() {
+  // Every reply is [empty delimiter, message]; take all that have arrived.
+  zmq::message_t frame;
+  while (outstanding_ > 0 && recv_frame(socket_, frame, zmq::recv_flags::dontwait)) {
+    while (frame.more() && recv_frame(socket_, frame, zmq::recv_flags::none)) {
+    }
+    replies_.push_back(frame.to_string());
+    --outstanding_;
+  }
+}
+
 void Connection::drain_monitor() {
   MonitorEvent e;
   while (read_event(monitor_, e)) {
@@ -212,20 +223,23 @@ void await_replies(std::span<Connection* const> connections, Duration timeout, b
     }
     for (std::size_t i = 0; i < waiting.size(); ++i) {
       Connection* c = waiting[i];
+      const auto answered = [&] {
+        return c->outstanding_ == 0 || (first_only && !c->replies_.empty());
+      };
       if (items[2 * i].revents & ZMQ_POLLIN) {
-        // Every reply is [empty delimiter, message]; take all that have arrived.
-        zmq::message_t frame;
-        while (c->outstanding_ > 0 && recv_frame(c->socket_, frame, zmq::recv_flags::dontwait)) {
-          while (frame.more() && recv_frame(c->socket_, frame, zmq::recv_flags::none)) {
-          }
-          c->replies_.push_back(frame.to_string());
-          --c->outstanding_;
-        }
-        if (c->outstanding_ == 0 || (first_only && !c->replies_.empty())) continue;
+        c->take_replies();
+        if (answered()) continue;
       }
       if (items[2 * i + 1].revents & ZMQ_POLLIN) {
         c->drain_monitor();
-        if (c->disconnected_) c->fail_gone();
+        if (c->disconnected_) {
+          // A service that replies and then exits (SHUTDOWN) can have its disconnect seen in
+          // the same poll that missed its reply: the reply is queued before the disconnect is
+          // signalled, so take it before calling the peer gone.
+          c->take_replies();
+          if (answered()) continue;
+          c->fail_gone();
+        }
       }
     }
     if (Clock::now() >= deadline) {
@@ -272,6 +286,10 @@ ServerSocket::ServerSocket(zmq::context_t& context, const std::string& endpoint,
 
 std::string ServerSocket::endpoint() const {
   return socket_.get(zmq::sockopt::last_endpoint);
+}
+
+void ServerSocket::linger_on_close(Duration timeout) {
+  socket_.set(zmq::sockopt::linger, static_cast<int>(timeout.count()));
 }
 
 ServerSocket::~ServerSocket() {

@@ -393,6 +393,7 @@ def add_service_arguments(parser, default_name):
                              "thinfsi.protocol")
 
 
+SHUTDOWN_LINGER_MS = 1000  # how long the SHUTDOWN reply may take to go out at the exit
 PARENT_GONE_GRACE = 10.0  # seconds without a request, once the parent is gone
 # The shortest wait for the first request when an idle timeout is set: the launcher starts the
 # services before the coordinator, which may take longer to start than a run's idle deadline.
@@ -447,7 +448,9 @@ def serve(service, endpoint, endpoint_file="", idle_timeout=0.0, log=sys.stderr,
             reason = "shut down by the coordinator"
             break
     print(f"{service.name}: {reason}", file=log, flush=True)
-    socket.close(0)
+    # The SHUTDOWN reply may not be on the wire yet: let it go out (for at most a second; a
+    # coordinator that is gone does not hold the exit longer). Otherwise drop what is queued.
+    socket.close(SHUTDOWN_LINGER_MS if service.finished else 0)
     context.term()
     return reason
 

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "coordinator/explicit_staggered.hpp"
@@ -340,6 +341,31 @@ TEST_F(Protocol, APeerThatStopsAnsweringTimesOutNamingIt) {
   }
   EXPECT_THROW(coupled.step(1.0), PeerUnavailable);  // broken for good, no hang
   structure_model.release = true;
+}
+
+// A service exits as soon as it has replied to SHUTDOWN; its socket must still deliver that reply
+// (it once closed with the reply queued, and a loaded machine's coordinator saw PEER_GONE instead
+// of the ack, and failed a finished run). Each round serves on its own context, closed at once as
+// at a process's exit, over tcp as between processes.
+TEST(Shutdown, TheAckOfAServiceThatExitsAtOnceReachesTheCoordinator) {
+  zmq::context_t client_context;
+  for (int round = 0; round < 40; ++round) {
+    auto server_context = std::make_unique<zmq::context_t>();
+    auto socket = std::make_unique<ServerSocket>(*server_context, "tcp://127.0.0.1:*");
+    const std::string endpoint = socket->endpoint();
+    FakeStructure model;
+    ServeResult result{};
+    std::thread service([&] {
+      result = serve(model, *socket);
+      socket.reset();
+      server_context.reset();  // zmq_ctx_term: waits for the reply, as a process's exit does
+    });
+    StructurePeer structure(client_context, endpoint, quick());
+    structure.hello();
+    EXPECT_NO_THROW(structure.shutdown("run complete")) << "round " << round;
+    service.join();
+    EXPECT_EQ(result, ServeResult::shutdown);
+  }
 }
 
 }  // namespace

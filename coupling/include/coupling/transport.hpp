@@ -64,6 +64,7 @@ class Connection {
  private:
   friend void await_replies(std::span<Connection* const>, Duration, bool);
   void drain_monitor();                  // reads pending monitor events
+  void take_replies();                   // moves the replies that have arrived to replies_
   [[noreturn]] void fail_gone();         // marks broken, throws PEER_GONE (or the handshake's)
   [[noreturn]] void fail_again() const;  // throws the first failure again
   [[noreturn]] void fail_timeout(Duration timeout);
@@ -120,6 +121,11 @@ class ServerSocket {
 
   // Sends the reply to the last request (exactly one per request).
   void send(std::string_view bytes);
+
+  // How long closing the socket waits for replies not yet on the wire. The default, 0, drops
+  // them (a service whose coordinator is gone does not wait on it); serve() sets a bounded wait
+  // after its SHUTDOWN reply, which the coordinator waits for.
+  void linger_on_close(Duration timeout);
 
  private:
   void drain_monitor();
