@@ -145,8 +145,10 @@ void GhostFluid::keep_closure() {
 
 // The same argument on a smaller set: the closure of the cells a move repairs, within the block's
 // closure (the repaired cells are the block's own, so among its reads). Its sweep, in the cut
-// order, meets each of its cells with the same done neighbours and values as the sweep of the
-// whole window, the fallback cells' 8-neighbours included, and only its cells are read.
+// order, meets each of its cells with the same done upwind neighbours and values as the sweep of
+// the whole window, and only its cells are read. A closure that meets a cell of the fallback
+// (which reads its 8-neighbours; none in the tests or the runs measured) or leaves the block's
+// closure is not cut: the side is swept whole, as before.
 void GhostFluid::solve_old_at(const std::vector<Repair>& repairs) {
   swap_with_old();  // the old band, its cut orders and its real values in place
   const std::size_t n = band_.size();
@@ -155,7 +157,7 @@ void GhostFluid::solve_old_at(const std::vector<Repair>& repairs) {
     const std::vector<int>& at = s > 0 ? at_plus_ : at_minus_;
     const std::vector<char>& fell = s > 0 ? fell_plus_ : fell_minus_;
     marks_.assign(n, 0), stack_.clear();
-    bool outside = false;  // a cell beyond the block's closure (not expected): sweep it all
+    bool whole = false;
     auto push = [&](int m) {
       if (m < 0 || marks_[std::size_t(m)] || real_on(std::size_t(m), s)) return;
       marks_[std::size_t(m)] = 1;
@@ -163,24 +165,18 @@ void GhostFluid::solve_old_at(const std::vector<Repair>& repairs) {
     };
     for (const Repair& r : repairs)
       if (r.side == s) push(r.old);
-    while (!stack_.empty() && !outside) {
+    while (!stack_.empty()) {
       const std::size_t b = std::size_t(stack_.back());
       stack_.pop_back();
-      if (at[b] < 0) {
-        outside = true;
+      if (at[b] < 0 || fell[b]) {
+        whole = true;
         break;
       }
       const Upwind& u = order[std::size_t(at[b])];
       push(u.nx), push(u.ny);
-      if (fell[b]) {
-        const BandCell& c = band_.cells()[b];
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di)
-            if (di != 0 || dj != 0) push(band_.find(c.i + di, c.j + dj));
-      }
     }
     std::vector<Primitive>& gv = s > 0 ? old_gplus_ : old_gminus_;
-    if (outside) {
+    if (whole) {
       extrapolate_side(s, gv);
       continue;
     }
