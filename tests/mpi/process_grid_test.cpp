@@ -34,8 +34,11 @@ TEST(ProcessGrid, TheChoiceIsTheModelsShortestStepAndBeatsSquareBlocksForAVertic
   const auto g = weighed_process_grid(ranks, kNx, kNy, kVertical, 4);
   ASSERT_TRUE(g.has_value());
   const double chosen = model_step_seconds((*g)[0], (*g)[1], kNx, kNy, kVertical);
-  for (int p = 1; p <= ranks; ++p)
-    if (ranks % p == 0) EXPECT_LE(chosen, model_step_seconds(p, ranks / p, kNx, kNy, kVertical));
+  for (int p = 1; p <= ranks; ++p) {
+    if (ranks % p == 0) {
+      EXPECT_LE(chosen, model_step_seconds(p, ranks / p, kNx, kNy, kVertical));
+    }
+  }
   EXPECT_LT(chosen, model_step_seconds(32, 32, kNx, kNy, kVertical));  // MPI_Dims_create's split
 }
 
