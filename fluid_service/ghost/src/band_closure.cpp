@@ -9,8 +9,6 @@
 
 namespace thinfsi::ghost {
 
-using thinfsi::fluid::Primitive;
-
 // The cells the block reads (its residuals' stencils, its covered and swept cells, the pressure
 // samples of the points it holds: within radius + 3 cells) depend, through the ordered sweep of
 // eq. (22), on their upwind neighbours along x and y, and the cells that fall back to the mean of
@@ -28,7 +26,6 @@ CellBox GhostFluid::needed_window() {
   const thinfsi::fluid::Extent& e = band_.extent();
   const CellBox padded{-e.ng, g.nx + e.ng, -e.ng, g.ny + e.ng};
   closure_plus_.clear(), closure_minus_.clear();  // every cell, unless a closure is found below
-  fell_plus_.clear(), fell_minus_.clear();
   if (w == padded) return w;
   if (options_.order != 1) return padded;  // the linear extrapolation's stencils: not traced
   const CellBox own = own_block();
@@ -37,17 +34,15 @@ CellBox GhostFluid::needed_window() {
   const std::vector<BandCell>& cells = band_.cells();
   const std::size_t n = cells.size();
   bool left = false, right = false, below = false, above = false, whole = false;
-  std::vector<char> done(n);
+  std::vector<char> done(n), fell(n);
   std::vector<int> stack, pending, still;
   for (int s : {1, -1}) {
     std::vector<char>& seen = s > 0 ? closure_plus_ : closure_minus_;
     seen.assign(n, 0);
     // The sweep's done flags without values (ordered_sweep.hpp): which cells fall back.
     const std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
-    std::vector<char>& fell = s > 0 ? fell_plus_ : fell_minus_;
-    fell.assign(n, 0);
     for (std::size_t b = 0; b < n; ++b)
-      done[b] = real_on(b, s);
+      done[b] = real_on(b, s), fell[b] = 0;
     pending.clear();
     for (const Upwind& u : order) {
       if ((u.nx >= 0 && done[std::size_t(u.nx)]) || (u.ny >= 0 && done[std::size_t(u.ny)]))
@@ -110,10 +105,7 @@ CellBox GhostFluid::needed_window() {
             if (di != 0 || dj != 0) visit(c.i + di, c.j + dj);
     }
   }
-  if (whole) {  // the whole band, swept whole (the next try leaves no closure)
-    fell_plus_.clear(), fell_minus_.clear();
-    return padded;
-  }
+  if (whole) return padded;  // the whole band, swept whole (the next try leaves no closure)
   CellBox wider = w;
   if (left) wider.i0 = std::max(padded.i0, own.i0 - 2 * (own.i0 - w.i0));
   if (right) wider.i1 = std::min(padded.i1, own.i1 + 2 * (w.i1 - own.i1));
@@ -129,65 +121,13 @@ CellBox GhostFluid::needed_window() {
 // (The pending cells of the fallback stay in their order too: they are the closure's pending
 // cells of the whole sweep, in its order.) Eq. (23) is per cell. Without a closure (the whole
 // grid, order 2, a window that needs the whole band) every cell stays.
-// Each cell's entry (at_plus_, at_minus_) then points into the cut order.
 void GhostFluid::keep_closure() {
   for (int s : {1, -1}) {
     const std::vector<char>& keep = s > 0 ? closure_plus_ : closure_minus_;
     if (keep.empty()) continue;
     std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
     std::erase_if(order, [&](const Upwind& u) { return !keep[std::size_t(u.self)]; });
-    std::vector<int>& at = s > 0 ? at_plus_ : at_minus_;
-    std::fill(at.begin(), at.end(), -1);
-    for (std::size_t k = 0; k < order.size(); ++k)
-      at[std::size_t(order[k].self)] = int(k);
   }
-}
-
-// The same argument on a smaller set: the closure of the cells a move repairs, within the block's
-// closure (the repaired cells are the block's own, so among its reads). Its sweep, in the cut
-// order, meets each of its cells with the same done upwind neighbours and values as the sweep of
-// the whole window, and only its cells are read. A closure that meets a cell of the fallback
-// (which reads its 8-neighbours; none in the tests or the runs measured) or leaves the block's
-// closure is not cut: the side is swept whole, as before.
-void GhostFluid::solve_old_at(const std::vector<Repair>& repairs) {
-  swap_with_old();  // the old band, its cut orders and its real values in place
-  const std::size_t n = band_.size();
-  for (int s : {1, -1}) {
-    std::vector<Upwind>& order = s > 0 ? order_plus_ : order_minus_;
-    const std::vector<int>& at = s > 0 ? at_plus_ : at_minus_;
-    const std::vector<char>& fell = s > 0 ? fell_plus_ : fell_minus_;
-    marks_.assign(n, 0), stack_.clear();
-    bool whole = false;
-    auto push = [&](int m) {
-      if (m < 0 || marks_[std::size_t(m)] || real_on(std::size_t(m), s)) return;
-      marks_[std::size_t(m)] = 1;
-      stack_.push_back(m);
-    };
-    for (const Repair& r : repairs)
-      if (r.side == s) push(r.old);
-    while (!stack_.empty()) {
-      const std::size_t b = std::size_t(stack_.back());
-      stack_.pop_back();
-      if (at[b] < 0 || fell[b]) {
-        whole = true;
-        break;
-      }
-      const Upwind& u = order[std::size_t(at[b])];
-      push(u.nx), push(u.ny);
-    }
-    std::vector<Primitive>& gv = s > 0 ? old_gplus_ : old_gminus_;
-    if (whole) {
-      extrapolate_side(s, gv);
-      continue;
-    }
-    sub_order_.clear();
-    for (const Upwind& u : order)
-      if (marks_[std::size_t(u.self)]) sub_order_.push_back(u);
-    order.swap(sub_order_);  // the sweep takes the member order
-    extrapolate_side(s, gv);
-    order.swap(sub_order_);
-  }
-  swap_with_old();
 }
 
 }  // namespace thinfsi::ghost

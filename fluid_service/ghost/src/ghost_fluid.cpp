@@ -305,7 +305,7 @@ void GhostFluid::before_fluxes(const thinfsi::fluid::Grid& grid, const thinfsi::
   ++timers_.stages;
 }
 
-void GhostFluid::gather_state(const thinfsi::fluid::Field4& U) {
+void GhostFluid::refresh(const thinfsi::fluid::Field4& U) {
   const auto& cells = band_.cells();
   const double g1 = solver_.gas().gamma - 1;  // (as the solver's stages have it)
   gathered_.resize(cells.size());
@@ -313,19 +313,7 @@ void GhostFluid::gather_state(const thinfsi::fluid::Field4& U) {
     const std::array<double, 4> q = field_value(U, b);
     gathered_[b] = thinfsi::fluid::stage_primitive({q[0], q[1], q[2], q[3]}, g1);
   }
-}
-
-void GhostFluid::refresh(const thinfsi::fluid::Field4& U) {
-  gather_state(U);
   extrapolate_gathered();
-}
-
-void GhostFluid::swap_with_old() {
-  std::swap(band_, old_band_);
-  order_plus_.swap(old_order_plus_), order_minus_.swap(old_order_minus_);
-  at_plus_.swap(old_at_plus_), at_minus_.swap(old_at_minus_);
-  fell_plus_.swap(old_fell_plus_), fell_minus_.swap(old_fell_minus_);
-  real_.swap(old_real_);
 }
 
 void GhostFluid::correct_residual(const thinfsi::fluid::Grid& grid, const thinfsi::fluid::Field4& W,
@@ -386,16 +374,10 @@ void GhostFluid::after_update(const thinfsi::fluid::Grid& grid, thinfsi::fluid::
 
 void GhostFluid::move_rod(const Rod& rod, thinfsi::fluid::Field4& U) {
   const auto t0 = Clock::now();
-  // The ghosts of the final state at the old position: on a block's window only where the move
-  // reads them (solve_old_at, once the new band says where), else all of them now.
-  gather_state(U);
-  const bool traced = !fell_plus_.empty();
-  if (traced)
-    real_.swap(gathered_);  // (the new band's rebuild forgets the ghost values solved before)
-  else
-    extrapolate_gathered();
-  swap_with_old();
-  old_gplus_.swap(gplus_), old_gminus_.swap(gminus_);  // (their memory kept)
+  refresh(U);  // ghosts of the final state at the old position
+  std::swap(band_, old_band_);
+  std::vector<Primitive>&old_plus = old_gplus_, &old_minus = old_gminus_;  // (their memory kept)
+  old_plus.swap(gplus_), old_minus.swap(gminus_);
   // The rod moved by less than a cell (dt_b): the window the last move ended with holds the
   // chains along it again but where they grew, so the widening usually stops at once instead of
   // after a doubling or more each step. Every kFreshWindow moves the window starts from the
@@ -405,32 +387,24 @@ void GhostFluid::move_rod(const Rod& rod, thinfsi::fluid::Field4& U) {
   // Cells the rod swept over (their side changed where the closest point is inside the rod, not
   // at a tip) or that it uncovered take the old ghost state of the side they are on now; covered
   // cells take their own side's ghost so that they stay physical.
+  const thinfsi::fluid::Gas& gas = solver_.gas();
   const int last = int(rod.segments()) - 1;
   auto at_tip = [last](const BandCell& c) {
     return (c.seg == 0 && c.s <= 0.0) || (c.seg == last && c.s >= 1.0);
   };
-  repairs_.clear(), swept_ = 0;
+  swept_ = 0;
   const CellBox own = own_block();  // the whole grid on one process
-  const std::vector<BandCell>& cells = band_.cells();
-  for (std::size_t b = 0; b < cells.size(); ++b) {
-    const BandCell& c = cells[b];
+  for (const BandCell& c : band_.cells()) {
     if (!own.contains(c.i, c.j)) continue;
     const int ob = old_band_.find(c.i, c.j);
     if (ob < 0) continue;
     const BandCell& o = old_band_.cells()[std::size_t(ob)];
     const bool was_hidden = o.covered() || (o.sign != c.sign && !at_tip(o) && !at_tip(c));
     if (c.covered() || was_hidden) {
-      repairs_.push_back({int(b), ob, c.sign});
+      const Primitive& q = c.sign > 0 ? old_plus[std::size_t(ob)] : old_minus[std::size_t(ob)];
+      U.set_cons(c.i, c.j, thinfsi::fluid::to_conserved(q, gas));
       if (!c.covered()) ++swept_;
     }
-  }
-  if (traced) solve_old_at(repairs_);
-  const thinfsi::fluid::Gas& gas = solver_.gas();
-  for (const Repair& r : repairs_) {
-    const BandCell& c = cells[std::size_t(r.b)];
-    const Primitive& q =
-        r.side > 0 ? old_gplus_[std::size_t(r.old)] : old_gminus_[std::size_t(r.old)];
-    U.set_cons(c.i, c.j, thinfsi::fluid::to_conserved(q, gas));
   }
   timers_.build += seconds_since(t0);
 }

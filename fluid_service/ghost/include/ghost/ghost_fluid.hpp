@@ -166,9 +166,6 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
     int i = 0, j = 0, dir = 0, side = 1;
     int sub[3];
   };
-  struct Repair {  // a cell move_rod() sets: its band indices now and before, the side it takes
-    int b = -1, old = -1, side = 1;
-  };
   struct UpwindTerm {  // a finished upwind neighbour of a ghost cell and its weight
     int m = -1;
     double w = 0;
@@ -198,15 +195,6 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
                                std::vector<thinfsi::fluid::Primitive>& d);
   thinfsi::fluid::Primitive real_gradient(std::size_t b, int s, int dir) const;
   void extrapolate(int s);  // the chosen order into gplus_ or gminus_
-  // The band cells' real values of the conserved state U (refresh()'s gather) into gathered_.
-  void gather_state(const thinfsi::fluid::Field4& U);
-  // Exchanges the band and its sweep state (orders, fallback flags, real values) with the last
-  // band's: move_rod() keeps the old one aside while it places the new one.
-  void swap_with_old();
-  // The old band's ghost values at the repairs' old cells (into old_gplus_ / old_gminus_), each
-  // side swept over the closure of those cells alone (band_closure.cpp): the same bits as a sweep
-  // of the whole window there. Needs the old band's traced closure (old_fell_ not empty).
-  void solve_old_at(const std::vector<Repair>& repairs);
   // Both sides from gathered_, unless it holds the bits real_ held for the ghost values there
   // now (on the same band): then they stand (ghost_fluid.cpp).
   void extrapolate_gathered();
@@ -230,18 +218,6 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   // side (for needed_window(); keep_closure() cuts the orders after it)
   std::vector<int> at_plus_, at_minus_;
   std::vector<char> closure_plus_, closure_minus_;  // needed_window()'s, per band cell
-  // needed_window()'s on a block's window, per band cell: 1 where the sweep of that side solves
-  // it by the 8-neighbours' fallback (ordered_sweep.hpp), else 0; empty: no closure was traced.
-  std::vector<char> fell_plus_, fell_minus_;
-  // move_rod()'s: the last band's sweep state while the new band is placed (swap_with_old()).
-  std::vector<Upwind> old_order_plus_, old_order_minus_;
-  std::vector<int> old_at_plus_, old_at_minus_;
-  std::vector<char> old_fell_plus_, old_fell_minus_;
-  std::vector<thinfsi::fluid::Primitive> old_real_;
-  std::vector<Repair> repairs_;
-  std::vector<Upwind> sub_order_;  // scratch of solve_old_at()
-  std::vector<char> marks_;
-  std::vector<int> stack_;
   std::vector<std::pair<double, int>> sort_keys_, sort_scratch_;   // rebuild()'s, kept for reuse
   std::vector<thinfsi::fluid::Primitive> old_gplus_, old_gminus_;  // move_rod()'s, the same
   std::vector<int> sort_counts_;
