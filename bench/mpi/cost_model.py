@@ -86,7 +86,10 @@ def common_parts(p, q):
     compute = 2 * T_CELL * NX * NY / n
     halo = 2 * (2 * (ALPHA + 64 * (rows + 4) / BETA) + 2 * (ALPHA + 64 * (cols + 4) / BETA))
     sums = p * (ALPHA + 96 * rows / BETA) + ALPHA * math.log2(n) + 80 * NY / BETA
-    other = 8 * ALPHA * math.log2(n)
+    # the step's other collectives, as counted on a run (bench/mpi/count_collectives.sh): 3 calls
+    # from rank 0 (one broadcast of 4096 bytes each, CallMessage), 3 agreements on their outcome,
+    # 2 "every block physical?", the CFL maximum and the pressures' gather (as process_grid.cpp)
+    other = 10 * ALPHA * math.log2(n) + 3 * 4096 * math.log2(n) / BETA
     return compute, halo, sums, other
 
 

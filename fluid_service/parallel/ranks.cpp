@@ -1,5 +1,6 @@
 #include "ranks.hpp"
 
+#include "call_message.hpp"
 #include "mpi_team.hpp"
 
 #include <chrono>
@@ -26,53 +27,57 @@ enum Call : int {
   kRepeatStep
 };
 
-// Non-blocking on both sides (a non-blocking broadcast matches only another one).
-void send_call(Call call, MPI_Comm comm) {
-  int c = call;
+// A call and its arguments go out in one broadcast of CallMessage::kHeadBytes (and a second for
+// arguments that do not fit), non-blocking on both sides (a non-blocking broadcast matches only
+// another one).
+void send_call(CallMessage& m, MPI_Comm comm) {
   MPI_Request request;
-  MPI_Ibcast(&c, 1, MPI_INT, 0, comm, &request);
+  MPI_Ibcast(m.head(), int(CallMessage::kHeadBytes), MPI_CHAR, 0, comm, &request);
   MPI_Wait(&request, MPI_STATUS_IGNORE);
+  if (m.rest_size() > 0) MPI_Bcast(m.rest(), int(m.rest_size()), MPI_CHAR, 0, comm);
+}
+
+void send_call(Call call, MPI_Comm comm) {
+  CallMessage m(call);
+  send_call(m, comm);
 }
 
 // A follower waits for the next call without spinning a core: rank 0 may wait on the
 // coordinator for a long time.
-Call next_call(MPI_Comm comm) {
-  int c = kStop, done = 0;
+CallMessage next_call(MPI_Comm comm) {
+  CallMessage m;
+  int done = 0;
   MPI_Request request;
-  MPI_Ibcast(&c, 1, MPI_INT, 0, comm, &request);
+  MPI_Ibcast(m.head(), int(CallMessage::kHeadBytes), MPI_CHAR, 0, comm, &request);
   for (int spins = 0;; ++spins) {
     MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-    if (done) return Call(c);
+    if (done) break;
     if (spins > 1000) std::this_thread::sleep_for(std::chrono::microseconds(50));
   }
+  if (m.rest_size() > 0) MPI_Bcast(m.rest(), int(m.rest_size()), MPI_CHAR, 0, comm);
+  return m;
 }
 
-void bcast(std::vector<double>& v, MPI_Comm comm) {
-  std::uint64_t n = v.size();
-  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm);
-  v.resize(std::size_t(n));
-  MPI_Bcast(v.data(), int(n), MPI_DOUBLE, 0, comm);
+void put(CallMessage& m, const coupling::PressureQuery& q) {
+  m.put(q.points), m.put(q.normals), m.put(q.offsets), m.put(std::int64_t(q.rod));
 }
 
-void bcast(std::string& s, MPI_Comm comm) {
-  std::uint64_t n = s.size();
-  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm);
-  s.resize(std::size_t(n));
-  MPI_Bcast(s.data(), int(n), MPI_CHAR, 0, comm);
+coupling::PressureQuery get_query(CallMessage& m) {
+  coupling::PressureQuery q;
+  q.points = m.get_doubles(), q.normals = m.get_doubles(), q.offsets = m.get_doubles();
+  q.rod = int(m.get_int64());
+  return q;
 }
 
-void bcast_query(coupling::PressureQuery& q, MPI_Comm comm) {
-  bcast(q.points, comm), bcast(q.normals, comm), bcast(q.offsets, comm);
-  std::int64_t rod = q.rod;
-  MPI_Bcast(&rod, 1, MPI_INT64_T, 0, comm);
-  q.rod = int(rod);
+void put(CallMessage& m, const coupling::InterfaceGeometry& g) {
+  m.put(g.points), m.put(g.velocities), m.put(g.thickness), m.put(std::int64_t(g.rod));
 }
 
-void bcast(double& x, MPI_Comm comm) {
-  MPI_Bcast(&x, 1, MPI_DOUBLE, 0, comm);
-}
-void bcast(std::int64_t& x, MPI_Comm comm) {
-  MPI_Bcast(&x, 1, MPI_INT64_T, 0, comm);
+coupling::InterfaceGeometry get_geometry(CallMessage& m) {
+  coupling::InterfaceGeometry g;
+  g.points = m.get_doubles(), g.velocities = m.get_doubles(), g.thickness = m.get_double();
+  g.rod = int(m.get_int64());  // which rod (a new one takes the next number on every rank)
+  return g;
 }
 
 // After a call every rank runs `agree`: the first rank that failed sends its error to every
@@ -149,21 +154,19 @@ coupling::SolverInfo LeaderFluid::info() const {
 
 // Every rank samples the points its block holds; rank 0 puts them in point order.
 coupling::Pressures LeaderFluid::pressures(const coupling::PressureQuery& query) {
-  send_call(kPressures, comm_);
-  coupling::PressureQuery q = query;
-  bcast_query(q, comm_);
+  CallMessage m(kPressures);
+  put(m, query);
+  send_call(m, comm_);
   coupling::Pressures p;
-  on_every_rank(comm_, [&] { p = local_.pressures(q); });
+  on_every_rank(comm_, [&] { p = local_.pressures(query); });
   return p;
 }
 
 void LeaderFluid::set_interface(const coupling::InterfaceGeometry& geometry) {
-  send_call(kInterface, comm_);
-  coupling::InterfaceGeometry g = geometry;
-  bcast(g.points, comm_), bcast(g.velocities, comm_), bcast(g.thickness, comm_);
-  std::int64_t rod = g.rod;  // which rod (a new one takes the next number on every rank)
-  bcast(rod, comm_);
-  on_every_rank(comm_, [&] { local_.set_interface(g); });
+  CallMessage m(kInterface);
+  put(m, geometry);
+  send_call(m, comm_);
+  on_every_rank(comm_, [&] { local_.set_interface(geometry); });
 }
 
 double LeaderFluid::stable_dt() {
@@ -174,33 +177,34 @@ double LeaderFluid::stable_dt() {
 }
 
 coupling::StepInfo LeaderFluid::advance(double dt) {
-  send_call(kAdvance, comm_);
-  bcast(dt, comm_);
+  CallMessage m(kAdvance);
+  m.put(dt);
+  send_call(m, comm_);
   coupling::StepInfo info;
   on_every_rank(comm_, [&] { info = local_.advance(dt); });
   return info;
 }
 
 void LeaderFluid::output(const coupling::Output& request) {
-  send_call(kOutput, comm_);
-  coupling::Output r = request;
-  bcast(r.path, comm_), bcast(r.time, comm_), bcast(r.step, comm_);
-  on_every_rank(comm_, [&] { local_.output(r); });
+  CallMessage m(kOutput);
+  m.put(request.path), m.put(request.time), m.put(request.step);
+  send_call(m, comm_);
+  on_every_rank(comm_, [&] { local_.output(request); });
 }
 
 void LeaderFluid::checkpoint(const std::string& path) {
-  send_call(kCheckpoint, comm_);
-  std::string p = path;
-  bcast(p, comm_);
-  on_every_rank(comm_, [&] { local_.checkpoint(p); });
+  CallMessage m(kCheckpoint);
+  m.put(path);
+  send_call(m, comm_);
+  on_every_rank(comm_, [&] { local_.checkpoint(path); });
 }
 
 coupling::StepInfo LeaderFluid::restore(const std::string& path) {
-  send_call(kRestore, comm_);
-  std::string p = path;
-  bcast(p, comm_);
+  CallMessage m(kRestore);
+  m.put(path);
+  send_call(m, comm_);
   coupling::StepInfo info;
-  on_every_rank(comm_, [&] { info = local_.restore(p); });
+  on_every_rank(comm_, [&] { info = local_.restore(path); });
   return info;
 }
 
@@ -218,22 +222,19 @@ coupling::StepInfo LeaderFluid::repeat_step() {
 
 void follow(thinfsi::fluid_service::CoupledFluid& local, MPI_Comm comm) {
   for (;;) {
-    const Call call = next_call(comm);
-    switch (call) {
+    CallMessage m = next_call(comm);
+    // (the arguments are read outside the call: a message the ranks disagree on is a bug, not
+    // the call's error to report)
+    switch (Call(m.call())) {
       case kStop:
         return;
       case kInterface: {
-        coupling::InterfaceGeometry g;
-        bcast(g.points, comm), bcast(g.velocities, comm), bcast(g.thickness, comm);
-        std::int64_t rod = 0;
-        bcast(rod, comm);
-        g.rod = int(rod);
+        const coupling::InterfaceGeometry g = get_geometry(m);
         on_every_rank(comm, [&] { local.set_interface(g); });
         break;
       }
       case kPressures: {
-        coupling::PressureQuery q;
-        bcast_query(q, comm);
+        const coupling::PressureQuery q = get_query(m);
         on_every_rank(comm, [&] { local.pressures(q); });
         break;
       }
@@ -241,26 +242,23 @@ void follow(thinfsi::fluid_service::CoupledFluid& local, MPI_Comm comm) {
         on_every_rank(comm, [&] { local.stable_dt(); });
         break;
       case kAdvance: {
-        double dt = 0;
-        bcast(dt, comm);
+        const double dt = m.get_double();
         on_every_rank(comm, [&] { local.advance(dt); });
         break;
       }
       case kOutput: {
         coupling::Output r;
-        bcast(r.path, comm), bcast(r.time, comm), bcast(r.step, comm);
+        r.path = m.get_string(), r.time = m.get_double(), r.step = m.get_int64();
         on_every_rank(comm, [&] { local.output(r); });
         break;
       }
       case kCheckpoint: {
-        std::string p;
-        bcast(p, comm);
+        const std::string p = m.get_string();
         on_every_rank(comm, [&] { local.checkpoint(p); });
         break;
       }
       case kRestore: {
-        std::string p;
-        bcast(p, comm);
+        const std::string p = m.get_string();
         on_every_rank(comm, [&] { local.restore(p); });
         break;
       }

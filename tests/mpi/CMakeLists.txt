@@ -11,6 +11,10 @@ if(TARGET thinfsi_fluid_parallel)
   target_link_libraries(mpi_band_plan_tests PRIVATE thinfsi_fluid_parallel thinfsi_ghost
                                                     GTest::gtest_main thinfsi_warnings)
   gtest_discover_tests(mpi_band_plan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "mpi;ghost")
+  add_executable(mpi_call_message_tests call_message_test.cpp)
+  target_link_libraries(mpi_call_message_tests PRIVATE thinfsi_fluid_parallel GTest::gtest_main
+                                                       thinfsi_warnings)
+  gtest_discover_tests(mpi_call_message_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
 endif()
 if(THINFSI_MPIRUN AND TARGET fluid_service AND TARGET rigid_structure_service)
   foreach(what flexible oblique plate restart probes obstacles order2 rods implicit errors)
