@@ -241,20 +241,40 @@ double MpiTeam::max(double value) {
   return all;
 }
 
-std::vector<double> MpiTeam::all_rows(const std::vector<double>& mine, int per_row) {
-  const std::size_t n = static_cast<std::size_t>(size_);
-  std::vector<int> counts(n), displs(n);
-  for (int r = 0; r < size_; ++r) {
-    const std::size_t q = std::size_t(r / np_);
-    const bool rightmost = r % np_ == np_ - 1;
-    counts[std::size_t(r)] = rightmost ? (starts_[q + 1] - starts_[q]) * per_row : 0;
-    displs[std::size_t(r)] = starts_[q] * per_row;
+std::vector<double> MpiTeam::tree_gather(std::vector<double> mine, int tag) {
+  // After the round of `step`, a rank r with no bit below `step` set holds ranks r .. r + 2 step -
+  // 1 in order; one with that bit set has sent its own to r - step and is done.
+  for (int step = 1; step < size_; step *= 2) {
+    MPI_Request request;
+    if (rank_ & step) {
+      MPI_Isend(mine.data(), int(mine.size()), MPI_DOUBLE, rank_ - step, tag, comm_, &request);
+      wait_all(1, &request);
+      return {};
+    }
+    const int from = rank_ + step;
+    if (from >= size_) continue;
+    MPI_Status status;
+    for (int flag = 0, probes = 0; !flag; ++probes) {  // the size is the message's own
+      MPI_Iprobe(from, tag, comm_, &flag, &status);
+      if (!flag && probes > 200) std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+    int n = 0;
+    MPI_Get_count(&status, MPI_DOUBLE, &n);
+    const std::size_t at = mine.size();
+    mine.resize(at + std::size_t(n));
+    MPI_Irecv(mine.data() + at, n, MPI_DOUBLE, from, tag, comm_, &request);
+    wait_all(1, &request);
   }
-  std::vector<double> all(rank_ == 0 ? std::size_t(starts_.back()) * std::size_t(per_row) : 0);
-  MPI_Request request;
-  MPI_Igatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-               MPI_DOUBLE, 0, comm_, &request);
-  wait_all(1, &request);
+  return mine;
+}
+
+std::vector<double> MpiTeam::all_rows(const std::vector<double>& mine, int per_row) {
+  // Only the rightmost block of each row of blocks gives rows, so rank order is row order.
+  std::vector<double> all = tree_gather(mine, 10);
+  if (rank_ == 0 && all.size() != std::size_t(starts_.back()) * std::size_t(per_row))
+    throw std::logic_error("fluid ranks: the row sums gathered " + std::to_string(all.size()) +
+                           " numbers for " + std::to_string(starts_.back()) + " rows of " +
+                           std::to_string(per_row));
   return all;
 }
 
@@ -302,23 +322,23 @@ std::vector<double> MpiTeam::row_sums(const thinfsi::fluid::Solver& solver) {
 // Each rank's items in item order go to rank 0, which deals them back into item order.
 std::vector<double> MpiTeam::gather_items(const std::vector<double>& mine,
                                           const std::vector<int>& owners, int per_item) {
-  const std::size_t n = static_cast<std::size_t>(size_);
-  std::vector<int> counts(n, 0), displs(n, 0);
-  for (int r : owners)
-    counts[std::size_t(r)] += per_item;
-  for (std::size_t r = 1; r < n; ++r)
-    displs[r] = displs[r - 1] + counts[r - 1];
-  std::vector<double> all(rank_ == 0 ? owners.size() * std::size_t(per_item) : 0);
-  MPI_Request request;
-  MPI_Igatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-               MPI_DOUBLE, 0, comm_, &request);
-  wait_all(1, &request);
+  std::vector<double> all = tree_gather(mine, 11);  // rank after rank
   if (rank_ != 0) return {};
+  if (all.size() != owners.size() * std::size_t(per_item))
+    throw std::logic_error("fluid ranks: gathered " + std::to_string(all.size()) + " numbers for " +
+                           std::to_string(owners.size()) + " items of " + std::to_string(per_item));
+  std::vector<std::size_t> at(std::size_t(size_), 0);  // each rank's first item in `all`
+  for (int r : owners)
+    at[std::size_t(r)] += std::size_t(per_item);
+  for (std::size_t r = 0, sum = 0; r < at.size(); ++r) {
+    const std::size_t count = at[r];
+    at[r] = sum, sum += count;
+  }
   std::vector<double> ordered(all.size());
   for (std::size_t k = 0; k < owners.size(); ++k) {
-    int& at = displs[std::size_t(owners[k])];
-    std::copy_n(all.data() + at, per_item, ordered.data() + k * std::size_t(per_item));
-    at += per_item;
+    std::size_t& from = at[std::size_t(owners[k])];
+    std::copy_n(all.data() + from, per_item, ordered.data() + k * std::size_t(per_item));
+    from += std::size_t(per_item);
   }
   return ordered;
 }
