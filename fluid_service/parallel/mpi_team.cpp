@@ -1,5 +1,7 @@
 #include "mpi_team.hpp"
 
+#include "collectives.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -188,10 +190,7 @@ const MpiTeam::Plan& MpiTeam::plan_for(const thinfsi::ghost::Band& band, int ng)
   }
   const thinfsi::ghost::CellBox& mine = band.window();
   const int box[4] = {mine.i0, mine.i1, mine.j0, mine.j1};
-  std::vector<int> all(4 * std::size_t(size_));
-  MPI_Request gather;
-  MPI_Iallgather(box, 4, MPI_INT, all.data(), 4, MPI_INT, comm_, &gather);
-  wait_all(1, &gather);
+  const std::vector<int> all = all_blocks(comm_, box, 4, 12);
   std::vector<thinfsi::ghost::CellBox> windows(static_cast<std::size_t>(size_));
   for (std::size_t r = 0; r < windows.size(); ++r)
     windows[r] = {all[4 * r], all[4 * r + 1], all[4 * r + 2], all[4 * r + 3]};
@@ -226,19 +225,11 @@ void MpiTeam::share_band(const thinfsi::ghost::Band& band, thinfsi::fluid::Field
 }
 
 bool MpiTeam::all_ok(bool ok) {
-  int mine = ok ? 1 : 0, all = 0;
-  MPI_Request request;
-  MPI_Iallreduce(&mine, &all, 1, MPI_INT, MPI_MIN, comm_, &request);
-  wait_all(1, &request);
-  return all == 1;
+  return min_over_ranks(comm_, ok ? 1.0 : 0.0, 13) == 1.0;
 }
 
 double MpiTeam::max(double value) {
-  double all = value;
-  MPI_Request request;
-  MPI_Iallreduce(&value, &all, 1, MPI_DOUBLE, MPI_MAX, comm_, &request);
-  wait_all(1, &request);
-  return all;
+  return -min_over_ranks(comm_, -value, 14);
 }
 
 std::vector<double> MpiTeam::tree_gather(std::vector<double> mine, int tag) {

@@ -1,6 +1,7 @@
 #include "ranks.hpp"
 
 #include "call_message.hpp"
+#include "collectives.hpp"
 #include "mpi_team.hpp"
 
 #include <chrono>
@@ -95,10 +96,8 @@ void agree(std::exception_ptr error, MPI_Comm comm) {
       secondary = true;
     } catch (...) {
     }
-  int mine = error ? (secondary ? size + rank : rank) : 2 * size, first = 2 * size;
-  MPI_Request request;
-  MPI_Iallreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm, &request);
-  wait_all(1, &request);
+  const int mine = error ? (secondary ? size + rank : rank) : 2 * size;
+  int first = int(min_over_ranks(comm, double(mine), 15));
   if (first == 2 * size) return;
   if (first >= size) first -= size;
   if (first == 0) {

@@ -15,6 +15,17 @@ if(TARGET thinfsi_fluid_parallel)
   target_link_libraries(mpi_call_message_tests PRIVATE thinfsi_fluid_parallel GTest::gtest_main
                                                        thinfsi_warnings)
   gtest_discover_tests(mpi_call_message_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
+  add_executable(mpi_collectives_check collectives_check.cpp)
+  target_link_libraries(mpi_collectives_check PRIVATE thinfsi_fluid_parallel thinfsi_warnings)
+  if(THINFSI_MPIRUN)
+    foreach(n 1 2 3 4 5 6 7)
+      add_test(NAME mpi_collectives_${n}
+               COMMAND sh -c "exec \"$0\" -np ${n} --oversubscribe --bind-to none \
+                 $([ \"$(id -u)\" = 0 ] && echo --allow-run-as-root) \"$1\""
+                       ${THINFSI_MPIRUN} $<TARGET_FILE:mpi_collectives_check>)
+      set_tests_properties(mpi_collectives_${n} PROPERTIES LABELS mpi TIMEOUT 60)
+    endforeach()
+  endif()
 endif()
 if(THINFSI_MPIRUN AND TARGET fluid_service AND TARGET rigid_structure_service)
   foreach(what flexible oblique plate restart probes obstacles order2 rods implicit errors)
