@@ -233,8 +233,8 @@ double MpiTeam::max(double value) {
 }
 
 std::vector<double> MpiTeam::tree_gather(std::vector<double> mine, int tag) {
-  // After the round of `step`, a rank r with no bit below `step` set holds ranks r .. r + 2 step -
-  // 1 in order; one with that bit set has sent its own to r - step and is done.
+  // After the round of `step`, a rank r whose bits up to `step` are clear holds the values of
+  // ranks r to r + 2 step - 1 in order; one with the bit `step` set has sent its own to r - step.
   for (int step = 1; step < size_; step *= 2) {
     MPI_Request request;
     if (rank_ & step) {
