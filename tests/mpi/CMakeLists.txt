@@ -33,6 +33,14 @@ if(THINFSI_MPIRUN AND TARGET fluid_service AND TARGET rigid_structure_service)
                                       ${CMAKE_BINARY_DIR} ${what})
     set_tests_properties(mpi_${what} PROPERTIES LABELS "mpi;coupled" TIMEOUT 900)
   endforeach()
+  # The MPI collectives a coupled step makes, which the cost model counts on.
+  find_program(THINFSI_MPICC mpicc)
+  if(THINFSI_MPICC AND TARGET structure_service)
+    add_test(NAME mpi_collectives_per_step
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/collectives_per_step.sh ${CMAKE_SOURCE_DIR}
+                     ${CMAKE_BINARY_DIR})
+    set_tests_properties(mpi_collectives_per_step PROPERTIES LABELS "mpi;coupled" TIMEOUT 300)
+  endif()
   # Two hosts in network namespaces (tests/mpi/test_hosts.sh): needs root, skipped without.
   add_test(NAME mpi_hosts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hosts.sh
                                   ${CMAKE_BINARY_DIR})
