@@ -89,7 +89,7 @@ def common_parts(p, q):
     # the step's other collectives, as counted on a run (bench/mpi/count_collectives.sh): 3 calls
     # from rank 0 (one broadcast of 4096 bytes each, CallMessage), 3 agreements on their outcome,
     # 2 "every block physical?", the CFL maximum and the pressures' gather (a tree of messages,
-    # MpiTeam::tree_gather; as process_grid.cpp)
+    # fluid_parallel::tree_gather; as process_grid.cpp)
     other = 10 * ALPHA * math.log2(n) + 3 * 4096 * math.log2(n) / BETA
     return compute, halo, sums, other
 

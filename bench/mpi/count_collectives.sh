@@ -3,7 +3,7 @@
 # case (default cases/flexible_short.textproto) on 2 ranks for STEPS and for 2 STEPS coupled
 # steps, each rank's MPI collectives counted by an LD_PRELOAD library over the MPI profiling
 # interface (bench/mpi/count_collectives.c, built here with mpicc); the difference over STEPS is
-# what a step makes, beside the set-up and the end (the gathers of MpiTeam::tree_gather and the
+# what a step makes, beside the set-up and the end (the gathers of fluid_parallel::tree_gather and the
 # minima and allgather of fluid_service/parallel/collectives.hpp are point-to-point messages, not
 # counted here). The cost model's "other" and "sums" terms
 # (bench/mpi/cost_model.py, fluid_service/parallel/process_grid.cpp) take their count from it.

@@ -1,13 +1,16 @@
 #include "collectives.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
+#include <thread>
 
 #include "mpi_team.hpp"
 
 namespace thinfsi::fluid_parallel {
 namespace {
 
+// One message each way (a null `out` or `in`: none that way; the values here are never empty).
 void exchange(MPI_Comm comm, const void* out, int n_out, int to, void* in, int n_in, int from,
               MPI_Datatype type, int tag) {
   MPI_Request r[2];
@@ -47,6 +50,36 @@ double min_over_ranks(MPI_Comm comm, double value, int tag) {
   }
   if (rank < 2 * extra) exchange(comm, &value, 1, rank + 1, nullptr, 0, 0, MPI_DOUBLE, tag);
   return value;
+}
+
+std::vector<double> tree_gather(MPI_Comm comm, std::vector<double> mine, int tag) {
+  int rank = 0, n = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &n);
+  // After the round of `step`, a rank r whose bits up to `step` are clear holds the values of
+  // ranks r to r + 2 step - 1 in order; one with the bit `step` set has sent its own to r - step.
+  for (int step = 1; step < n; step *= 2) {
+    MPI_Request request;  // (not exchange(): a rank with no values still sends its empty message)
+    if (rank & step) {
+      MPI_Isend(mine.data(), int(mine.size()), MPI_DOUBLE, rank - step, tag, comm, &request);
+      wait_all(1, &request);
+      return {};
+    }
+    const int from = rank + step;
+    if (from >= n) continue;
+    MPI_Status status;
+    for (int flag = 0, probes = 0; !flag; ++probes) {  // the size is the message's own
+      MPI_Iprobe(from, tag, comm, &flag, &status);
+      if (!flag && probes > 200) std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+    int count = 0;
+    MPI_Get_count(&status, MPI_DOUBLE, &count);
+    const std::size_t at = mine.size();
+    mine.resize(at + std::size_t(count));
+    MPI_Irecv(mine.data() + at, count, MPI_DOUBLE, from, tag, comm, &request);
+    wait_all(1, &request);
+  }
+  return mine;
 }
 
 std::vector<int> all_blocks(MPI_Comm comm, const int* mine, int per, int tag) {

@@ -16,6 +16,10 @@ namespace thinfsi::fluid_parallel {
 // from other messages of the communicator.
 double min_over_ranks(MPI_Comm comm, double value, int tag);
 
+// Every rank's values, in rank order, on rank 0 (empty elsewhere), up a binomial tree: log2 N
+// rounds, rank 0 taking log2 N messages, each of the size its sender gives.
+std::vector<double> tree_gather(MPI_Comm comm, std::vector<double> mine, int tag);
+
 // Every rank's `per` ints, in rank order, on every rank: Bruck's allgather.
 std::vector<int> all_blocks(MPI_Comm comm, const int* mine, int per, int tag);
 

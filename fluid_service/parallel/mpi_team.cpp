@@ -232,36 +232,9 @@ double MpiTeam::max(double value) {
   return -min_over_ranks(comm_, -value, 14);
 }
 
-std::vector<double> MpiTeam::tree_gather(std::vector<double> mine, int tag) {
-  // After the round of `step`, a rank r whose bits up to `step` are clear holds the values of
-  // ranks r to r + 2 step - 1 in order; one with the bit `step` set has sent its own to r - step.
-  for (int step = 1; step < size_; step *= 2) {
-    MPI_Request request;
-    if (rank_ & step) {
-      MPI_Isend(mine.data(), int(mine.size()), MPI_DOUBLE, rank_ - step, tag, comm_, &request);
-      wait_all(1, &request);
-      return {};
-    }
-    const int from = rank_ + step;
-    if (from >= size_) continue;
-    MPI_Status status;
-    for (int flag = 0, probes = 0; !flag; ++probes) {  // the size is the message's own
-      MPI_Iprobe(from, tag, comm_, &flag, &status);
-      if (!flag && probes > 200) std::this_thread::sleep_for(std::chrono::microseconds(20));
-    }
-    int n = 0;
-    MPI_Get_count(&status, MPI_DOUBLE, &n);
-    const std::size_t at = mine.size();
-    mine.resize(at + std::size_t(n));
-    MPI_Irecv(mine.data() + at, n, MPI_DOUBLE, from, tag, comm_, &request);
-    wait_all(1, &request);
-  }
-  return mine;
-}
-
 std::vector<double> MpiTeam::all_rows(const std::vector<double>& mine, int per_row) {
   // Only the rightmost block of each row of blocks gives rows, so rank order is row order.
-  std::vector<double> all = tree_gather(mine, 10);
+  std::vector<double> all = tree_gather(comm_, mine, 10);
   if (rank_ == 0 && all.size() != std::size_t(starts_.back()) * std::size_t(per_row))
     throw std::logic_error("fluid ranks: the row sums gathered " + std::to_string(all.size()) +
                            " numbers for " + std::to_string(starts_.back()) + " rows of " +
@@ -313,7 +286,7 @@ std::vector<double> MpiTeam::row_sums(const thinfsi::fluid::Solver& solver) {
 // Each rank's items in item order go to rank 0, which deals them back into item order.
 std::vector<double> MpiTeam::gather_items(const std::vector<double>& mine,
                                           const std::vector<int>& owners, int per_item) {
-  std::vector<double> all = tree_gather(mine, 11);  // rank after rank
+  std::vector<double> all = tree_gather(comm_, mine, 11);  // rank after rank
   if (rank_ != 0) return {};
   if (all.size() != owners.size() * std::size_t(per_item))
     throw std::logic_error("fluid ranks: gathered " + std::to_string(all.size()) + " numbers for " +

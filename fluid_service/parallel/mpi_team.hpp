@@ -91,11 +91,6 @@ class MpiTeam final : public thinfsi::fluid_service::Team, public thinfsi::fluid
  private:
   void exchange_columns(thinfsi::fluid::Field4& U);
   void exchange_rows(thinfsi::fluid::Field4& U);
-  // Every rank's values, in rank order, on rank 0 (empty elsewhere), up a binomial tree of
-  // point-to-point messages: log2 N rounds, rank 0 taking log2 N messages where a linear gather
-  // (OpenMPI's MPI_Igatherv) makes it take N - 1 each step (docs/performance.md, "The
-  // collectives of a step"). `tag` keeps two such gathers apart.
-  std::vector<double> tree_gather(std::vector<double> mine, int tag);
   int rank_of(int p, int q) const { return q * np_ + p; }
 
   MPI_Comm comm_;

@@ -31,8 +31,8 @@ double model_step_seconds(int p, int q, int nx, int ny, const RodCells& rod) {
   const double sums = p * (kAlpha + 96 * rows / kBeta) + kAlpha * std::log2(n) + 80 * ny / kBeta;
   // The step's other collectives (counted on a run, docs/performance.md): 3 calls from rank 0
   // (one broadcast of CallMessage's 4096 bytes each), 3 agreements on the calls' outcome, 2 "every
-  // block physical?", the CFL maximum and the pressures' gather (a tree: MpiTeam::tree_gather);
-  // each hop of a tree alpha + bytes / beta.
+  // block physical?", the CFL maximum and the pressures' gather (a tree:
+  // fluid_parallel::tree_gather); each hop of a tree alpha + bytes / beta.
   const double other = 10 * kAlpha * std::log2(n) + 3 * 4096 * std::log2(n) / kBeta;
   double ghost = 0, band = 0;
   if (rod.length > 0) {
