@@ -85,12 +85,14 @@ def common_parts(p, q):
     cols, rows = NX / p, NY / q
     compute = 2 * T_CELL * NX * NY / n
     halo = 2 * (2 * (ALPHA + 64 * (rows + 4) / BETA) + 2 * (ALPHA + 64 * (cols + 4) / BETA))
-    sums = p * (ALPHA + 96 * rows / BETA) + ALPHA * math.log2(n) + 80 * NY / BETA
-    # the step's other collectives, as counted on a run (bench/mpi/count_collectives.sh): 3 calls
-    # from rank 0 (one broadcast of 4096 bytes each, CallMessage), 3 agreements on their outcome,
-    # 2 "every block physical?", the CFL maximum and the pressures' gather (a tree of messages,
-    # fluid_parallel::tree_gather; as process_grid.cpp)
-    other = 10 * ALPHA * math.log2(n) + 3 * 4096 * math.log2(n) / BETA
+    # the rows' sums along each row of blocks, then up a tree to rank 0 with each rank's dt_CFL
+    sums = p * (ALPHA + 96 * rows / BETA) + ALPHA * math.log2(n) + (80 * NY + 8 * n) / BETA
+    # the step's other collectives, as counted on a run (bench/mpi/count_collectives.sh): 2 calls
+    # from rank 0 (one broadcast of 8192 bytes each, CallMessage: ADVANCE, SET_INTERFACE with its
+    # pressure query), 2 "every block physical?" and the pressures' gather with a word of each
+    # rank (a tree of messages, fluid_parallel::tree_gather; as process_grid.cpp); the two calls
+    # need no agreement, their gathers bring each rank's outcome to rank 0
+    other = 5 * ALPHA * math.log2(n) + 2 * 8192 * math.log2(n) / BETA + 8 * n / BETA
     return compute, halo, sums, other
 
 

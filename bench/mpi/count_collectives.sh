@@ -30,4 +30,4 @@ long=$(counts $((2 * steps)))
 [[ -n $short && -n $long ]] || { echo "count_collectives: no counts in the fluid's log" >&2; exit 1; }
 echo "collectives a coupled step on 2 ranks ($(basename "$case_file"), rank 1, over $steps steps):"
 paste <(tr ' ' '\n' <<<"$short" | paste - -) <(tr ' ' '\n' <<<"$long" | paste - -) |
-  awk -v n="$steps" '{ printf "  %-11s %6.2f\n", $1, ($4 - $2) / n }'
+  awk -v n="$steps" '{ printf "  %-18s %6.2f\n", $1, ($4 - $2) / n }'

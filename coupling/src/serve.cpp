@@ -262,19 +262,20 @@ Message FluidSession::dispatch(const Message& m) {
   if (const auto* r = std::get_if<SetInterface>(&m.body)) {
     check_interface(r->geometry);
     if (r->pressures) check_query(*r->pressures);
-    model_.set_interface(r->geometry);
-    interface_set_ = true;
-    if (r->pressures) {
-      try {
-        return {.body = PressureReply{model_.pressures(*r->pressures)}};
-      } catch (const CouplingError& e) {  // say which half of the request failed
-        throw ModelError(e.code(), "its pressure request: " + e.info().message);
-      } catch (const std::exception& e) {
-        throw ModelError(ErrorCode::model_failure,
-                         std::string("its pressure request: ") + e.what());
-      }
+    if (!r->pressures) {
+      model_.set_interface(r->geometry);
+      interface_set_ = true;
+      return {.body = Ack{}};
     }
-    return {.body = Ack{}};
+    try {
+      Message reply{
+          .body = PressureReply{model_.set_interface_and_pressures(r->geometry, *r->pressures)}};
+      interface_set_ = true;
+      return reply;
+    } catch (const PressureRequestError&) {  // (a model on several processes may not say)
+      interface_set_ = true;
+      throw;
+    }
   }
   if (const auto* r = std::get_if<RequestPressure>(&m.body)) {
     if (!interface_set_) return violation(m, info_, Kind::set_interface, "SET_INTERFACE first");

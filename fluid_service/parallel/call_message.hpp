@@ -15,8 +15,9 @@ namespace thinfsi::fluid_parallel {
 class CallMessage {
  public:
   // The bytes every rank takes in the first broadcast: the call, the size, and the arguments of
-  // the coupled step's calls for a rod of up to about 120 points.
-  static constexpr std::size_t kHeadBytes = 4096;
+  // the coupled step's calls, the largest SET_INTERFACE with its pressure query, for a rod of up
+  // to about 110 points (4 numbers each) and as many quadrature points (5 each).
+  static constexpr std::size_t kHeadBytes = 8192;
 
   explicit CallMessage(int call);  // to send: the call, no arguments yet
   CallMessage();                   // to receive into: head() then, if needed, rest()

@@ -1,11 +1,13 @@
 #include "mpi_team.hpp"
 
 #include "collectives.hpp"
+#include "failure.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <thread>
 
@@ -232,16 +234,6 @@ double MpiTeam::max(double value) {
   return -min_over_ranks(comm_, -value, 14);
 }
 
-std::vector<double> MpiTeam::all_rows(const std::vector<double>& mine, int per_row) {
-  // Only the rightmost block of each row of blocks gives rows, so rank order is row order.
-  std::vector<double> all = tree_gather(comm_, mine, 10);
-  if (rank_ == 0 && all.size() != std::size_t(starts_.back()) * std::size_t(per_row))
-    throw std::logic_error("fluid ranks: the row sums gathered " + std::to_string(all.size()) +
-                           " numbers for " + std::to_string(starts_.back()) + " rows of " +
-                           std::to_string(per_row));
-  return all;
-}
-
 void MpiTeam::broadcast(std::vector<double>& values) {
   std::uint64_t n = values.size();
   MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm_);
@@ -260,7 +252,59 @@ std::string MpiTeam::broadcast(const std::string& text) {
 
 // A row's sums start at the leftmost block and go right; the rightmost block hands its side's
 // flux of rows 0 and ny - 1 to the leftmost first (the outflow of those rows starts from it).
-std::vector<double> MpiTeam::row_sums(const thinfsi::fluid::Solver& solver) {
+namespace {
+
+constexpr double kOk = 0, kFailed = 1, kEcho = 2;  // a rank's outcome word in a gather
+
+double outcome_word(std::exception_ptr failed, Failure& failure) {
+  if (!failed) return kOk;
+  failure = failure_of(failed);
+  return failure.echo ? kEcho : kFailed;
+}
+
+// A rank other than 0 that failed: its error to rank 0, after the gather (tag 16).
+void send_failure(const Failure& failure, MPI_Comm comm) {
+  std::string bytes(sizeof failure.code, '\0');
+  std::memcpy(bytes.data(), &failure.code, sizeof failure.code);
+  bytes += failure.message;
+  MPI_Send(bytes.data(), int(bytes.size()), MPI_CHAR, 0, 16, comm);
+}
+
+Failure receive_failure(int from, MPI_Comm comm) {
+  MPI_Status status;
+  MPI_Probe(from, 16, comm, &status);
+  int count = 0;
+  MPI_Get_count(&status, MPI_CHAR, &count);
+  std::string bytes(std::size_t(count), '\0');
+  MPI_Recv(bytes.data(), count, MPI_CHAR, from, 16, comm, MPI_STATUS_IGNORE);
+  Failure f;
+  if (bytes.size() >= sizeof f.code) {
+    std::memcpy(&f.code, bytes.data(), sizeof f.code);
+    f.message = bytes.substr(sizeof f.code);
+  }
+  return f;
+}
+
+}  // namespace
+
+// Rank 0, after a gather that carried every rank's outcome word: returns when no rank failed,
+// else takes every failed rank's error and reports the first (failure_key: as the agreement).
+void MpiTeam::settle(const std::vector<double>& words, const Failure& own,
+                     std::exception_ptr own_error) {
+  int best = 2 * size_, who = -1;
+  Failure chosen;
+  for (int r = 0; r < size_; ++r) {
+    const double w = words[std::size_t(r)];
+    if (w == kOk) continue;
+    const Failure f = r == 0 ? own : receive_failure(r, comm_);
+    const int key = failure_key(true, w == kEcho, r, size_);
+    if (key < best) best = key, who = r, chosen = f;
+  }
+  if (who >= 0) report(chosen, who, size_, own_error);
+}
+
+MpiTeam::RowSums MpiTeam::row_sums(const thinfsi::fluid::Solver& solver, double least,
+                                   std::exception_ptr failed) {
   constexpr int m = thinfsi::fluid::Solver::kRowSums;
   std::vector<double> acc(std::size_t(row_end() - row_begin()) * m, 0.0);
   std::vector<double> right = solver.right_edge_fluxes();
@@ -275,34 +319,87 @@ std::vector<double> MpiTeam::row_sums(const thinfsi::fluid::Solver& solver) {
     MPI_Irecv(acc.data(), int(acc.size()), MPI_DOUBLE, rank_ - 1, 5, comm_, &r[requests++]);
   wait_all(requests, r);
   solver.continue_row_sums(acc, right);
+  // the outcome and `least`, then, from the rightmost block of a row of blocks, its rows
+  Failure failure;
+  std::vector<double> mine{outcome_word(failed, failure), least};
   if (p_ + 1 < np_) {
     MPI_Isend(acc.data(), int(acc.size()), MPI_DOUBLE, rank_ + 1, 5, comm_, &r[0]);
     wait_all(1, r);
-    return all_rows({}, 10);
+  } else {
+    const std::vector<double> rows = solver.finish_row_sums(acc);
+    mine.insert(mine.end(), rows.begin(), rows.end());
   }
-  return all_rows(solver.finish_row_sums(acc), 10);
+  constexpr int kPerRow = 10;
+  std::vector<double> all = tree_gather(comm_, std::move(mine), 10);  // rank after rank
+  if (rank_ != 0) {
+    if (failed) send_failure(failure, comm_);
+    return {};
+  }
+  // Rank order is row order: rank q np_ + p is block (p, q), and only p = np_ - 1 gives rows.
+  RowSums sums{{}, least};
+  sums.rows.reserve(std::size_t(starts_.back()) * kPerRow);
+  std::vector<double> words(std::size_t(size_), kOk);
+  std::size_t at = 0;
+  for (int k = 0; k < size_; ++k) {
+    const int q = k / np_;
+    const std::size_t rows =
+        k % np_ == np_ - 1 ? std::size_t(starts_[std::size_t(q) + 1] - starts_[std::size_t(q)]) : 0;
+    if (at + 2 + rows * kPerRow > all.size()) break;  // (reported below)
+    words[std::size_t(k)] = all[at];
+    sums.least = std::min(sums.least, all[at + 1]);
+    sums.rows.insert(sums.rows.end(), all.begin() + std::ptrdiff_t(at + 2),
+                     all.begin() + std::ptrdiff_t(at + 2 + rows * kPerRow));
+    at += 2 + rows * kPerRow;
+  }
+  if (at != all.size() || sums.rows.size() != std::size_t(starts_.back()) * kPerRow)
+    throw std::logic_error("fluid ranks: the row sums gathered " + std::to_string(all.size()) +
+                           " numbers for " + std::to_string(starts_.back()) + " rows of " +
+                           std::to_string(kPerRow) + " and two numbers of each of " +
+                           std::to_string(size_) + " ranks");
+  settle(words, failure, failed);
+  return sums;
 }
 
-// Each rank's items in item order go to rank 0, which deals them back into item order.
+// Each rank's items in item order go to rank 0 after a word that says whether the rank has
+// them (kOk) or failed (and nothing after it); rank 0 deals them back into item order, or
+// reports the first failure (settle).
 std::vector<double> MpiTeam::gather_items(const std::vector<double>& mine,
-                                          const std::vector<int>& owners, int per_item) {
-  std::vector<double> all = tree_gather(comm_, mine, 11);  // rank after rank
-  if (rank_ != 0) return {};
-  if (all.size() != owners.size() * std::size_t(per_item))
-    throw std::logic_error("fluid ranks: gathered " + std::to_string(all.size()) + " numbers for " +
-                           std::to_string(owners.size()) + " items of " + std::to_string(per_item));
-  std::vector<std::size_t> at(std::size_t(size_), 0);  // each rank's first item in `all`
-  for (int r : owners)
-    at[std::size_t(r)] += std::size_t(per_item);
-  for (std::size_t r = 0, sum = 0; r < at.size(); ++r) {
-    const std::size_t count = at[r];
-    at[r] = sum, sum += count;
+                                          const std::vector<int>& owners, int per_item,
+                                          std::exception_ptr failed) {
+  Failure failure;
+  std::vector<double> part{outcome_word(failed, failure)};
+  if (!failed) part.insert(part.end(), mine.begin(), mine.end());
+  const std::vector<double> all = tree_gather(comm_, std::move(part), 11);  // rank after rank
+  if (rank_ != 0) {
+    if (failed) send_failure(failure, comm_);
+    return {};
   }
-  std::vector<double> ordered(all.size());
+  const std::size_t per = std::size_t(per_item);
+  std::vector<std::size_t> at(std::size_t(size_), 0);  // each rank's first number in `all`
+  for (int r : owners)
+    at[std::size_t(r)] += per;
+  std::vector<double> words(std::size_t(size_), kOk);
+  std::size_t next = 0;
+  for (std::size_t r = 0; r < at.size(); ++r) {
+    if (next >= all.size()) {
+      next = all.size() + 1;  // (reported below)
+      break;
+    }
+    const std::size_t count = at[r];
+    words[r] = all[next++];
+    at[r] = next;
+    if (words[r] == kOk) next += count;
+  }
+  if (next != all.size())
+    throw std::logic_error("fluid ranks: gathered " + std::to_string(all.size()) + " numbers for " +
+                           std::to_string(owners.size()) + " items of " + std::to_string(per_item) +
+                           " and a word of each of " + std::to_string(size_) + " ranks");
+  settle(words, failure, failed);
+  std::vector<double> ordered(owners.size() * per);
   for (std::size_t k = 0; k < owners.size(); ++k) {
     std::size_t& from = at[std::size_t(owners[k])];
-    std::copy_n(all.data() + from, per_item, ordered.data() + k * std::size_t(per_item));
-    from += std::size_t(per_item);
+    std::copy_n(all.data() + from, per, ordered.data() + k * per);
+    from += per;
   }
   return ordered;
 }

@@ -19,12 +19,14 @@
 
 #include <array>
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "band_plan.hpp"
+#include "failure.hpp"
 #include "team.hpp"
 
 namespace thinfsi::fluid_parallel {
@@ -70,10 +72,8 @@ class MpiTeam final : public thinfsi::fluid_service::Team, public thinfsi::fluid
   void share_band(const thinfsi::ghost::Band& band, thinfsi::fluid::Field4& F,
                   std::vector<double>& outside) override;
   double max(double value) override;
-  std::vector<double> row_sums(const thinfsi::fluid::Solver& solver) override;
-  // The rightmost blocks' rows of `per_row` numbers each, in row order, on rank 0 (the others
-  // give none).
-  std::vector<double> all_rows(const std::vector<double>& mine, int per_row);
+  RowSums row_sums(const thinfsi::fluid::Solver& solver, double least,
+                   std::exception_ptr failed) override;
   void broadcast(std::vector<double>& values) override;
   std::string broadcast(const std::string& text) override;
   std::vector<double> gather_field(const std::vector<double>& mine) override;
@@ -86,9 +86,11 @@ class MpiTeam final : public thinfsi::fluid_service::Team, public thinfsi::fluid
 
   int owner(int i, int j) const override;
   std::vector<double> gather_items(const std::vector<double>& mine, const std::vector<int>& owners,
-                                   int per_item) override;
+                                   int per_item, std::exception_ptr failed) override;
 
  private:
+  // Rank 0 after a gather of outcome words (0: ok): reports the first failed rank's error.
+  void settle(const std::vector<double>& words, const Failure& own, std::exception_ptr own_error);
   void exchange_columns(thinfsi::fluid::Field4& U);
   void exchange_rows(thinfsi::fluid::Field4& U);
   int rank_of(int p, int q) const { return q * np_ + p; }

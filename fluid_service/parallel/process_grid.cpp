@@ -28,12 +28,15 @@ double model_step_seconds(int p, int q, int nx, int ny, const RodCells& rod) {
   const double compute = 2 * kCell * nx * ny / n;
   const double halo =
       2 * (2 * (kAlpha + 64 * (rows + 4) / kBeta) + 2 * (kAlpha + 64 * (cols + 4) / kBeta));
-  const double sums = p * (kAlpha + 96 * rows / kBeta) + kAlpha * std::log2(n) + 80 * ny / kBeta;
-  // The step's other collectives (counted on a run, docs/performance.md): 3 calls from rank 0
-  // (one broadcast of CallMessage's 4096 bytes each), 3 agreements on the calls' outcome, 2 "every
-  // block physical?", the CFL maximum and the pressures' gather (a tree:
-  // fluid_parallel::tree_gather); each hop of a tree alpha + bytes / beta.
-  const double other = 10 * kAlpha * std::log2(n) + 3 * 4096 * std::log2(n) / kBeta;
+  // the rows' sums along each row of blocks, then up a tree to rank 0 with each rank's dt_CFL
+  const double sums =
+      p * (kAlpha + 96 * rows / kBeta) + kAlpha * std::log2(n) + (80 * ny + 8 * n) / kBeta;
+  // The step's other collectives (counted on a run, docs/performance.md): 2 calls from rank 0
+  // (one broadcast of CallMessage's 8192 bytes each: ADVANCE, SET_INTERFACE with its pressure
+  // query), 2 "every block physical?" and the pressures' gather with a word of each rank (a tree:
+  // fluid_parallel::tree_gather), each hop of a tree alpha + bytes / beta. The two calls need no
+  // agreement: their gathers bring each rank's outcome to rank 0.
+  const double other = 5 * kAlpha * std::log2(n) + 2 * 8192 * std::log2(n) / kBeta + 8 * n / kBeta;
   double ghost = 0, band = 0;
   if (rod.length > 0) {
     // the band: h_s + 2 band_cells cells across the rod; corrected cells about 0.64 of it

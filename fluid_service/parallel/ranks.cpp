@@ -2,6 +2,7 @@
 
 #include "call_message.hpp"
 #include "collectives.hpp"
+#include "failure.hpp"
 #include "mpi_team.hpp"
 
 #include <chrono>
@@ -25,7 +26,8 @@ enum Call : int {
   kRestore,
   kPressures,
   kSaveStep,
-  kRepeatStep
+  kRepeatStep,
+  kInterfacePressures
 };
 
 // A call and its arguments go out in one broadcast of CallMessage::kHeadBytes (and a second for
@@ -88,42 +90,22 @@ void agree(std::exception_ptr error, MPI_Comm comm) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
-  // A rank whose rows were fine while another's were not says so; the other one says why.
-  bool secondary = false;
-  if (error) try {
-      std::rethrow_exception(error);
-    } catch (const thinfsi::fluid::NonPhysicalElsewhere&) {
-      secondary = true;
-    } catch (...) {
-    }
-  const int mine = error ? (secondary ? size + rank : rank) : 2 * size;
-  int first = int(min_over_ranks(comm, double(mine), 15));
+  Failure mine;
+  if (error) mine = failure_of(error);
+  int first =
+      int(min_over_ranks(comm, double(failure_key(bool(error), mine.echo, rank, size)), 15));
   if (first == 2 * size) return;
   if (first >= size) first -= size;
   if (first == 0) {
     if (rank == 0) std::rethrow_exception(error);
     return;
   }
-  int code = int(coupling::ErrorCode::model_failure);
-  std::string message;
-  if (rank == first) try {
-      std::rethrow_exception(error);
-    } catch (const coupling::CouplingError& e) {
-      code = int(e.code()), message = e.info().message;
-    } catch (const std::exception& e) {
-      message = e.what();
-    } catch (...) {
-      message = "an unknown exception";
-    }
-  MPI_Bcast(&code, 1, MPI_INT, first, comm);
-  std::uint64_t n = message.size();
+  MPI_Bcast(&mine.code, 1, MPI_INT, first, comm);
+  std::uint64_t n = mine.message.size();
   MPI_Bcast(&n, 1, MPI_UINT64_T, first, comm);
-  message.resize(std::size_t(n));
-  MPI_Bcast(message.data(), int(n), MPI_CHAR, first, comm);
-  if (rank == 0)
-    throw coupling::ModelError(
-        coupling::ErrorCode(code),
-        "fluid rank " + std::to_string(first) + " of " + std::to_string(size) + ": " + message);
+  mine.message.resize(std::size_t(n));
+  MPI_Bcast(mine.message.data(), int(n), MPI_CHAR, first, comm);
+  if (rank == 0) report(mine, first, size, error);
 }
 
 // Runs `f` on this rank and agrees on the outcome with the others.
@@ -161,6 +143,16 @@ coupling::Pressures LeaderFluid::pressures(const coupling::PressureQuery& query)
   return p;
 }
 
+// One call of the ranks for both halves (CoupledFluid::set_interface_and_pressures), with no
+// agreement after it: its gather brings any rank's error to rank 0, and so does advance's.
+coupling::Pressures LeaderFluid::set_interface_and_pressures(
+    const coupling::InterfaceGeometry& geometry, const coupling::PressureQuery& query) {
+  CallMessage m(kInterfacePressures);
+  put(m, geometry), put(m, query);
+  send_call(m, comm_);
+  return local_.set_interface_and_pressures(geometry, query);  // (its gather brings any error)
+}
+
 void LeaderFluid::set_interface(const coupling::InterfaceGeometry& geometry) {
   CallMessage m(kInterface);
   put(m, geometry);
@@ -179,9 +171,7 @@ coupling::StepInfo LeaderFluid::advance(double dt) {
   CallMessage m(kAdvance);
   m.put(dt);
   send_call(m, comm_);
-  coupling::StepInfo info;
-  on_every_rank(comm_, [&] { info = local_.advance(dt); });
-  return info;
+  return local_.advance(dt);  // (its row sums' gather brings any rank's error)
 }
 
 void LeaderFluid::output(const coupling::Output& request) {
@@ -232,6 +222,12 @@ void follow(thinfsi::fluid_service::CoupledFluid& local, MPI_Comm comm) {
         on_every_rank(comm, [&] { local.set_interface(g); });
         break;
       }
+      case kInterfacePressures: {  // (as advance: a follower's error goes to rank 0 in the gather)
+        const coupling::InterfaceGeometry g = get_geometry(m);
+        const coupling::PressureQuery q = get_query(m);
+        local.set_interface_and_pressures(g, q);
+        break;
+      }
       case kPressures: {
         const coupling::PressureQuery q = get_query(m);
         on_every_rank(comm, [&] { local.pressures(q); });
@@ -242,7 +238,7 @@ void follow(thinfsi::fluid_service::CoupledFluid& local, MPI_Comm comm) {
         break;
       case kAdvance: {
         const double dt = m.get_double();
-        on_every_rank(comm, [&] { local.advance(dt); });
+        local.advance(dt);
         break;
       }
       case kOutput: {

@@ -4,7 +4,9 @@
 // the pressures every rank samples where its block holds the points, gathered on rank 0.
 //
 // An error on any rank reaches the coordinator: after each call the ranks agree on the first
-// rank that failed, and rank 0 reports that rank's error ("fluid rank R of N: ...").
+// rank that failed, and rank 0 reports that rank's error ("fluid rank R of N: ..."). The two
+// calls of a coupled step, ADVANCE and SET_INTERFACE with its pressure query, end in a gather to
+// rank 0 that brings each rank's outcome with it, and need no agreement (Team::row_sums).
 #pragma once
 
 #include <mpi.h>
@@ -23,6 +25,9 @@ class LeaderFluid final : public thinfsi::coupling::FluidModel {
   double stable_dt() override;
   thinfsi::coupling::Pressures pressures(const thinfsi::coupling::PressureQuery& query) override;
   thinfsi::coupling::StepInfo advance(double dt) override;
+  thinfsi::coupling::Pressures set_interface_and_pressures(
+      const thinfsi::coupling::InterfaceGeometry& geometry,
+      const thinfsi::coupling::PressureQuery& query) override;
   void output(const thinfsi::coupling::Output& request) override;
   void checkpoint(const std::string& path) override;
   thinfsi::coupling::StepInfo restore(const std::string& path) override;

@@ -148,7 +148,9 @@ double CoupledFluid::stable_dt() {
   return shared() ? -team_->max(-solver_.stable_dt()) : solver_.stable_dt();
 }
 
-coupling::Pressures CoupledFluid::pressures(const coupling::PressureQuery& q) {
+// The query's rod and points, checked against the rods (the session checks the rest).
+const thinfsi::ghost::GhostFluid& CoupledFluid::queried_rod(
+    const coupling::PressureQuery& q) const {
   if (rods_.size() == 0)
     throw coupling::ModelError(coupling::ErrorCode::protocol_violation,
                                "pressure requested before any SET_INTERFACE: the fluid has no rod");
@@ -157,7 +159,6 @@ coupling::Pressures CoupledFluid::pressures(const coupling::PressureQuery& q) {
         coupling::ErrorCode::invalid_argument,
         "pressure request for rod " + std::to_string(q.rod) + ", but the fluid has rods 0 to " +
             std::to_string(rods_.size() - 1) + " (SET_INTERFACE gives a rod before its pressures)");
-  const thinfsi::ghost::GhostFluid& ghost = rods_[std::size_t(q.rod)];
   if (q.points.size() != q.normals.size() || q.points.size() % 2 != 0)
     throw coupling::ModelError(coupling::ErrorCode::invalid_argument,
                                "pressure request: points and normals must be (x, y) pairs of equal "
@@ -172,52 +173,103 @@ coupling::Pressures CoupledFluid::pressures(const coupling::PressureQuery& q) {
                                        "; every point and normal must be finite");
     }
   }
+  return rods_[std::size_t(q.rod)];
+}
+
+coupling::Pressures CoupledFluid::pressures(const coupling::PressureQuery& q) {
+  const thinfsi::ghost::GhostFluid& ghost = queried_rod(q);
+  if (shared()) {
+    std::vector<int> owners;
+    const std::vector<double> mine = own_samples(ghost, q, owners);
+    return pressures_of(team_->gather_items(mine, owners, 2, nullptr));
+  }
   coupling::Pressures p;
   const std::size_t n = q.points.size() / 2;
-  auto sample = [&](std::size_t k) {
-    return ghost.load_pressures({q.points[2 * k], q.points[2 * k + 1]},
-                                {q.normals[2 * k], q.normals[2 * k + 1]});
-  };
-  if (shared()) {  // the rank whose block holds a point samples it; rank 0 has them in order
-    const thinfsi::fluid::Grid& g = solver_.grid();
-    std::vector<int> owners(n);
-    std::vector<double> mine;
-    for (std::size_t k = 0; k < n; ++k) {
-      // (clamped before the conversion: a far point's index may not fit an int)
-      const double fx = std::floor((q.points[2 * k] - g.x0) / g.dx);
-      const double fy = std::floor((q.points[2 * k + 1] - g.y0) / g.dy);
-      owners[k] = team_->owner(int(std::clamp(fx, 0.0, double(g.nx - 1))),
-                               int(std::clamp(fy, 0.0, double(g.ny - 1))));
-      if (owners[k] != team_->rank()) continue;
-      const thinfsi::ghost::FacePressures f = sample(k);
-      mine.push_back(f.p_plus), mine.push_back(f.p_minus);
-    }
-    const std::vector<double> all = team_->gather_items(mine, owners, 2);
-    for (std::size_t k = 0; 2 * k < all.size(); ++k)
-      p.p_plus.push_back(all[2 * k]), p.p_minus.push_back(all[2 * k + 1]);
-    return p;
-  }
   p.p_plus.resize(n), p.p_minus.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const thinfsi::ghost::FacePressures f = sample(k);
+    const thinfsi::ghost::FacePressures f = ghost.load_pressures(
+        {q.points[2 * k], q.points[2 * k + 1]}, {q.normals[2 * k], q.normals[2 * k + 1]});
     p.p_plus[k] = f.p_plus, p.p_minus[k] = f.p_minus;
   }
   return p;
 }
 
+// The rank whose block holds a point samples it (p_plus, p_minus); `owners` gets every point's.
+std::vector<double> CoupledFluid::own_samples(const thinfsi::ghost::GhostFluid& ghost,
+                                              const coupling::PressureQuery& q,
+                                              std::vector<int>& owners) const {
+  const thinfsi::fluid::Grid& g = solver_.grid();
+  const std::size_t n = q.points.size() / 2;
+  owners.resize(n);
+  std::vector<double> mine;
+  for (std::size_t k = 0; k < n; ++k) {
+    // (clamped before the conversion: a far point's index may not fit an int)
+    const double fx = std::floor((q.points[2 * k] - g.x0) / g.dx);
+    const double fy = std::floor((q.points[2 * k + 1] - g.y0) / g.dy);
+    owners[k] = team_->owner(int(std::clamp(fx, 0.0, double(g.nx - 1))),
+                             int(std::clamp(fy, 0.0, double(g.ny - 1))));
+    if (owners[k] != team_->rank()) continue;
+    const thinfsi::ghost::FacePressures f = ghost.load_pressures(
+        {q.points[2 * k], q.points[2 * k + 1]}, {q.normals[2 * k], q.normals[2 * k + 1]});
+    mine.push_back(f.p_plus), mine.push_back(f.p_minus);
+  }
+  return mine;
+}
+
+// Rank 0's gathered (p_plus, p_minus) pairs in point order as Pressures (the others: none).
+coupling::Pressures CoupledFluid::pressures_of(const std::vector<double>& pairs) {
+  coupling::Pressures p;
+  for (std::size_t k = 0; 2 * k < pairs.size(); ++k)
+    p.p_plus.push_back(pairs[2 * k]), p.p_minus.push_back(pairs[2 * k + 1]);
+  return p;
+}
+
+// On several processes the two halves are one call of the ranks (ranks.cpp) with no agreement:
+// a process whose set_interface or sampling failed still takes part in the pressures' gather,
+// which brings the first error to rank 0 (Team::gather_items), and no process waits on another.
+coupling::Pressures CoupledFluid::set_interface_and_pressures(
+    const coupling::InterfaceGeometry& geometry, const coupling::PressureQuery& q) {
+  if (!shared()) return FluidModel::set_interface_and_pressures(geometry, q);
+  std::exception_ptr failed;
+  try {
+    set_interface(geometry);
+  } catch (...) {
+    failed = std::current_exception();
+  }
+  std::vector<int> owners;
+  std::vector<double> mine;
+  if (!failed) try {
+      coupling::pressure_request([&] {
+        mine = own_samples(queried_rod(q), q, owners);
+        return coupling::Pressures{};
+      });
+    } catch (...) {
+      failed = std::current_exception();
+    }
+  return pressures_of(team_->gather_items(mine, owners, 2, failed));
+}
+
 coupling::StepInfo CoupledFluid::advance(double dt) {
+  if (shared()) {  // the outcome rides to rank 0 with the row sums (shared_step_info)
+    std::exception_ptr failed;
+    try {
+      solver_.step(dt);
+    } catch (const thinfsi::fluid::NonPhysicalState& e) {  // back at the step's start
+      failed = std::make_exception_ptr(coupling::ModelError(
+          coupling::ErrorCode::model_failure,
+          std::string(e.what()) + " (the step is refused; the flow is unchanged)"));
+    } catch (...) {  // (NonPhysicalElsewhere: the block that failed says why)
+      failed = std::current_exception();
+    }
+    return shared_step_info(failed);
+  }
   try {
     solver_.step(dt);
   } catch (const thinfsi::fluid::NonPhysicalState& e) {  // the solver is back at the step's start
-    share_bands();  // (on several ranks, rank 0 names the rank whose rows failed)
     throw coupling::ModelError(
         coupling::ErrorCode::model_failure,
         std::string(e.what()) + " (the step is refused; the flow is unchanged)");
-  } catch (const thinfsi::fluid::NonPhysicalElsewhere&) {  // the rank that failed tells why
-    share_bands();
-    throw;
   }
-  if (shared()) return shared_step_info();
   // dt_CFL of the new state rides along (the coordinator then needs no separate query), with the
   // totals and what crossed the domain boundary, for the run's conservation record.
   coupling::StepInfo info{solver_.time(), solver_.steps(), solver_.last_relative_change(),
@@ -258,7 +310,7 @@ std::vector<double> CoupledFluid::probe_pressures() {
     }
     mine.push_back(solver_.primitive(probe.i, probe.j).p);
   }
-  return shared() && !probes.empty() ? team_->gather_items(mine, owners, 1) : mine;
+  return shared() && !probes.empty() ? team_->gather_items(mine, owners, 1, nullptr) : mine;
 }
 
 // The followed nodes: the first rod's tip, then each of rod_probes, as displacements from where
@@ -305,16 +357,22 @@ coupling::StepInfo CoupledFluid::repeat_step() {
   return {solver_.time(), solver_.steps(), 0.0, stable_dt()};
 }
 
-// What advance() returns, from every row's sums added in row order as on one process.
-coupling::StepInfo CoupledFluid::shared_step_info() {
-  share_bands();
-  const double dt_cfl = stable_dt();
-  const std::vector<double> rows = team_->row_sums(solver_);  // per row: 4 totals, 2, 4
-  coupling::StepInfo info{solver_.time(), solver_.steps(), 0.0, dt_cfl};
-  if (probing_) {  // (every process: the owners sample)
-    const std::vector<double> pressures = probe_pressures();
-    if (team_->rank() == 0) record_probes(pressures);
-  }
+// What advance() returns, from every row's sums added in row order as on one process; on rank 0
+// the first process's error instead when one failed (`failed`: this one's).
+coupling::StepInfo CoupledFluid::shared_step_info(std::exception_ptr failed) {
+  share_bands();  // (of the step's start when it failed)
+  std::vector<double> pressures;
+  if (probing_) pressures = probe_pressures();  // (every process: the owners sample)
+  double least = 0;  // dt_CFL: cfl / (largest rate) is the smallest block's
+  if (!failed) try {
+      least = solver_.stable_dt();
+    } catch (...) {
+      failed = std::current_exception();
+    }
+  const Team::RowSums sums = team_->row_sums(solver_, least, failed);
+  const std::vector<double>& rows = sums.rows;  // per row: 4 totals, 2, 4
+  coupling::StepInfo info{solver_.time(), solver_.steps(), 0.0, sums.least};
+  if (team_->rank() == 0 && probing_) record_probes(pressures);
   if (team_->rank() != 0) return info;  // rank 0 answers the coordinator
   thinfsi::fluid::Conserved total, out;
   double change = 0, rho = 0;

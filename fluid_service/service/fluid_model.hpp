@@ -3,6 +3,7 @@
 // protocol.
 #pragma once
 
+#include <exception>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -33,6 +34,9 @@ class CoupledFluid final : public thinfsi::coupling::FluidModel {
   double stable_dt() override;
   thinfsi::coupling::Pressures pressures(const thinfsi::coupling::PressureQuery& query) override;
   thinfsi::coupling::StepInfo advance(double dt) override;
+  thinfsi::coupling::Pressures set_interface_and_pressures(
+      const thinfsi::coupling::InterfaceGeometry& geometry,
+      const thinfsi::coupling::PressureQuery& query) override;
   void output(const thinfsi::coupling::Output& request) override;
   void checkpoint(const std::string& path) override;
   thinfsi::coupling::StepInfo restore(const std::string& path) override;
@@ -63,7 +67,13 @@ class CoupledFluid final : public thinfsi::coupling::FluidModel {
   template <class Value>
   std::vector<double> block_values(Value value) const;
   void share_bands();  // the bands' cells of the state, from their owners to every process
-  thinfsi::coupling::StepInfo shared_step_info();
+  thinfsi::coupling::StepInfo shared_step_info(std::exception_ptr failed);
+  // pressures() in parts: the queried rod (its checks), this process's samples, rank 0's answer.
+  const thinfsi::ghost::GhostFluid& queried_rod(const thinfsi::coupling::PressureQuery& q) const;
+  std::vector<double> own_samples(const thinfsi::ghost::GhostFluid& ghost,
+                                  const thinfsi::coupling::PressureQuery& q,
+                                  std::vector<int>& owners) const;
+  static thinfsi::coupling::Pressures pressures_of(const std::vector<double>& pairs);
 
   thinfsi::fluid_app::FluidSetup setup_;
   thinfsi::fluid::Solver solver_;

@@ -171,7 +171,13 @@ int main(int argc, char** argv) {
   }
   if (mpi.size() == 1) return coupling::run_service(*model, args);
   if (mpi.rank() != 0) {
-    thinfsi::fluid_parallel::follow(*model, MPI_COMM_WORLD);
+    try {
+      thinfsi::fluid_parallel::follow(*model, MPI_COMM_WORLD);
+    } catch (const std::exception& e) {  // a call's error that no gather or agreement could take
+      std::cerr << "fluid rank " << mpi.rank() << " of " << mpi.size() << ": " << e.what()
+                << " (stopping every rank)\n";
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
     return 0;
   }
   thinfsi::fluid_parallel::LeaderFluid leader(*model, MPI_COMM_WORLD);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,22 @@ class Team {
                           std::vector<double>& outside) = 0;
   // The largest of every process's `value`.
   virtual double max(double value) = 0;
+  // The two gathers to rank 0 below also carry each process's outcome of the call so far:
+  // `failed`, its error (null: none). A process that failed still takes part, and rank 0 then
+  // throws the error of the first process that failed (its own as it is, another's as "fluid
+  // rank R of N: ..."), so that a call which ends in one needs no agreement of its own; the
+  // other processes return.
+  //
   // On rank 0, per grid row in row order: the solver's row totals (4), changes (2) and outflow
-  // (4), the same bits as fluid::Solver::row_totals, row_changes, row_outflow on one process.
-  virtual std::vector<double> row_sums(const thinfsi::fluid::Solver& solver) = 0;
+  // (4), the same bits as fluid::Solver::row_totals, row_changes, row_outflow on one process; and
+  // the smallest of every process's `least`, which rides up with the rows (the step's dt_CFL
+  // then needs no reduction of its own). The other processes get none.
+  struct RowSums {
+    std::vector<double> rows;
+    double least = 0;
+  };
+  virtual RowSums row_sums(const thinfsi::fluid::Solver& solver, double least,
+                           std::exception_ptr failed) = 0;
   // Rank 0's values on every process (the size too).
   virtual void broadcast(std::vector<double>& values) = 0;
   virtual std::string broadcast(const std::string& text) = 0;
@@ -60,8 +74,10 @@ class Team {
   virtual int owner(int i, int j) const = 0;
   // On rank 0, `per_item` numbers for each item in item order, item k from process owners[k]:
   // `mine` holds this process's items' numbers in item order (the other processes get none).
+  // A process that failed gives its error and no items (rank 0's owners are the ones used).
   virtual std::vector<double> gather_items(const std::vector<double>& mine,
-                                           const std::vector<int>& owners, int per_item) = 0;
+                                           const std::vector<int>& owners, int per_item,
+                                           std::exception_ptr failed) = 0;
 };
 
 }  // namespace thinfsi::fluid_service

@@ -22,16 +22,23 @@ CallMessage delivered(CallMessage& sent) {
   return got;
 }
 
+// The largest call of a step, SET_INTERFACE with its pressure query, for the flexible case's rod
+// of 50 elements: 101 points (its nodes and midpoints) and 2 quadrature points an element.
 TEST(CallMessage, TheArgumentsOfAStepCallFitInOneBroadcast) {
   CallMessage m(3);
-  const std::vector<double> points(4 * 51, 0.25);  // a rod of 51 nodes: points, then velocities
-  m.put(points), m.put(points), m.put(0.003), m.put(std::int64_t{1});
+  const std::vector<double> pairs(2 * 101, 0.25), quadrature(2 * 100, -1.5), offsets(100, 5e-4);
+  m.put(pairs), m.put(pairs), m.put(0.003), m.put(std::int64_t{1});              // the geometry
+  m.put(quadrature), m.put(quadrature), m.put(offsets), m.put(std::int64_t{1});  // the query
   EXPECT_EQ(m.rest_size(), 0u);
   CallMessage got = delivered(m);
   EXPECT_EQ(got.call(), 3);
-  EXPECT_EQ(got.get_doubles(), points);
-  EXPECT_EQ(got.get_doubles(), points);
+  EXPECT_EQ(got.get_doubles(), pairs);
+  EXPECT_EQ(got.get_doubles(), pairs);
   EXPECT_EQ(got.get_double(), 0.003);
+  EXPECT_EQ(got.get_int64(), 1);
+  EXPECT_EQ(got.get_doubles(), quadrature);
+  EXPECT_EQ(got.get_doubles(), quadrature);
+  EXPECT_EQ(got.get_doubles(), offsets);
   EXPECT_EQ(got.get_int64(), 1);
 }
 

@@ -1,15 +1,23 @@
 // fluid_service/parallel/collectives.hpp on however many ranks mpirun starts (tests/mpi/
 // CMakeLists.txt runs it on 1 to 7): the minimum of the ranks' values, whichever rank holds it
 // and with a power of two of ranks or not, and every rank's blocks in rank order, on every
-// rank, several times in a row (successive calls must not take each other's messages). Prints
-// what is wrong and exits 1, else exits 0.
+// rank, several times in a row (successive calls must not take each other's messages); and
+// MpiTeam::gather_items, items dealt back into item order on rank 0, or there the error of the
+// rank that failed (rank 0's own as it is), passing over an echo of it. Prints what is wrong and
+// exits 1, else exits 0.
 #include <mpi.h>
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "collectives.hpp"
+#include "coupling/errors.hpp"
+#include "fluid/solver.hpp"
+#include "mpi_team.hpp"
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
@@ -36,6 +44,52 @@ int main(int argc, char** argv) {
         ++failures;
         break;
       }
+  }
+  // Item k is rank (3 k + 1) mod n's, 2 numbers each; then rank `holder` fails its part, and
+  // rank 0 too with the echo of it (fluid::NonPhysicalElsewhere), which must not be the one
+  // reported.
+  {
+    thinfsi::fluid_parallel::MpiTeam team(MPI_COMM_WORLD, 64, 64, {n, 1}, {});
+    const int items = 11;
+    std::vector<int> owners(items);
+    std::vector<double> mine;
+    for (int k = 0; k < items; ++k) {
+      owners[std::size_t(k)] = (3 * k + 1) % n;
+      if (owners[std::size_t(k)] == rank) mine.push_back(k), mine.push_back(-0.5 * k);
+    }
+    for (int holder = -1; holder < n; ++holder) {
+      const std::string own = "rank " + std::to_string(holder) + "'s own failure";
+      std::exception_ptr failed;
+      if (rank == holder) failed = std::make_exception_ptr(std::runtime_error(own));
+      if (rank == 0 && holder > 0)
+        failed = std::make_exception_ptr(thinfsi::fluid::NonPhysicalElsewhere("an echo"));
+      std::string error = "none";
+      std::vector<double> got;
+      try {
+        got = team.gather_items(mine, owners, 2, failed);
+      } catch (const thinfsi::coupling::ModelError& e) {
+        error = "ModelError " + e.info().message;
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      std::string expected = "none";
+      if (rank == 0 && holder == 0) expected = own;
+      if (rank == 0 && holder > 0)
+        expected = "ModelError fluid rank " + std::to_string(holder) + " of " + std::to_string(n) +
+                   ": " + own;
+      bool right = error == expected && (rank == 0 && holder < 0 ? true : got.empty());
+      if (rank == 0 && holder < 0) {
+        right = right && got.size() == 2 * std::size_t(items);
+        for (int k = 0; right && k < items; ++k)
+          right = got[2 * std::size_t(k)] == k && got[2 * std::size_t(k) + 1] == -0.5 * k;
+      }
+      if (!right) {
+        std::fprintf(stderr,
+                     "rank %d of %d: gather_items with rank %d failed: '%s', expected '%s'\n", rank,
+                     n, holder, error.c_str(), expected.c_str());
+        ++failures;
+      }
+    }
   }
   int any = failures;
   MPI_Allreduce(&failures, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);

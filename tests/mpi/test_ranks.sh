@@ -28,7 +28,7 @@
 #               saves its step and repeats it on every rank) on 2x2 and 1x3; stopped at a
 #               checkpoint on 2x2 and resumed on 1x3
 #     errors    a rank killed mid-run, a non-physical state on rank 1 of 4, bad --process-grid/--ranks,
-#               a grid too large for each rank's block,
+#               a grid too large for each rank's block, two rods too close in one block of 4x1,
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 usage='usage: test_ranks.sh BUILD_DIR flexible|oblique|plate|restart|probes|obstacles|order2|rods|implicit|errors'
@@ -205,6 +205,23 @@ EOF2
       grep -qF "$line" "$scratch/memory.txt" ||
         fail "a grid too large on 4 ranks: no '$line' in $(cat "$scratch/memory.txt")"
     done
+    # two rods too close, their bands meeting in block 0 of 4x1 only (the others' windows hold
+    # neither or one): every rank refuses rod 1 with the one process's message, none waits on
+    # another (before, rank 0 refused alone and the coordinator timed out)
+    sed 's/x: 0.0403/x: 0.0103/g' "$root/cases/shocked_panel_pair.textproto" >"$scratch/close.textproto"
+    "$root/deploy/launch.sh" "$scratch/close.textproto" --out "$scratch/close1" --no-plots --quiet \
+      --threads 1 --max-steps 2 >"$scratch/close1.txt" 2>&1 && fail "close rods: one process ran"
+    expected=$(grep -o "INVALID_ARGUMENT: .*refused SET_INTERFACE: interface: rods 0 and 1 come too close.*" \
+      "$scratch/close1.txt" | sed 's/ at tcp:[^ ]* / /') ||
+      fail "close rods, one process: $(tail -3 "$scratch/close1.txt")"
+    set +e
+    timeout 120 "$root/deploy/launch.sh" "$scratch/close.textproto" --out "$scratch/close4" \
+      --no-plots --quiet --threads 1 --max-steps 2 --ranks 4 --process-grid 4x1 >"$scratch/close4.txt" 2>&1
+    status=$?
+    set -e
+    [[ $status -eq 3 ]] || fail "close rods on 4x1: exit $status, not 3: $(tail -3 "$scratch/close4.txt")"
+    got=$(grep -o "INVALID_ARGUMENT: .*" "$scratch/close4.txt" | sed 's/ at tcp:[^ ]* / /')
+    [[ $got == "$expected" ]] || fail "close rods on 4x1: '$got', not '$expected'"
     # Roe's flux fails next to the rod at the impulsive start (the case's comment): the first
     # cell to fail (row 108, or 109 with the limiter of fewer divisions: the last bits decide) is in
     # rank 1's rows 60-119 of 4 ranks, and rank 0 reports it as rank 1's error

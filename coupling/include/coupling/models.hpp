@@ -5,6 +5,7 @@
 // std::exception for a failure (reported as MODEL_FAILURE). Either way the service keeps serving.
 #pragma once
 
+#include <exception>
 #include <string>
 
 #include "coupling/errors.hpp"
@@ -36,6 +37,13 @@ class FluidModel {
   // One step of size dt (RK2 with the ghost values); returns the new time and step number.
   virtual StepInfo advance(double dt) = 0;
 
+  // SET_INTERFACE with its pressure query (the "pipelined_step" extension, docs/protocol.md
+  // section 5): set_interface, then pressures, as one request; an error of the second half says
+  // so (PressureRequestError). A model whose every call costs a round of its own (a fluid on
+  // several processes) may make the two one.
+  virtual Pressures set_interface_and_pressures(const InterfaceGeometry& geometry,
+                                                const PressureQuery& query);
+
   // Writes the fields; `request.path` is a file name prefix.
   virtual void output(const Output& request) {
     (void)request;
@@ -61,6 +69,34 @@ class FluidModel {
     throw ModelError(ErrorCode::not_supported, "this fluid cannot repeat a step");
   }
 };
+
+// An error of the pressure half of FluidModel::set_interface_and_pressures: the interface half
+// was done. The message starts "its pressure request: ".
+class PressureRequestError : public ModelError {
+ public:
+  using ModelError::ModelError;
+};
+
+// f() (a model's pressures), its errors made PressureRequestErrors.
+template <class F>
+Pressures pressure_request(F&& f) {
+  try {
+    return f();
+  } catch (const PressureRequestError&) {
+    throw;
+  } catch (const CouplingError& e) {
+    throw PressureRequestError(e.code(), "its pressure request: " + e.info().message);
+  } catch (const std::exception& e) {
+    throw PressureRequestError(ErrorCode::model_failure,
+                               std::string("its pressure request: ") + e.what());
+  }
+}
+
+inline Pressures FluidModel::set_interface_and_pressures(const InterfaceGeometry& geometry,
+                                                         const PressureQuery& query) {
+  set_interface(geometry);
+  return pressure_request([&] { return pressures(query); });
+}
 
 // The structure (the rod, a rigid body, ...). Calls of one coupled step, in order:
 // (interface, quadrature), set_pressures, advance.

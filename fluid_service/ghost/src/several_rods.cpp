@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace thinfsi::ghost {
@@ -33,20 +34,31 @@ double rod_distance(const Rod& a, const Rod& b) {
 GhostFluids::GhostFluids(const thinfsi::fluid::Solver& solver, GhostOptions options)
     : solver_(solver), options_(options) {}
 
-// Refuses rod k at `rod` when its band would share a cell with another rod's band.
+// Refuses rod k at `rod` when its band would share a cell with another rod's band. Both bands
+// are taken whole, so that each process of a decomposed grid, whose bands are its block's windows
+// of them, refuses the same rods with the same message (a process that refused alone would leave
+// the others waiting on it). A band cell's centre lies within its radius of the centerline, so
+// rods farther apart than the two radii share none: the bands are built only for rods closer.
 void GhostFluids::check_apart(std::size_t k, const Rod& rod) const {
   if (rods_.empty() || (rods_.size() == 1 && k == 0)) return;  // one rod: nothing to check
-  Band probe;
-  probe.build(solver_.grid(), solver_.state().ext, rod, options_.band_cells);
+  const thinfsi::fluid::Grid& g = solver_.grid();
+  const thinfsi::fluid::Extent& ext = solver_.state().ext;
+  const double h = std::max(g.dx, g.dy);
+  std::optional<Band> probe;
   for (std::size_t m = 0; m < rods_.size(); ++m) {
     if (m == k) continue;
-    const Band& other = rods_[m]->band();
-    for (const BandCell& c : probe.cells()) {
-      if (other.find(c.i, c.j) < 0) continue;
-      const thinfsi::fluid::Grid& g = solver_.grid();
-      const double h = std::max(g.dx, g.dy);
-      const double need =
-          0.5 * (rod.thickness + other.rod().thickness) + 2 * options_.band_cells * h;
+    const Band& kept = rods_[m]->band();
+    const double need = 0.5 * (rod.thickness + kept.rod().thickness) + 2 * options_.band_cells * h;
+    if (rod_distance(rod, kept.rod()) > need * (1 + 1e-9)) continue;
+    if (!probe) probe.emplace().build(g, ext, rod, options_.band_cells);
+    Band whole;
+    const Band* other = &kept;
+    if (!(kept.window() == CellBox{-ext.ng, g.nx + ext.ng, -ext.ng, g.ny + ext.ng})) {
+      whole.build(g, ext, kept.rod(), options_.band_cells);
+      other = &whole;
+    }
+    for (const BandCell& c : probe->cells()) {
+      if (other->find(c.i, c.j) < 0) continue;
       char buf[512];
       std::snprintf(buf, sizeof buf,
                     "rods %zu and %zu come too close for the ghost fluid: %.6g m apart, their "
@@ -54,7 +66,7 @@ void GhostFluids::check_apart(std::size_t k, const Rod& rod) const {
                     "(%.6g, %.6g). Each rod's ghost values are built in its own band, so two rods "
                     "need more than %.6g m between them on this grid; place them farther apart or "
                     "refine the grid (the flow is unchanged)",
-                    std::min(k, m), std::max(k, m), rod_distance(rod, other.rod()),
+                    std::min(k, m), std::max(k, m), rod_distance(rod, kept.rod()),
                     options_.band_cells, c.i, c.j, g.xc(c.i), g.yc(c.j), need);
       throw BandsOverlap(buf);
     }

@@ -1,0 +1,36 @@
+#include "failure.hpp"
+
+#include "coupling/errors.hpp"
+#include "fluid/solver.hpp"
+
+namespace thinfsi::fluid_parallel {
+namespace coupling = thinfsi::coupling;
+
+Failure failure_of(std::exception_ptr error) {
+  Failure f{int(coupling::ErrorCode::model_failure), "", false};
+  try {
+    std::rethrow_exception(error);
+  } catch (const thinfsi::fluid::NonPhysicalElsewhere& e) {
+    f.message = e.what(), f.echo = true;
+  } catch (const coupling::CouplingError& e) {
+    f.code = int(e.code()), f.message = e.info().message;
+  } catch (const std::exception& e) {
+    f.message = e.what();
+  } catch (...) {
+    f.message = "an unknown exception";
+  }
+  return f;
+}
+
+int failure_key(bool failed, bool echo, int rank, int size) {
+  return failed ? (echo ? size + rank : rank) : 2 * size;
+}
+
+void report(const Failure& failure, int rank, int size, std::exception_ptr own) {
+  if (rank == 0) std::rethrow_exception(own);
+  throw coupling::ModelError(coupling::ErrorCode(failure.code),
+                             "fluid rank " + std::to_string(rank) + " of " + std::to_string(size) +
+                                 ": " + failure.message);
+}
+
+}  // namespace thinfsi::fluid_parallel
