@@ -89,10 +89,10 @@ def common_parts(p, q):
     sums = p * (ALPHA + 96 * rows / BETA) + ALPHA * math.log2(n) + (80 * NY + 8 * n) / BETA
     # the step's other collectives, as counted on a run (bench/mpi/count_collectives.sh): 2 calls
     # from rank 0 (one broadcast of 8192 bytes each, CallMessage: ADVANCE, SET_INTERFACE with its
-    # pressure query), 2 "every block physical?" and the pressures' gather with a word of each
-    # rank (a tree of messages, fluid_parallel::tree_gather; as process_grid.cpp); the two calls
-    # need no agreement, their gathers bring each rank's outcome to rank 0
-    other = 5 * ALPHA * math.log2(n) + 2 * 8192 * math.log2(n) / BETA + 8 * n / BETA
+    # pressure query) and the pressures' gather with a word of each rank (a tree of messages,
+    # fluid_parallel::tree_gather; as process_grid.cpp); no vote after the stages and no
+    # agreement after the calls, the gathers bring each rank's outcome to rank 0
+    other = 3 * ALPHA * math.log2(n) + 2 * 8192 * math.log2(n) / BETA + 8 * n / BETA
     return compute, halo, sums, other
 
 

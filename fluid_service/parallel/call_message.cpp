@@ -7,7 +7,8 @@
 namespace thinfsi::fluid_parallel {
 namespace {
 
-constexpr std::size_t kTotalAt = 8, kArgumentsAt = 16;  // after the call (int32 and a pad)
+constexpr std::size_t kFlagsAt = 4, kTotalAt = 8, kArgumentsAt = 16;  // after the call (int32)
+constexpr std::int32_t kUndoFirst = 1;
 
 std::uint64_t total_of(const std::vector<char>& bytes) {
   std::uint64_t total = 0;
@@ -55,6 +56,21 @@ int CallMessage::call() const {
   std::int32_t c = 0;
   std::memcpy(&c, bytes_.data(), sizeof c);
   return c;
+}
+
+void CallMessage::set_undo_first() {
+  if (!sending_ || sealed_)
+    throw std::logic_error("fluid ranks: a call message's flags set once it was sent");
+  std::int32_t f = 0;
+  std::memcpy(&f, bytes_.data() + kFlagsAt, sizeof f);
+  f |= kUndoFirst;
+  std::memcpy(bytes_.data() + kFlagsAt, &f, sizeof f);
+}
+
+bool CallMessage::undo_first() const {
+  std::int32_t f = 0;
+  std::memcpy(&f, bytes_.data() + kFlagsAt, sizeof f);
+  return (f & kUndoFirst) != 0;
 }
 
 void CallMessage::expect(std::uint64_t n, const char* what) const {

@@ -30,6 +30,10 @@ class CallMessage {
   // The call, and each argument in the order it was put. Throws std::logic_error when the
   // message holds no such argument there (the ranks disagree on a call's arguments).
   int call() const;
+  // Whether every rank first undoes the last step (its ADVANCE was refused on some rank) before
+  // the call: rank 0 sets it before sending, the others read it.
+  void set_undo_first();
+  bool undo_first() const;
   double get_double();
   std::int64_t get_int64();
   std::vector<double> get_doubles();
@@ -45,7 +49,7 @@ class CallMessage {
   void put_bytes(const void* p, std::size_t n);
   void expect(std::uint64_t n, const char* what) const;  // n more bytes are there, or throws
   void get_bytes(void* p, std::size_t n, const char* what);
-  std::vector<char> bytes_;  // [call int32, pad, total uint64, arguments...]
+  std::vector<char> bytes_;  // [call int32, flags int32, total uint64, arguments...]
   std::size_t read_ = 0;
   bool sending_ = false, sealed_ = false;  // sealed: head() fixed the total
 };

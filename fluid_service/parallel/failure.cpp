@@ -2,16 +2,22 @@
 
 #include "coupling/errors.hpp"
 #include "fluid/solver.hpp"
+#include "fluid_model.hpp"
+
+#include <algorithm>
 
 namespace thinfsi::fluid_parallel {
 namespace coupling = thinfsi::coupling;
 
 Failure failure_of(std::exception_ptr error) {
-  Failure f{int(coupling::ErrorCode::model_failure), "", false};
+  Failure f{int(coupling::ErrorCode::model_failure), "", 0};
   try {
     std::rethrow_exception(error);
   } catch (const thinfsi::fluid::NonPhysicalElsewhere& e) {
-    f.message = e.what(), f.echo = true;
+    f.message = e.what(), f.precedence = Failure::kEcho;
+  } catch (const thinfsi::fluid_service::StepRefused& e) {
+    f.code = int(e.code()), f.message = e.info().message;
+    f.precedence = std::clamp(e.stage(), 1, Failure::kEcho - 1);
   } catch (const coupling::CouplingError& e) {
     f.code = int(e.code()), f.message = e.info().message;
   } catch (const std::exception& e) {
@@ -22,8 +28,8 @@ Failure failure_of(std::exception_ptr error) {
   return f;
 }
 
-int failure_key(bool failed, bool echo, int rank, int size) {
-  return failed ? (echo ? size + rank : rank) : 2 * size;
+int failure_key(const Failure* failure, int rank, int size) {
+  return failure ? failure->precedence * size + rank : kNoFailureAt * size;
 }
 
 void report(const Failure& failure, int rank, int size, std::exception_ptr own) {

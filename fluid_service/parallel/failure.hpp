@@ -13,17 +13,24 @@ namespace thinfsi::fluid_parallel {
 struct Failure {
   int code = 0;         // a coupling::ErrorCode
   std::string message;  // what the rank's error says
-  // Only the echo of another rank's error (a block whose rows were fine while another's were not:
-  // fluid::NonPhysicalElsewhere); the other rank says why, so its error is reported first.
-  bool echo = false;
+  // Which errors go first, smaller first (then the lower rank): 0 an error; k a step refused at
+  // RK stage k (fluid_service::StepRefused: a block that failed at a stage hands the next stages
+  // values that fail on other blocks, so the earliest stage is the cause); kEcho only the echo of
+  // another rank's error (fluid::NonPhysicalElsewhere: that rank says why).
+  int precedence = 0;
+  static constexpr int kEcho = 64;
 };
 
 // What `error` (not null) says.
 Failure failure_of(std::exception_ptr error);
 
-// The order in which rank 0 reports the ranks' errors: the first rank's whose error is not an
-// echo, else the first rank's. A smaller key goes first; `failed` false: no error.
-int failure_key(bool failed, bool echo, int rank, int size);
+// The order in which rank 0 reports the ranks' errors (Failure::precedence, then the rank): a
+// smaller key goes first. No failure (null): kNoFailure; failure_rank(key) is the rank of a key.
+int failure_key(const Failure* failure, int rank, int size);
+constexpr int kNoFailureAt = Failure::kEcho + 1;  // the key of no failure: kNoFailureAt * size
+inline int failure_rank(int key, int size) {
+  return key % size;
+}
 
 // Rank 0 reports rank `rank`'s failure (`own`: rank 0's own error, thrown as it is).
 [[noreturn]] void report(const Failure& failure, int rank, int size, std::exception_ptr own);

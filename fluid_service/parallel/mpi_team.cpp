@@ -254,12 +254,13 @@ std::string MpiTeam::broadcast(const std::string& text) {
 // flux of rows 0 and ny - 1 to the leftmost first (the outflow of those rows starts from it).
 namespace {
 
-constexpr double kOk = 0, kFailed = 1, kEcho = 2;  // a rank's outcome word in a gather
+// A rank's outcome word in a gather: kOk, or 1 + the precedence of its failure.
+constexpr double kOk = 0;
 
 double outcome_word(std::exception_ptr failed, Failure& failure) {
   if (!failed) return kOk;
   failure = failure_of(failed);
-  return failure.echo ? kEcho : kFailed;
+  return 1 + failure.precedence;
 }
 
 // A rank other than 0 that failed: its error to rank 0, after the gather (tag 16).
@@ -291,13 +292,14 @@ Failure receive_failure(int from, MPI_Comm comm) {
 // else takes every failed rank's error and reports the first (failure_key: as the agreement).
 void MpiTeam::settle(const std::vector<double>& words, const Failure& own,
                      std::exception_ptr own_error) {
-  int best = 2 * size_, who = -1;
+  int best = kNoFailureAt * size_, who = -1;
   Failure chosen;
   for (int r = 0; r < size_; ++r) {
     const double w = words[std::size_t(r)];
     if (w == kOk) continue;
-    const Failure f = r == 0 ? own : receive_failure(r, comm_);
-    const int key = failure_key(true, w == kEcho, r, size_);
+    Failure f = r == 0 ? own : receive_failure(r, comm_);
+    f.precedence = int(w) - 1;
+    const int key = failure_key(&f, r, size_);
     if (key < best) best = key, who = r, chosen = f;
   }
   if (who >= 0) report(chosen, who, size_, own_error);

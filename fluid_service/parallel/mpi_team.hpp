@@ -82,7 +82,10 @@ class MpiTeam final : public thinfsi::fluid_service::Team, public thinfsi::fluid
 
   void conserved(thinfsi::fluid::Field4& U) override;   // the halo rows
   void primitives(thinfsi::fluid::Field4& W) override;  // the band
-  bool all_ok(bool ok) override;
+  bool all_ok(bool ok) override;  // (a vote the solver does not take of this team: below)
+  // A step's outcome comes to rank 0 with its row sums (row_sums), and a refused step is undone
+  // on every rank with the next call (ranks.cpp): no vote after each stage.
+  bool settles_after_step() const override { return true; }
 
   int owner(int i, int j) const override;
   std::vector<double> gather_items(const std::vector<double>& mine, const std::vector<int>& owners,

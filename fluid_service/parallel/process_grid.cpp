@@ -33,10 +33,10 @@ double model_step_seconds(int p, int q, int nx, int ny, const RodCells& rod) {
       p * (kAlpha + 96 * rows / kBeta) + kAlpha * std::log2(n) + (80 * ny + 8 * n) / kBeta;
   // The step's other collectives (counted on a run, docs/performance.md): 2 calls from rank 0
   // (one broadcast of CallMessage's 8192 bytes each: ADVANCE, SET_INTERFACE with its pressure
-  // query), 2 "every block physical?" and the pressures' gather with a word of each rank (a tree:
-  // fluid_parallel::tree_gather), each hop of a tree alpha + bytes / beta. The two calls need no
-  // agreement: their gathers bring each rank's outcome to rank 0.
-  const double other = 5 * kAlpha * std::log2(n) + 2 * 8192 * std::log2(n) / kBeta + 8 * n / kBeta;
+  // query) and the pressures' gather with a word of each rank (a tree:
+  // fluid_parallel::tree_gather), each hop of a tree alpha + bytes / beta. No vote after the
+  // stages and no agreement after the calls: the gathers bring each rank's outcome to rank 0.
+  const double other = 3 * kAlpha * std::log2(n) + 2 * 8192 * std::log2(n) / kBeta + 8 * n / kBeta;
   double ghost = 0, band = 0;
   if (rod.length > 0) {
     // the band: h_s + 2 band_cells cells across the rod; corrected cells about 0.64 of it

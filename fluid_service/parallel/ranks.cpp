@@ -92,10 +92,10 @@ void agree(std::exception_ptr error, MPI_Comm comm) {
   MPI_Comm_size(comm, &size);
   Failure mine;
   if (error) mine = failure_of(error);
-  int first =
-      int(min_over_ranks(comm, double(failure_key(bool(error), mine.echo, rank, size)), 15));
-  if (first == 2 * size) return;
-  if (first >= size) first -= size;
+  const int key =
+      int(min_over_ranks(comm, double(failure_key(error ? &mine : nullptr, rank, size)), 15));
+  if (key == kNoFailureAt * size) return;
+  const int first = failure_rank(key, size);
   if (first == 0) {
     if (rank == 0) std::rethrow_exception(error);
     return;
@@ -129,6 +129,13 @@ LeaderFluid::~LeaderFluid() {
   send_call(kStop, comm_);
 }
 
+// Every call but the last: the undo of a refused step goes first, on every rank.
+void LeaderFluid::send(CallMessage& m) {
+  if (undo_first_) m.set_undo_first();
+  send_call(m, comm_);
+  if (undo_first_) local_.undo_step(), undo_first_ = false;
+}
+
 coupling::SolverInfo LeaderFluid::info() const {
   return local_.info();
 }
@@ -137,7 +144,7 @@ coupling::SolverInfo LeaderFluid::info() const {
 coupling::Pressures LeaderFluid::pressures(const coupling::PressureQuery& query) {
   CallMessage m(kPressures);
   put(m, query);
-  send_call(m, comm_);
+  send(m);
   coupling::Pressures p;
   on_every_rank(comm_, [&] { p = local_.pressures(query); });
   return p;
@@ -149,19 +156,20 @@ coupling::Pressures LeaderFluid::set_interface_and_pressures(
     const coupling::InterfaceGeometry& geometry, const coupling::PressureQuery& query) {
   CallMessage m(kInterfacePressures);
   put(m, geometry), put(m, query);
-  send_call(m, comm_);
+  send(m);
   return local_.set_interface_and_pressures(geometry, query);  // (its gather brings any error)
 }
 
 void LeaderFluid::set_interface(const coupling::InterfaceGeometry& geometry) {
   CallMessage m(kInterface);
   put(m, geometry);
-  send_call(m, comm_);
+  send(m);
   on_every_rank(comm_, [&] { local_.set_interface(geometry); });
 }
 
 double LeaderFluid::stable_dt() {
-  send_call(kStableDt, comm_);
+  CallMessage m(kStableDt);
+  send(m);
   double dt = 0;
   on_every_rank(comm_, [&] { dt = local_.stable_dt(); });
   return dt;
@@ -170,40 +178,47 @@ double LeaderFluid::stable_dt() {
 coupling::StepInfo LeaderFluid::advance(double dt) {
   CallMessage m(kAdvance);
   m.put(dt);
-  send_call(m, comm_);
-  return local_.advance(dt);  // (its row sums' gather brings any rank's error)
+  send(m);
+  try {
+    return local_.advance(dt);  // (its row sums' gather brings any rank's error)
+  } catch (...) {  // refused: the blocks whose own step was fine undo it with the next call
+    undo_first_ = true;
+    throw;
+  }
 }
 
 void LeaderFluid::output(const coupling::Output& request) {
   CallMessage m(kOutput);
   m.put(request.path), m.put(request.time), m.put(request.step);
-  send_call(m, comm_);
+  send(m);
   on_every_rank(comm_, [&] { local_.output(request); });
 }
 
 void LeaderFluid::checkpoint(const std::string& path) {
   CallMessage m(kCheckpoint);
   m.put(path);
-  send_call(m, comm_);
+  send(m);
   on_every_rank(comm_, [&] { local_.checkpoint(path); });
 }
 
 coupling::StepInfo LeaderFluid::restore(const std::string& path) {
   CallMessage m(kRestore);
   m.put(path);
-  send_call(m, comm_);
+  send(m);
   coupling::StepInfo info;
   on_every_rank(comm_, [&] { info = local_.restore(path); });
   return info;
 }
 
 void LeaderFluid::save_step() {
-  send_call(kSaveStep, comm_);
+  CallMessage m(kSaveStep);
+  send(m);
   on_every_rank(comm_, [&] { local_.save_step(); });
 }
 
 coupling::StepInfo LeaderFluid::repeat_step() {
-  send_call(kRepeatStep, comm_);
+  CallMessage m(kRepeatStep);
+  send(m);
   coupling::StepInfo info;
   on_every_rank(comm_, [&] { info = local_.repeat_step(); });
   return info;
@@ -212,6 +227,7 @@ coupling::StepInfo LeaderFluid::repeat_step() {
 void follow(thinfsi::fluid_service::CoupledFluid& local, MPI_Comm comm) {
   for (;;) {
     CallMessage m = next_call(comm);
+    if (m.undo_first()) local.undo_step();  // (as rank 0 does after sending, LeaderFluid::send)
     // (the arguments are read outside the call: a message the ranks disagree on is a bug, not
     // the call's error to report)
     switch (Call(m.call())) {

@@ -15,6 +15,8 @@
 
 namespace thinfsi::fluid_parallel {
 
+class CallMessage;
+
 class LeaderFluid final : public thinfsi::coupling::FluidModel {
  public:
   LeaderFluid(thinfsi::fluid_service::CoupledFluid& local, MPI_Comm comm);
@@ -37,8 +39,12 @@ class LeaderFluid final : public thinfsi::coupling::FluidModel {
   thinfsi::coupling::StepInfo repeat_step() override;
 
  private:
+  void send(CallMessage& m);  // the call to every rank (and the undo that waits, first)
   thinfsi::fluid_service::CoupledFluid& local_;
   MPI_Comm comm_;
+  // The last ADVANCE was refused: every rank undoes that step before the next call (the blocks
+  // do not vote after the step's stages, fluid::RowExchange::settles_after_step).
+  bool undo_first_ = false;
 };
 
 // The loop of ranks 1..N-1: each call rank 0 broadcasts, made on `local`, until rank 0 stops.

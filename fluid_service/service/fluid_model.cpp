@@ -253,12 +253,11 @@ coupling::StepInfo CoupledFluid::advance(double dt) {
   if (shared()) {  // the outcome rides to rank 0 with the row sums (shared_step_info)
     std::exception_ptr failed;
     try {
-      solver_.step(dt);
-    } catch (const thinfsi::fluid::NonPhysicalState& e) {  // back at the step's start
-      failed = std::make_exception_ptr(coupling::ModelError(
-          coupling::ErrorCode::model_failure,
-          std::string(e.what()) + " (the step is refused; the flow is unchanged)"));
-    } catch (...) {  // (NonPhysicalElsewhere: the block that failed says why)
+      solver_.step(dt);  // (a block that failed is back at the step's start, the others not yet)
+    } catch (const thinfsi::fluid::NonPhysicalState& e) {
+      failed = std::make_exception_ptr(StepRefused(
+          std::string(e.what()) + " (the step is refused; the flow is unchanged)", e.stage()));
+    } catch (...) {
       failed = std::current_exception();
     }
     return shared_step_info(failed);
@@ -266,9 +265,8 @@ coupling::StepInfo CoupledFluid::advance(double dt) {
   try {
     solver_.step(dt);
   } catch (const thinfsi::fluid::NonPhysicalState& e) {  // the solver is back at the step's start
-    throw coupling::ModelError(
-        coupling::ErrorCode::model_failure,
-        std::string(e.what()) + " (the step is refused; the flow is unchanged)");
+    throw StepRefused(std::string(e.what()) + " (the step is refused; the flow is unchanged)",
+                      e.stage());
   }
   // dt_CFL of the new state rides along (the coordinator then needs no separate query), with the
   // totals and what crossed the domain boundary, for the run's conservation record.
@@ -355,6 +353,11 @@ coupling::StepInfo CoupledFluid::repeat_step() {
     share_bands();  // the band cells beyond this block's halo, of the kept flow
   }
   return {solver_.time(), solver_.steps(), 0.0, stable_dt()};
+}
+
+void CoupledFluid::undo_step() {
+  solver_.undo_step();
+  if (shared()) share_bands();  // (every process: those of the restored flow)
 }
 
 // What advance() returns, from every row's sums added in row order as on one process; on rank 0

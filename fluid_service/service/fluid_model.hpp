@@ -23,6 +23,17 @@
 
 namespace thinfsi::fluid_service {
 
+// ADVANCE refused for a non-physical state at RK stage `stage` (the flow is unchanged).
+class StepRefused : public thinfsi::coupling::ModelError {
+ public:
+  StepRefused(const std::string& message, int stage)
+      : ModelError(thinfsi::coupling::ErrorCode::model_failure, message), stage_(stage) {}
+  int stage() const { return stage_; }
+
+ private:
+  int stage_;
+};
+
 class CoupledFluid final : public thinfsi::coupling::FluidModel {
  public:
   // With a team of several processes, this one keeps its block of the grid; each call below is then
@@ -43,6 +54,10 @@ class CoupledFluid final : public thinfsi::coupling::FluidModel {
   bool repeats_steps() const override { return true; }
   void save_step() override;
   thinfsi::coupling::StepInfo repeat_step() override;
+  // On several processes, where a refused step is undone at the next call on every process
+  // (fluid::RowExchange::settles_after_step; fluid_service/parallel/ranks.cpp): back to the flow
+  // before the last step, its band cells shared again. Every process calls it, in step.
+  void undo_step();
 
   const thinfsi::fluid::Solver& solver() const { return solver_; }
   // The ghost fluid of the first rod (nullptr before any SET_INTERFACE); rods() has them all.

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -603,7 +604,7 @@ void Solver::check_state(const Field4& U, int stage, bool advanced) const {
         << ", u = " << w.u << ", v = " << w.v << ", p = " << w.p
         << ". Lower the CFL number, use a more robust flux (hllc or efm), or check the initial "
            "and boundary states.";
-    throw NonPhysicalState(msg.str(), i, bad_row, t_, steps_);
+    throw NonPhysicalState(msg.str(), i, bad_row, t_, steps_, stage);
   }
 }
 
@@ -711,29 +712,37 @@ void Solver::limited_slopes(const Primitive* m, const Primitive* c, const Primit
                [&](auto limit) { slope_loop<decltype(limit)>(m, c, p, out, n, gas_); });
 }
 
+void Solver::restore_step_start() {
+  const Extent& e = U_.ext;
+  const Cols rows = stored_rows(e), cols = stored_cols(e);
+  for (int k = 0; k < 4; ++k)
+    for (int j = rows.i0; j < rows.i1; ++j)
+      std::copy(U0_[k] + e.idx(cols.i0, j), U0_[k] + e.idx(cols.i1, j), U_[k] + e.idx(cols.i0, j));
+  t_ = start_.t, steps_ = start_.steps, last_dt_ = start_.last_dt;
+  last_boundary_outflow_ = start_.outflow;
+}
+
+void Solver::undo_step() {
+  if (!start_.valid) return;
+  restore_step_start();
+  start_.valid = false;
+}
+
 void Solver::step(double dt) {
+  start_.valid = false;  // (a step refused for its dt below leaves nothing to undo)
   if (!(dt > 0) || !std::isfinite(dt))
     throw std::invalid_argument("Solver::step: dt must be positive and finite, got " +
                                 std::to_string(dt));
   // A step that fails leaves the state as it was: U^n is back from U0_, the clock unchanged.
-  const double t0 = t_;
-  const long steps0 = steps_;
-  const double last_dt0 = last_dt_;
-  const Conserved outflow0 = last_boundary_outflow_;
-  auto restore = [&] {
-    const Extent& e = U_.ext;
-    const Cols rows = stored_rows(e), cols = stored_cols(e);
-    for (int k = 0; k < 4; ++k)
-      for (int j = rows.i0; j < rows.i1; ++j)
-        std::copy(U0_[k] + e.idx(cols.i0, j), U0_[k] + e.idx(cols.i1, j),
-                  U_[k] + e.idx(cols.i0, j));
-    t_ = t0, steps_ = steps0, last_dt_ = last_dt0, last_boundary_outflow_ = outflow0;
-  };
+  start_ = {t_, last_dt_, steps_, last_boundary_outflow_, true};
   // Without a hook each stage's update is fused into its sweep (compute_residual); with one, R
   // is a field, corrected by the hook before the update. The first stage keeps U^n in U0_.
   const double g1 = gas_.gamma - 1;
   if (hook_ && R_.c[0].empty()) R_ = Field4(U_.ext);
   const std::vector<RkStage>& stages = rk_stages(options_.time_integrator);
+  // Blocks that settle after the step do not vote; this block's first failure waits here.
+  const bool later = exchange_ && exchange_->settles_after_step();
+  std::exception_ptr failed;
   Conserved outflow;  // sum of w_k times the stages' boundary outflows
   bool any = false;
   for (std::size_t k = 0; k < stages.size(); ++k) {
@@ -758,6 +767,14 @@ void Solver::step(double dt) {
     if (hook_) ok = update(first ? U_ : U0_, R_, up.c_dt, st.a, st.b, U_, up.save);
     if (hook_) hook_->after_update(grid_, U_);
     if (last) last_boundary_outflow_ = dt * outflow, t_ += dt, ++steps_, last_dt_ = dt;
+    if (later) {
+      if (!ok && !failed) try {
+          check_state(U_, stage, last);  // (unless a hook repaired it)
+        } catch (const NonPhysicalState&) {
+          failed = std::current_exception();
+        }
+      continue;
+    }
     bool voted = false;
     try {
       if (!ok)
@@ -766,9 +783,15 @@ void Solver::step(double dt) {
       if (exchange_ && !exchange_->all_ok(true)) elsewhere(last ? steps_ : steps_ + 1, stage);
     } catch (...) {
       if (exchange_ && !voted) exchange_->all_ok(false);
-      restore();
+      restore_step_start();
+      start_.valid = false;
       throw;
     }
+  }
+  if (failed) {
+    restore_step_start();
+    start_.valid = false;
+    std::rethrow_exception(failed);
   }
 }
 

@@ -15,6 +15,20 @@ if(TARGET thinfsi_fluid_parallel)
   target_link_libraries(mpi_call_message_tests PRIVATE thinfsi_fluid_parallel GTest::gtest_main
                                                        thinfsi_warnings)
   gtest_discover_tests(mpi_call_message_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
+  add_executable(mpi_refused_step_check refused_step_check.cpp)
+  target_link_libraries(mpi_refused_step_check PRIVATE thinfsi_fluid_parallel thinfsi_rod_model
+                                                       thinfsi_proto thinfsi_warnings)
+  target_compile_definitions(mpi_refused_step_check PRIVATE THINFSI_ROOT="${PROJECT_SOURCE_DIR}")
+  if(THINFSI_MPIRUN)
+    foreach(n 3 4)  # (rank 0's block, rows 0-20 or 0-15 of 60, lies away from the rod)
+      add_test(NAME mpi_refused_step_${n}
+               COMMAND sh -c "exec \"$0\" -np ${n} --oversubscribe --bind-to none \
+                 $([ \"$(id -u)\" = 0 ] && echo --allow-run-as-root) \"$1\""
+                       ${THINFSI_MPIRUN} $<TARGET_FILE:mpi_refused_step_check>)
+      set_tests_properties(mpi_refused_step_${n} PROPERTIES LABELS mpi TIMEOUT 120
+                           ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+    endforeach()
+  endif()
   add_executable(mpi_collectives_check collectives_check.cpp)
   target_link_libraries(mpi_collectives_check PRIVATE thinfsi_fluid_parallel thinfsi_warnings)
   if(THINFSI_MPIRUN)

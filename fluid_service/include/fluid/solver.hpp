@@ -58,17 +58,19 @@ const char* limiter_name(Limiter l);
 // Raised when a stage produces a negative density or pressure or a non-finite value.
 class NonPhysicalState : public std::runtime_error {
  public:
-  NonPhysicalState(const std::string& what, int i, int j, double t, long step)
-      : std::runtime_error(what), i_(i), j_(j), t_(t), step_(step) {}
+  NonPhysicalState(const std::string& what, int i, int j, double t, long step, int stage = 0)
+      : std::runtime_error(what), i_(i), j_(j), t_(t), step_(step), stage_(stage) {}
   int i() const { return i_; }
   int j() const { return j_; }
   double time() const { return t_; }
   long step() const { return step_; }
+  int stage() const { return stage_; }  // the RK stage (1, 2, ...), or 0: the initial state
 
  private:
   int i_, j_;
   double t_;
   long step_;
+  int stage_;
 };
 
 // Hook for an immersed thin boundary (the ghost fluid method of docs/method.md section 3). The
@@ -102,6 +104,11 @@ class RowExchange {
   virtual void primitives(Field4& W) = 0;
   // Whether every block's update stayed physical (this block's answer: `ok`).
   virtual bool all_ok(bool ok) = 0;
+  // True: the blocks do not vote after each stage. A block whose stage fails goes on to the end
+  // of the step, so that the next stages' exchanges stay in step (its values are used by no
+  // result), then restores its own state and throws its first failure; the caller learns whether
+  // any block failed and then has every block undo the step (Solver::undo_step).
+  virtual bool settles_after_step() const { return false; }
 };
 
 // Raised on a block whose own rows are physical when another block's are not.
@@ -129,6 +136,10 @@ class Solver {
   double stable_dt() const;  // CFL time step of the current state
   void step(
       double dt);  // one step of the time integrator; throws NonPhysicalState, state unchanged
+  // Back to the state before the last step (a block whose own step was fine while another's
+  // failed, RowExchange::settles_after_step); nothing when the last step changed nothing (it
+  // failed on its argument) or was undone already.
+  void undo_step();
   void set_stage_hook(StageHook* hook) { hook_ = hook; }  // not owned; nullptr removes it
   // Own rows [row_begin, row_end) only: every update, check, CFL rate and row sum below covers
   // them (the default is the whole grid); `exchange` (not owned) fills the rest each stage. A
@@ -224,6 +235,14 @@ class Solver {
   Conserved last_boundary_outflow_;
   double t_ = 0, last_dt_ = 0;
   long steps_ = 0;
+  // The clock at the last step's start; U^n itself is in U0_ (undo_step, restore_step_start).
+  struct StepStart {
+    double t = 0, last_dt = 0;
+    long steps = 0;
+    Conserved outflow;
+    bool valid = false;  // the last step changed the state and is not undone
+  } start_;
+  void restore_step_start();
   std::unique_ptr<Impl> impl_;
 };
 
