@@ -1,6 +1,7 @@
 #include "failure.hpp"
 
 #include "coupling/errors.hpp"
+#include "coupling/models.hpp"
 #include "fluid/solver.hpp"
 #include "fluid_model.hpp"
 
@@ -18,6 +19,8 @@ Failure failure_of(std::exception_ptr error) {
   } catch (const thinfsi::fluid_service::StepRefused& e) {
     f.code = int(e.code()), f.message = e.info().message;
     f.precedence = std::clamp(e.stage(), 1, Failure::kEcho - 1);
+  } catch (const coupling::PressureRequestError& e) {
+    f.code = int(e.code()), f.message = e.info().message, f.pressure_request = true;
   } catch (const coupling::CouplingError& e) {
     f.code = int(e.code()), f.message = e.info().message;
   } catch (const std::exception& e) {
@@ -34,9 +37,11 @@ int failure_key(const Failure* failure, int rank, int size) {
 
 void report(const Failure& failure, int rank, int size, std::exception_ptr own) {
   if (rank == 0) std::rethrow_exception(own);
-  throw coupling::ModelError(coupling::ErrorCode(failure.code),
-                             "fluid rank " + std::to_string(rank) + " of " + std::to_string(size) +
-                                 ": " + failure.message);
+  const std::string message =
+      "fluid rank " + std::to_string(rank) + " of " + std::to_string(size) + ": " + failure.message;
+  if (failure.pressure_request)
+    throw coupling::PressureRequestError(coupling::ErrorCode(failure.code), message);
+  throw coupling::ModelError(coupling::ErrorCode(failure.code), message);
 }
 
 }  // namespace thinfsi::fluid_parallel

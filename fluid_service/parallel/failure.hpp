@@ -19,6 +19,9 @@ struct Failure {
   // another rank's error (fluid::NonPhysicalElsewhere: that rank says why).
   int precedence = 0;
   static constexpr int kEcho = 64;
+  // The error of a pressure request's half (coupling::PressureRequestError: the interface half
+  // was done), reported as one again.
+  bool pressure_request = false;
 };
 
 // What `error` (not null) says.

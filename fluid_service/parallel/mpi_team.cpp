@@ -265,8 +265,10 @@ double outcome_word(std::exception_ptr failed, Failure& failure) {
 
 // A rank other than 0 that failed: its error to rank 0, after the gather (tag 16).
 void send_failure(const Failure& failure, MPI_Comm comm) {
-  std::string bytes(sizeof failure.code, '\0');
-  std::memcpy(bytes.data(), &failure.code, sizeof failure.code);
+  // the code, 1 for a pressure request's error (else 0), the message
+  const std::int32_t head[2] = {failure.code, failure.pressure_request ? 1 : 0};
+  std::string bytes(sizeof head, '\0');
+  std::memcpy(bytes.data(), head, sizeof head);
   bytes += failure.message;
   MPI_Send(bytes.data(), int(bytes.size()), MPI_CHAR, 0, 16, comm);
 }
@@ -279,9 +281,10 @@ Failure receive_failure(int from, MPI_Comm comm) {
   std::string bytes(std::size_t(count), '\0');
   MPI_Recv(bytes.data(), count, MPI_CHAR, from, 16, comm, MPI_STATUS_IGNORE);
   Failure f;
-  if (bytes.size() >= sizeof f.code) {
-    std::memcpy(&f.code, bytes.data(), sizeof f.code);
-    f.message = bytes.substr(sizeof f.code);
+  std::int32_t head[2] = {0, 0};
+  if (bytes.size() >= sizeof head) {
+    std::memcpy(head, bytes.data(), sizeof head);
+    f.code = head[0], f.pressure_request = head[1] != 0, f.message = bytes.substr(sizeof head);
   }
   return f;
 }

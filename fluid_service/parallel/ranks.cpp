@@ -100,7 +100,9 @@ void agree(std::exception_ptr error, MPI_Comm comm) {
     if (rank == 0) std::rethrow_exception(error);
     return;
   }
-  MPI_Bcast(&mine.code, 1, MPI_INT, first, comm);
+  int head[2] = {mine.code, mine.pressure_request ? 1 : 0};
+  MPI_Bcast(head, 2, MPI_INT, first, comm);
+  mine.code = head[0], mine.pressure_request = head[1] != 0;
   std::uint64_t n = mine.message.size();
   MPI_Bcast(&n, 1, MPI_UINT64_T, first, comm);
   mine.message.resize(std::size_t(n));

@@ -16,6 +16,7 @@
 
 #include "collectives.hpp"
 #include "coupling/errors.hpp"
+#include "coupling/models.hpp"
 #include "fluid/solver.hpp"
 #include "mpi_team.hpp"
 
@@ -60,13 +61,19 @@ int main(int argc, char** argv) {
     for (int holder = -1; holder < n; ++holder) {
       const std::string own = "rank " + std::to_string(holder) + "'s own failure";
       std::exception_ptr failed;
-      if (rank == holder) failed = std::make_exception_ptr(std::runtime_error(own));
+      // (an odd rank's failure a pressure request's: rank 0 reports it as one)
+      if (rank == holder)
+        failed = holder % 2 ? std::make_exception_ptr(thinfsi::coupling::PressureRequestError(
+                                  thinfsi::coupling::ErrorCode::model_failure, own))
+                            : std::make_exception_ptr(std::runtime_error(own));
       if (rank == 0 && holder > 0)
         failed = std::make_exception_ptr(thinfsi::fluid::NonPhysicalElsewhere("an echo"));
       std::string error = "none";
       std::vector<double> got;
       try {
         got = team.gather_items(mine, owners, 2, failed);
+      } catch (const thinfsi::coupling::PressureRequestError& e) {
+        error = "PressureRequestError " + e.info().message;
       } catch (const thinfsi::coupling::ModelError& e) {
         error = "ModelError " + e.info().message;
       } catch (const std::exception& e) {
@@ -75,8 +82,9 @@ int main(int argc, char** argv) {
       std::string expected = "none";
       if (rank == 0 && holder == 0) expected = own;
       if (rank == 0 && holder > 0)
-        expected = "ModelError fluid rank " + std::to_string(holder) + " of " + std::to_string(n) +
-                   ": " + own;
+        expected = std::string(holder % 2 ? "PressureRequestError" : "ModelError") +
+                   " fluid rank " + std::to_string(holder) + " of " + std::to_string(n) + ": " +
+                   own;
       bool right = error == expected && (rank == 0 && holder < 0 ? true : got.empty());
       if (rank == 0 && holder < 0) {
         right = right && got.size() == 2 * std::size_t(items);
