@@ -6,6 +6,8 @@
 #include "fluid_model.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 
 namespace thinfsi::fluid_parallel {
 namespace coupling = thinfsi::coupling;
@@ -28,6 +30,22 @@ Failure failure_of(std::exception_ptr error) {
   } catch (...) {
     f.message = "an unknown exception";
   }
+  return f;
+}
+
+std::string packed(const Failure& failure) {
+  const std::int32_t head[2] = {failure.code, failure.pressure_request ? 1 : 0};
+  std::string bytes(sizeof head, '\0');
+  std::memcpy(bytes.data(), head, sizeof head);
+  return bytes + failure.message;
+}
+
+Failure unpacked(const std::string& bytes) {
+  Failure f;
+  std::int32_t head[2] = {0, 0};
+  if (bytes.size() < sizeof head) return f;
+  std::memcpy(head, bytes.data(), sizeof head);
+  f.code = head[0], f.pressure_request = head[1] != 0, f.message = bytes.substr(sizeof head);
   return f;
 }
 

@@ -27,8 +27,14 @@ struct Failure {
 // What `error` (not null) says.
 Failure failure_of(std::exception_ptr error);
 
+// A failure as the bytes that travel between ranks (its code, kind and message; the precedence
+// goes with the gathers' words and the agreement's key), and back.
+std::string packed(const Failure& failure);
+Failure unpacked(const std::string& bytes);
+
 // The order in which rank 0 reports the ranks' errors (Failure::precedence, then the rank): a
-// smaller key goes first. No failure (null): kNoFailure; failure_rank(key) is the rank of a key.
+// smaller key goes first. No failure (null): kNoFailureAt * size; failure_rank(key) is the rank
+// of a key.
 int failure_key(const Failure* failure, int rank, int size);
 constexpr int kNoFailureAt = Failure::kEcho + 1;  // the key of no failure: kNoFailureAt * size
 inline int failure_rank(int key, int size) {

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 #include <thread>
 
@@ -250,8 +249,6 @@ std::string MpiTeam::broadcast(const std::string& text) {
   return out;
 }
 
-// A row's sums start at the leftmost block and go right; the rightmost block hands its side's
-// flux of rows 0 and ny - 1 to the leftmost first (the outflow of those rows starts from it).
 namespace {
 
 // A rank's outcome word in a gather: kOk, or 1 + the precedence of its failure.
@@ -265,11 +262,7 @@ double outcome_word(std::exception_ptr failed, Failure& failure) {
 
 // A rank other than 0 that failed: its error to rank 0, after the gather (tag 16).
 void send_failure(const Failure& failure, MPI_Comm comm) {
-  // the code, 1 for a pressure request's error (else 0), the message
-  const std::int32_t head[2] = {failure.code, failure.pressure_request ? 1 : 0};
-  std::string bytes(sizeof head, '\0');
-  std::memcpy(bytes.data(), head, sizeof head);
-  bytes += failure.message;
+  const std::string bytes = packed(failure);
   MPI_Send(bytes.data(), int(bytes.size()), MPI_CHAR, 0, 16, comm);
 }
 
@@ -280,13 +273,7 @@ Failure receive_failure(int from, MPI_Comm comm) {
   MPI_Get_count(&status, MPI_CHAR, &count);
   std::string bytes(std::size_t(count), '\0');
   MPI_Recv(bytes.data(), count, MPI_CHAR, from, 16, comm, MPI_STATUS_IGNORE);
-  Failure f;
-  std::int32_t head[2] = {0, 0};
-  if (bytes.size() >= sizeof head) {
-    std::memcpy(head, bytes.data(), sizeof head);
-    f.code = head[0], f.pressure_request = head[1] != 0, f.message = bytes.substr(sizeof head);
-  }
-  return f;
+  return unpacked(bytes);
 }
 
 }  // namespace
@@ -308,6 +295,8 @@ void MpiTeam::settle(const std::vector<double>& words, const Failure& own,
   if (who >= 0) report(chosen, who, size_, own_error);
 }
 
+// A row's sums start at the leftmost block and go right; the rightmost block hands its side's
+// flux of rows 0 and ny - 1 to the leftmost first (the outflow of those rows starts from it).
 MpiTeam::RowSums MpiTeam::row_sums(const thinfsi::fluid::Solver& solver, double least,
                                    std::exception_ptr failed) {
   constexpr int m = thinfsi::fluid::Solver::kRowSums;

@@ -100,14 +100,12 @@ void agree(std::exception_ptr error, MPI_Comm comm) {
     if (rank == 0) std::rethrow_exception(error);
     return;
   }
-  int head[2] = {mine.code, mine.pressure_request ? 1 : 0};
-  MPI_Bcast(head, 2, MPI_INT, first, comm);
-  mine.code = head[0], mine.pressure_request = head[1] != 0;
-  std::uint64_t n = mine.message.size();
+  std::string bytes = rank == first ? packed(mine) : std::string();
+  std::uint64_t n = bytes.size();
   MPI_Bcast(&n, 1, MPI_UINT64_T, first, comm);
-  mine.message.resize(std::size_t(n));
-  MPI_Bcast(mine.message.data(), int(n), MPI_CHAR, first, comm);
-  if (rank == 0) report(mine, first, size, error);
+  bytes.resize(std::size_t(n));
+  MPI_Bcast(bytes.data(), int(n), MPI_CHAR, first, comm);
+  if (rank == 0) report(unpacked(bytes), first, size, error);
 }
 
 // Runs `f` on this rank and agrees on the outcome with the others.

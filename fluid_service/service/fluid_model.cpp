@@ -250,24 +250,18 @@ coupling::Pressures CoupledFluid::set_interface_and_pressures(
 }
 
 coupling::StepInfo CoupledFluid::advance(double dt) {
-  if (shared()) {  // the outcome rides to rank 0 with the row sums (shared_step_info)
-    std::exception_ptr failed;
-    try {
-      solver_.step(dt);  // (a block that failed is back at the step's start, the others not yet)
-    } catch (const thinfsi::fluid::NonPhysicalState& e) {
-      failed = std::make_exception_ptr(StepRefused(
-          std::string(e.what()) + " (the step is refused; the flow is unchanged)", e.stage()));
-    } catch (...) {
-      failed = std::current_exception();
-    }
-    return shared_step_info(failed);
-  }
+  std::exception_ptr failed;  // (on several processes it rides to rank 0 with the row sums)
   try {
-    solver_.step(dt);
-  } catch (const thinfsi::fluid::NonPhysicalState& e) {  // the solver is back at the step's start
-    throw StepRefused(std::string(e.what()) + " (the step is refused; the flow is unchanged)",
-                      e.stage());
+    solver_.step(dt);  // (a block that failed is back at the step's start, the others not yet)
+  } catch (const thinfsi::fluid::NonPhysicalState& e) {
+    failed = std::make_exception_ptr(StepRefused(
+        std::string(e.what()) + " (the step is refused; the flow is unchanged)", e.stage()));
+  } catch (...) {
+    if (!shared()) throw;
+    failed = std::current_exception();
   }
+  if (shared()) return shared_step_info(failed);
+  if (failed) std::rethrow_exception(failed);
   // dt_CFL of the new state rides along (the coordinator then needs no separate query), with the
   // totals and what crossed the domain boundary, for the run's conservation record.
   coupling::StepInfo info{solver_.time(), solver_.steps(), solver_.last_relative_change(),

@@ -720,12 +720,11 @@ void Solver::restore_step_start() {
       std::copy(U0_[k] + e.idx(cols.i0, j), U0_[k] + e.idx(cols.i1, j), U_[k] + e.idx(cols.i0, j));
   t_ = start_.t, steps_ = start_.steps, last_dt_ = start_.last_dt;
   last_boundary_outflow_ = start_.outflow;
+  start_.valid = false;  // (undone)
 }
 
 void Solver::undo_step() {
-  if (!start_.valid) return;
-  restore_step_start();
-  start_.valid = false;
+  if (start_.valid) restore_step_start();
 }
 
 void Solver::step(double dt) {
@@ -784,13 +783,11 @@ void Solver::step(double dt) {
     } catch (...) {
       if (exchange_ && !voted) exchange_->all_ok(false);
       restore_step_start();
-      start_.valid = false;
       throw;
     }
   }
   if (failed) {
     restore_step_start();
-    start_.valid = false;
     std::rethrow_exception(failed);
   }
 }

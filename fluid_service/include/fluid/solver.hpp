@@ -242,7 +242,7 @@ class Solver {
     Conserved outflow;
     bool valid = false;  // the last step changed the state and is not undone
   } start_;
-  void restore_step_start();
+  void restore_step_start();  // U^n and the clock back; nothing left to undo
   std::unique_ptr<Impl> impl_;
 };
 
