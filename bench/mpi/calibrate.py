@@ -5,13 +5,14 @@ measured now on this machine, one thread, in one go: the fluxes and update of a 
 residual, extrapolation, regather and rebuild (bench_ghost on the 340 x 200 plate: 804 corrected cells,
 1844 band cells) and the plan of a band window's exchange (bench_band_windows: the paper's rod at
 20 degrees on 2 x 512 blocks of the 10^8-cell grid, the median rank's, a window cell), and the
-packing of a share's cells (the same ranks, a cell sent or taken). A VM's speed drifts by tens of percent within minutes, so the model's parts
+packing of a share's cells (the same ranks, a cell sent or taken), and rank 0's joins of the row
+sums' gather (bench_row_sums_join on 2 x 512 ranks of that grid, a join). A VM's speed drifts by tens of percent within minutes, so the model's parts
 are only consistent when they come from one such run (docs/performance.md, "Scaling").
 
     bench/mpi/calibrate.py [--build DIR] > costs.json      # then cost_model.py --costs costs.json
 
 Run it pinned as the other measurements are (taskset -c 1 ...). Prints JSON: the CPU, t_cell,
-t_ghost, t_extrapolate, t_regather, t_rebuild, t_plan and t_pack in seconds. Exit 2 when a benchmark is missing or fails.
+t_ghost, t_extrapolate, t_regather, t_rebuild, t_plan, t_pack and t_join in seconds. Exit 2 when a benchmark is missing or fails.
 """
 import argparse
 import csv
@@ -60,6 +61,10 @@ def main():
     plans = sorted(float(r["plan_s"]) / int(r["window_cells"]) for r in ranks)
     packs = sorted(float(r["pack_s"]) / (int(r["sent"]) + int(r["received"])) for r in ranks
                    if int(r["sent"]) + int(r["received"]) > 0)
+    # rank 0's joins of the row sums' gather on 2 x 512 ranks of that grid, a join
+    joins = run(os.path.join(args.build, "bin", "bench_row_sums_join"), "^BM_RankZeroJoins/2/512/")
+    j = joins["benchmarks"][0]
+    t_join = j["cpu_time"] * unit[j["time_unit"]] / j["rounds"]
     step = per["BM_StepGhost"]
     corrected, band = step["corrected"], step["band_cells"]
     costs = {
@@ -72,6 +77,7 @@ def main():
         "t_rebuild": seconds("BM_BandBuild") / band,  # a band cell, each move (with its own)
         "t_plan": plans[len(plans) // 2],  # a window cell, each move: the median rank's
         "t_pack": packs[len(packs) // 2],  # a cell sent or taken, each share: the median's
+        "t_join": t_join,  # rank 0's join of two runs' row sums, each round of their gather
     }
     json.dump(costs, sys.stdout, indent=1)
     print()

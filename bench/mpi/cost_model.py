@@ -34,6 +34,7 @@ T_CELL, T_GHOST, T_EXTRAPOLATE, T_REBUILD = 22.7e-9, 66e-9, 15.9e-9, 110e-9
 T_REGATHER = 7.5e-9  # a band cell, a step's first stage: the gather, no extrapolation
 T_PLAN = 8.8e-9  # a band exchange's plan, a window cell, once a move (calibrate.py)
 T_PACK = 1.8e-9  # a band cell sent or taken, each share (packed or unpacked; calibrate.py)
+T_JOIN = 0.43e-6  # a join of two runs' row sums at a round of their gather (calibrate.py)
 
 
 def share_parts(n, peers, moved, plan, pack):
@@ -65,7 +66,7 @@ T_1 = one_core_step()
 
 def use_costs(path):
     """The costs a cell of a calibrate.py run, and T_1 from them."""
-    global T_CELL, T_GHOST, T_EXTRAPOLATE, T_REGATHER, T_REBUILD, T_PLAN, T_PACK, T_1
+    global T_CELL, T_GHOST, T_EXTRAPOLATE, T_REGATHER, T_REBUILD, T_PLAN, T_PACK, T_JOIN, T_1
     try:
         with open(path) as f:
             c = json.load(f)
@@ -73,6 +74,7 @@ def use_costs(path):
         T_EXTRAPOLATE, T_REBUILD = float(c["t_extrapolate"]), float(c["t_rebuild"])
         T_REGATHER = float(c["t_regather"])
         T_PLAN, T_PACK = float(c["t_plan"]), float(c["t_pack"])
+        T_JOIN = float(c.get("t_join", T_JOIN))  # (older runs measured none: this machine's)
     except (OSError, ValueError, KeyError) as e:
         sys.exit(f"cost_model: --costs {path}: {e} (make it with bench/mpi/calibrate.py)")
     T_1 = one_core_step()
@@ -85,8 +87,10 @@ def common_parts(p, q):
     cols, rows = NX / p, NY / q
     compute = 2 * T_CELL * NX * NY / n
     halo = 2 * (2 * (ALPHA + 64 * (rows + 4) / BETA) + 2 * (ALPHA + 64 * (cols + 4) / BETA))
-    # the rows' sums along each row of blocks, then up a tree to rank 0 with each rank's dt_CFL
-    sums = p * (ALPHA + 96 * rows / BETA) + ALPHA * math.log2(n) + (80 * NY + 8 * n) / BETA
+    # the rows' sums along each row of blocks, then up a tree to rank 0 with each rank's dt_CFL,
+    # each hop a RowTree of at most 2 log2 NY nodes of 96 bytes, joined on the way (T_JOIN)
+    sums = (p * (ALPHA + 96 * rows / BETA) +
+            math.log2(n) * (ALPHA + T_JOIN + 2 * 96 * math.log2(NY) / BETA))
     # the step's other collectives, as counted on a run (bench/mpi/count_collectives.sh): 2 calls
     # from rank 0 (one broadcast of 8192 bytes each, CallMessage: ADVANCE, SET_INTERFACE with its
     # pressure query) and the pressures' gather with a word of each rank (a tree of messages,

@@ -6,6 +6,9 @@
 #
 #   bench/mpi/ranks_vs_threads.sh [CASE] [STEPS] [ROUNDS]
 #     default: cases/flexible.textproto (260 x 480), 40 held steps, 3 rounds
+#   Environment: PLACEMENTS (default "process_1x1 mpirun_1x1 ranks_2x1 ranks_1x2": which, in
+#   that order each round), PIN (a command put before each run, e.g. "taskset -c 1" to compare
+#   the one-core placements on one pinned core)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 case_file=${1:-$root/cases/flexible.textproto}
@@ -31,16 +34,23 @@ declare -A runs=(
   [ranks_2x1]="--threads 1 --ranks 2"
   [ranks_1x2]="--threads 2 --ranks 1"
 )
-printf '%-12s' round; for k in process_1x1 mpirun_1x1 ranks_2x1 ranks_1x2; do printf ' %12s' "$k"; done; echo " (ms a step)"
+read -r -a placements <<<"${PLACEMENTS:-process_1x1 mpirun_1x1 ranks_2x1 ranks_1x2}"
+for k in "${placements[@]}"; do
+  [[ -n ${runs[$k]+set} ]] || { echo "ranks_vs_threads: no placement '$k' in PLACEMENTS; give some of ${!runs[*]}" >&2; exit 2; }
+done
+read -r -a pin <<<"${PIN:-}"
+printf '%-12s' round; for k in "${placements[@]}"; do printf ' %12s' "$k"; done; echo " (ms a step)"
 for r in $(seq "$rounds"); do
   printf '%-12s' "$r"
-  for k in process_1x1 mpirun_1x1 ranks_2x1 ranks_1x2; do
+  for k in "${placements[@]}"; do
     # shellcheck disable=SC2086
-    "$root/deploy/launch.sh" "$case_file" --out "$scratch/$k.$r" "${sets[@]}" ${runs[$k]} \
+    "${pin[@]}" "$root/deploy/launch.sh" "$case_file" --out "$scratch/$k.$r" "${sets[@]}" ${runs[$k]} \
       >"$scratch/$k.$r.txt" 2>&1 || { echo "$k failed: $(tail -3 "$scratch/$k.$r.txt")" >&2; exit 1; }
     printf ' %12s' "$(per_step "$scratch/$k.$r")"
   done
   echo
 done
-echo "exchanges, last round, 2 ranks:"
-grep -h "^fluid rank" "$scratch/ranks_2x1.$rounds/fluid.log" || true
+if [[ -d $scratch/ranks_2x1.$rounds ]]; then
+  echo "exchanges, last round, 2 ranks:"
+  grep -h "^fluid rank" "$scratch/ranks_2x1.$rounds/fluid.log" || true
+fi

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstddef>
 #include <thread>
+#include <utility>
 
 #include "mpi_team.hpp"
 
@@ -52,12 +53,14 @@ double min_over_ranks(MPI_Comm comm, double value, int tag) {
   return value;
 }
 
-std::vector<double> tree_gather(MPI_Comm comm, std::vector<double> mine, int tag) {
+std::vector<double> tree_combine(MPI_Comm comm, std::vector<double> mine, int tag,
+                                 const Join& join) {
   int rank = 0, n = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &n);
   // After the round of `step`, a rank r whose bits up to `step` are clear holds the values of
-  // ranks r to r + 2 step - 1 in order; one with the bit `step` set has sent its own to r - step.
+  // ranks r to r + 2 step - 1 joined; one with the bit `step` set has sent its own to r - step.
+  std::vector<double> theirs;
   for (int step = 1; step < n; step *= 2) {
     MPI_Request request;  // (not exchange(): a rank with no values still sends its empty message)
     if (rank & step) {
@@ -74,12 +77,19 @@ std::vector<double> tree_gather(MPI_Comm comm, std::vector<double> mine, int tag
     }
     int count = 0;
     MPI_Get_count(&status, MPI_DOUBLE, &count);
-    const std::size_t at = mine.size();
-    mine.resize(at + std::size_t(count));
-    MPI_Irecv(mine.data() + at, count, MPI_DOUBLE, from, tag, comm, &request);
+    theirs.resize(std::size_t(count));
+    MPI_Irecv(theirs.data(), count, MPI_DOUBLE, from, tag, comm, &request);
     wait_all(1, &request);
+    join(mine, theirs);
   }
   return mine;
+}
+
+std::vector<double> tree_gather(MPI_Comm comm, std::vector<double> mine, int tag) {
+  return tree_combine(comm, std::move(mine), tag,
+                      [](std::vector<double>& to, const std::vector<double>& next) {
+                        to.insert(to.end(), next.begin(), next.end());
+                      });
 }
 
 std::vector<int> all_blocks(MPI_Comm comm, const int* mine, int per, int tag) {

@@ -8,6 +8,7 @@
 
 #include <mpi.h>
 
+#include <functional>
 #include <vector>
 
 namespace thinfsi::fluid_parallel {
@@ -16,8 +17,15 @@ namespace thinfsi::fluid_parallel {
 // from other messages of the communicator.
 double min_over_ranks(MPI_Comm comm, double value, int tag);
 
-// Every rank's values, in rank order, on rank 0 (empty elsewhere), up a binomial tree: log2 N
-// rounds, rank 0 taking log2 N messages, each of the size its sender gives.
+// Every rank's values joined on rank 0 (empty elsewhere), up a binomial tree: log2 N rounds,
+// rank 0 taking log2 N messages, each of the size its sender gives. join(to, next) adds to `to`,
+// the values of a run of consecutive ranks, those of the run right after it (ranks r and r + 1,
+// then r to r + 1 and r + 2 to r + 3, ...).
+using Join = std::function<void(std::vector<double>& to, const std::vector<double>& next)>;
+std::vector<double> tree_combine(MPI_Comm comm, std::vector<double> mine, int tag,
+                                 const Join& join);
+
+// tree_combine that appends: every rank's values in rank order.
 std::vector<double> tree_gather(MPI_Comm comm, std::vector<double> mine, int tag);
 
 // Every rank's `per` ints, in rank order, on every rank: Bruck's allgather.

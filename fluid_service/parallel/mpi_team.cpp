@@ -2,6 +2,7 @@
 
 #include "collectives.hpp"
 #include "failure.hpp"
+#include "gathered_sums.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -299,8 +300,8 @@ void MpiTeam::settle(const std::vector<double>& words, const Failure& own,
 // flux of rows 0 and ny - 1 to the leftmost first (the outflow of those rows starts from it).
 MpiTeam::RowSums MpiTeam::row_sums(const thinfsi::fluid::Solver& solver, double least,
                                    std::exception_ptr failed) {
-  constexpr int m = thinfsi::fluid::Solver::kRowSums;
-  std::vector<double> acc(std::size_t(row_end() - row_begin()) * m, 0.0);
+  std::vector<double> acc(std::size_t(row_end() - row_begin()) * thinfsi::fluid::Solver::kRowSums,
+                          0.0);
   std::vector<double> right = solver.right_edge_fluxes();
   const int first = rank_of(0, q_), last = rank_of(np_ - 1, q_);
   MPI_Request r[2];
@@ -313,43 +314,37 @@ MpiTeam::RowSums MpiTeam::row_sums(const thinfsi::fluid::Solver& solver, double 
     MPI_Irecv(acc.data(), int(acc.size()), MPI_DOUBLE, rank_ - 1, 5, comm_, &r[requests++]);
   wait_all(requests, r);
   solver.continue_row_sums(acc, right);
-  // the outcome and `least`, then, from the rightmost block of a row of blocks, its rows
+  // Up the gather tree: the smallest `least`, the ranks that failed with their words, and the
+  // rows in a RowTree (from the rightmost block of each row of blocks; rank order is row order,
+  // rank q np_ + p being block (p, q)), which joins them into a few nodes on the way.
   Failure failure;
-  std::vector<double> mine{outcome_word(failed, failure), least};
+  const double word = outcome_word(failed, failure);
+  thinfsi::fluid::RowTree tree(GatheredSums::kPerRow);
   if (p_ + 1 < np_) {
     MPI_Isend(acc.data(), int(acc.size()), MPI_DOUBLE, rank_ + 1, 5, comm_, &r[0]);
     wait_all(1, r);
   } else {
     const std::vector<double> rows = solver.finish_row_sums(acc);
-    mine.insert(mine.end(), rows.begin(), rows.end());
+    for (int j = row_begin(); j < row_end(); ++j)
+      tree.add_row(j, rows.data() + std::size_t(j - row_begin()) * GatheredSums::kPerRow);
   }
-  constexpr int kPerRow = 10;
-  std::vector<double> all = tree_gather(comm_, std::move(mine), 10);  // rank after rank
+  GatheredSums mine{least, {}, std::move(tree)};
+  if (word != kOk) mine.failed = {double(rank_), word};
+  const std::vector<double> all = tree_combine(comm_, mine.packed(), 10, join_packed);
   if (rank_ != 0) {
     if (failed) send_failure(failure, comm_);
     return {};
   }
-  // Rank order is row order: rank q np_ + p is block (p, q), and only p = np_ - 1 gives rows.
-  RowSums sums{{}, least};
-  sums.rows.reserve(std::size_t(starts_.back()) * kPerRow);
+  const GatheredSums got = GatheredSums::unpacked(all);
+  if (got.rows.row_begin() != 0 || got.rows.row_end() != starts_.back())
+    throw std::logic_error("fluid ranks: the row sums gathered rows [" +
+                           std::to_string(got.rows.row_begin()) + ", " +
+                           std::to_string(got.rows.row_end()) + ") for the grid's " +
+                           std::to_string(starts_.back()) + " rows");
   std::vector<double> words(std::size_t(size_), kOk);
-  std::size_t at = 0;
-  for (int k = 0; k < size_; ++k) {
-    const int q = k / np_;
-    const std::size_t rows =
-        k % np_ == np_ - 1 ? std::size_t(starts_[std::size_t(q) + 1] - starts_[std::size_t(q)]) : 0;
-    if (at + 2 + rows * kPerRow > all.size()) break;  // (reported below)
-    words[std::size_t(k)] = all[at];
-    sums.least = std::min(sums.least, all[at + 1]);
-    sums.rows.insert(sums.rows.end(), all.begin() + std::ptrdiff_t(at + 2),
-                     all.begin() + std::ptrdiff_t(at + 2 + rows * kPerRow));
-    at += 2 + rows * kPerRow;
-  }
-  if (at != all.size() || sums.rows.size() != std::size_t(starts_.back()) * kPerRow)
-    throw std::logic_error("fluid ranks: the row sums gathered " + std::to_string(all.size()) +
-                           " numbers for " + std::to_string(starts_.back()) + " rows of " +
-                           std::to_string(kPerRow) + " and two numbers of each of " +
-                           std::to_string(size_) + " ranks");
+  for (std::size_t k = 0; k + 1 < got.failed.size(); k += 2)
+    words[std::size_t(got.failed[k])] = got.failed[k + 1];
+  RowSums sums{got.rows.sum(), got.least};
   settle(words, failure, failed);
   return sums;
 }

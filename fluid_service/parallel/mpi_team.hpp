@@ -10,8 +10,9 @@
 // around its block (ghost::GhostFluid::place) and receives the band cells of that window that
 // other ranks own from them, so that it extrapolates its part of the band as the whole band
 // would: into its field where it stores the cell, into the band's own values beyond its halo. A
-// row's sums go from block to block along the row and the rows' sums to rank 0, added there in
-// row order: the same bits on any process grid (fluid::Solver::continue_row_sums). Snapshots and
+// row's sums go from block to block along the row (fluid::Solver::continue_row_sums) and the
+// rows' sums up a tree to rank 0 in a fluid::RowTree, joined on the way (GatheredSums): the same
+// bits on any process grid as on one process. Snapshots and
 // checkpoints gather their fields on rank 0 one at a time while they are written (gather_field).
 #pragma once
 

@@ -18,6 +18,7 @@ constexpr double kRebuild = 110e-9;       // a band cell, once a step (the rod m
                                           // BM_BandBuild, a move_rod, with its extrapolation)
 constexpr double kPlan = 8.8e-9;          // a window cell, the band exchange's plan, once a move
 constexpr double kPack = 1.8e-9;          // a band cell sent or taken, each of 4 shares a step
+constexpr double kJoin = 0.43e-6;         // a join of the row sums' gather, each of its rounds
 constexpr double kAlpha = 2e-6, kBeta = 12.5e9;
 constexpr double kBandCells = 4;  // ghost::GhostOptions::band_cells
 
@@ -28,9 +29,10 @@ double model_step_seconds(int p, int q, int nx, int ny, const RodCells& rod) {
   const double compute = 2 * kCell * nx * ny / n;
   const double halo =
       2 * (2 * (kAlpha + 64 * (rows + 4) / kBeta) + 2 * (kAlpha + 64 * (cols + 4) / kBeta));
-  // the rows' sums along each row of blocks, then up a tree to rank 0 with each rank's dt_CFL
-  const double sums =
-      p * (kAlpha + 96 * rows / kBeta) + kAlpha * std::log2(n) + (80 * ny + 8 * n) / kBeta;
+  // the rows' sums along each row of blocks, then up a tree to rank 0 with each rank's dt_CFL,
+  // each hop a RowTree of at most 2 log2 ny nodes of 96 bytes, joined on the way
+  const double sums = p * (kAlpha + 96 * rows / kBeta) +
+                      std::log2(n) * (kAlpha + kJoin + 2 * 96 * std::log2(double(ny)) / kBeta);
   // The step's other collectives (counted on a run, docs/performance.md): 2 calls from rank 0
   // (one broadcast of CallMessage's 8192 bytes each: ADVANCE, SET_INTERFACE with its pressure
   // query) and the pressures' gather with a word of each rank (a tree:

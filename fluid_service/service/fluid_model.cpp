@@ -354,7 +354,7 @@ void CoupledFluid::undo_step() {
   if (shared()) share_bands();  // (every process: those of the restored flow)
 }
 
-// What advance() returns, from every row's sums added in row order as on one process; on rank 0
+// What advance() returns, from every row's sums added as on one process (Team::row_sums); on rank 0
 // the first process's error instead when one failed (`failed`: this one's).
 coupling::StepInfo CoupledFluid::shared_step_info(std::exception_ptr failed) {
   share_bands();  // (of the step's start when it failed)
@@ -367,21 +367,15 @@ coupling::StepInfo CoupledFluid::shared_step_info(std::exception_ptr failed) {
       failed = std::current_exception();
     }
   const Team::RowSums sums = team_->row_sums(solver_, least, failed);
-  const std::vector<double>& rows = sums.rows;  // per row: 4 totals, 2, 4
   coupling::StepInfo info{solver_.time(), solver_.steps(), 0.0, sums.least};
   if (team_->rank() == 0 && probing_) record_probes(pressures);
   if (team_->rank() != 0) return info;  // rank 0 answers the coordinator
-  thinfsi::fluid::Conserved total, out;
-  double change = 0, rho = 0;
-  for (std::size_t k = 0; k + 10 <= rows.size(); k += 10) {
-    const double* r = rows.data() + k;
-    total += thinfsi::fluid::Conserved{r[0], r[1], r[2], r[3]};
-    change += r[4], rho += r[5];
-    out += thinfsi::fluid::Conserved{r[6], r[7], r[8], r[9]};
-  }
-  total = solver_.grid().cell_volume() * total;
-  out = solver_.last_dt() * out;
-  info.residual = solver_.steps() == 0 ? 0 : change / rho;
+  const double* s = sums.sums.data();   // 4 totals, sum |change|, sum rho^n, 4 outflows
+  const thinfsi::fluid::Conserved total =
+      solver_.grid().cell_volume() * thinfsi::fluid::Conserved{s[0], s[1], s[2], s[3]};
+  const thinfsi::fluid::Conserved out =
+      solver_.last_dt() * thinfsi::fluid::Conserved{s[6], s[7], s[8], s[9]};
+  info.residual = solver_.steps() == 0 ? 0 : s[4] / s[5];
   info.totals = {total.rho, total.mu, total.mv, total.E};
   info.boundary_flux = {out.rho, out.mu, out.mv, out.E};
   return info;

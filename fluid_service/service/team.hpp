@@ -5,8 +5,8 @@
 // takes the window's band cells that others own from them (into the field where it stores
 // them, into the band's own values beyond: ghost::GhostFluid::outside_values). Every sum over the
 // grid is the same chain of additions as on one process (a row's sum handed on from block to block
-// along the row, then the rows added in row order), so every number is the same bits whatever the
-// process grid.
+// along the row, then the rows added in the fixed pairwise tree of fluid::RowTree), so every
+// number is the same bits whatever the process grid.
 #pragma once
 
 #include <array>
@@ -50,12 +50,13 @@ class Team {
   // rank R of N: ..."), so that a call which ends in one needs no agreement of its own; the
   // other processes return.
   //
-  // On rank 0, per grid row in row order: the solver's row totals (4), changes (2) and outflow
-  // (4), the same bits as fluid::Solver::row_totals, row_changes, row_outflow on one process; and
-  // the smallest of every process's `least`, which rides up with the rows (the step's dt_CFL
-  // then needs no reduction of its own). The other processes get none.
+  // On rank 0, the grid's sums of the solver's row totals (4), changes (2) and outflow (4), the
+  // rows added in a fluid::RowTree: the same bits as fluid::Solver::totals (before the cell
+  // volume), the two sums of last_relative_change and last_boundary_outflow (before dt) on one
+  // process; and the smallest of every process's `least`, which rides up with the sums (the
+  // step's dt_CFL then needs no reduction of its own). The other processes get none.
   struct RowSums {
-    std::vector<double> rows;
+    std::vector<double> sums;  // 10 numbers on rank 0
     double least = 0;
   };
   virtual RowSums row_sums(const thinfsi::fluid::Solver& solver, double least,

@@ -28,6 +28,7 @@
 
 #include "fluid/fluxes.hpp"
 #include "fluid/muscl.hpp"
+#include "fluid/row_tree.hpp"
 
 namespace thinfsi::fluid {
 namespace {
@@ -752,14 +753,14 @@ void Solver::step(double dt) {
         &U_, first ? nullptr : &U0_, first ? &U0_ : nullptr, st.c * dt, st.a, st.b, g1};
     bool ok = compute_residual(U_, R_, hook_ ? nullptr : &up);
     // U^{n+1} - U^n = dt sum_k w_k L(U^(k-1)), so the step's boundary outflow is dt times the
-    // same sum of the stages' face fluxes (each summed row by row, in order: the same on any
-    // thread count).
+    // same sum of the stages' face fluxes (each summed row by row, the rows in a RowTree: the same
+    // on any thread count and process grid).
     if (st.w != 0) {
-      Conserved out;
-      for (int j = row_begin_; j < row_end_; ++j) {
-        const double* b = boundary_rows_.data() + 4 * std::size_t(j);
-        out += Conserved{b[0], b[1], b[2], b[3]};
-      }
+      RowTree rows(4);
+      for (int j = row_begin_; j < row_end_; ++j)
+        rows.add_row(j, boundary_rows_.data() + 4 * std::size_t(j));
+      const std::vector<double> s = rows.sum();
+      const Conserved out{s[0], s[1], s[2], s[3]};
       const Conserved term = st.w == 1 ? out : st.w * out;
       outflow = any ? outflow + term : term, any = true;
     }
@@ -792,13 +793,18 @@ void Solver::step(double dt) {
   }
 }
 
-// The two whole-field sums below go row by row in parallel, then add the rows' sums in row
-// order: the same bits on any thread count.
+// The two whole-field sums below go row by row in parallel, then add the rows' sums in the
+// fixed pairwise tree of RowTree: the same bits on any thread count and process grid.
 Conserved Solver::totals() const {
-  Conserved s;
-  for (const Conserved& r : row_totals())
-    s += r;
-  return grid_.cell_volume() * s;
+  RowTree tree(4);
+  const std::vector<Conserved> rows = row_totals();
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const Conserved& q = rows[r];
+    const double v[4] = {q.rho, q.mu, q.mv, q.E};
+    tree.add_row(row_begin_ + std::int64_t(r), v);
+  }
+  const std::vector<double> s = tree.sum();
+  return grid_.cell_volume() * Conserved{s[0], s[1], s[2], s[3]};
 }
 
 std::vector<Conserved> Solver::row_totals() const {
@@ -818,10 +824,12 @@ std::vector<Conserved> Solver::row_totals() const {
 
 double Solver::last_relative_change() const {
   if (steps_ == 0) return 0;
-  double change = 0, total = 0;
-  for (const auto& [c, t] : row_changes())
-    change += c, total += t;
-  return change / total;
+  RowTree tree(2);
+  const std::vector<std::array<double, 2>> rows = row_changes();
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    tree.add_row(row_begin_ + std::int64_t(r), rows[r].data());
+  const std::vector<double> s = tree.sum();
+  return s[0] / s[1];
 }
 
 std::vector<std::array<double, 2>> Solver::row_changes() const {

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "fluid/row_tree.hpp"
 #include "fluid/solver.hpp"
 #include "step_blocks.hpp"
 
@@ -55,9 +56,9 @@ void run_blocks(const Boundaries& bc, const std::vector<int>& cols, const std::v
             0)
             << "cell (" << i << ", " << j << "), variable " << k;
     }
-  // the sums: along each block row from left to right, then the rows in row order
-  Conserved total, out;
-  double change = 0, rho = 0;
+  // the sums: along each block row from left to right, then each block row's rows in a RowTree
+  // of its own, the trees joined in order (as the ranks join theirs)
+  RowTree sums(10);
   for (std::size_t q = 0; q + 1 < rows.size(); ++q) {
     std::vector<double> acc(std::size_t(rows[q + 1] - rows[q]) * Solver::kRowSums, 0.0);
     const std::vector<double> right =
@@ -66,12 +67,14 @@ void run_blocks(const Boundaries& bc, const std::vector<int>& cols, const std::v
       blocks.solvers[std::size_t(np) * q + std::size_t(p)]->continue_row_sums(acc, right);
     const std::vector<double> r =
         blocks.solvers[std::size_t(np) * (q + 1) - 1]->finish_row_sums(acc);
-    for (std::size_t k = 0; k + 10 <= r.size(); k += 10) {
-      total += Conserved{r[k], r[k + 1], r[k + 2], r[k + 3]};
-      change += r[k + 4], rho += r[k + 5];
-      out += Conserved{r[k + 6], r[k + 7], r[k + 8], r[k + 9]};
-    }
+    RowTree mine(10);
+    for (int j = rows[q]; j < rows[q + 1]; ++j)
+      mine.add_row(j, r.data() + 10 * std::size_t(j - rows[q]));
+    sums.append(mine);
   }
+  const std::vector<double> s = sums.sum();
+  const Conserved total{s[0], s[1], s[2], s[3]}, out{s[6], s[7], s[8], s[9]};
+  const double change = s[4], rho = s[5];
   expect_same_bits(grid.cell_volume() * total, whole.totals(), "totals");
   expect_same_bits(dt * out, whole.last_boundary_outflow(), "boundary outflow");
   const double relative = change / rho, expected = whole.last_relative_change();

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "fluid/row_tree.hpp"
 #include "fluid/solver.hpp"
 #include "step_blocks.hpp"
 
@@ -53,18 +54,23 @@ void run_blocks(const Boundaries& bc, const std::vector<int>& starts) {
                 0)
           << "row " << j << ", variable " << k;
   }
-  // the sums, every block's rows added in row order
-  Conserved total, out;
-  double change = 0, rho = 0;
+  // the sums: every block's rows in a RowTree of its own, the trees joined in order
+  RowTree sums(10);
   for (const auto& s : blocks.solvers) {
-    for (const Conserved& q : s->row_totals())
-      total += q;
-    for (const auto& [c, r] : s->row_changes())
-      change += c, rho += r;
+    const std::vector<Conserved> t = s->row_totals();
+    const std::vector<std::array<double, 2>> c = s->row_changes();
     const std::vector<double> o = s->row_outflow();
-    for (std::size_t r = 0; r + 4 <= o.size(); r += 4)
-      out += Conserved{o[r], o[r + 1], o[r + 2], o[r + 3]};
+    RowTree mine(10);
+    for (std::size_t r = 0; r < t.size(); ++r) {
+      const double row[10] = {t[r].rho, t[r].mu,  t[r].mv,      t[r].E,       c[r][0],
+                              c[r][1],  o[4 * r], o[4 * r + 1], o[4 * r + 2], o[4 * r + 3]};
+      mine.add_row(s->row_begin() + std::int64_t(r), row);
+    }
+    sums.append(mine);
   }
+  const std::vector<double> s = sums.sum();
+  const Conserved total{s[0], s[1], s[2], s[3]}, out{s[6], s[7], s[8], s[9]};
+  const double change = s[4], rho = s[5];
   expect_same_bits(grid.cell_volume() * total, whole.totals(), "totals");
   expect_same_bits(dt * out, whole.last_boundary_outflow(), "boundary outflow");
   const double relative = change / rho, expected = whole.last_relative_change();
