@@ -110,6 +110,20 @@ struct PrimWindow {
   }
 };
 
+// Asks for row j of the four components of F, columns [i0, i1), to come into the cache while the
+// row kernels compute (they are bound by their chains, not by memory): the sweep's passes over
+// the fields (a row's conversion to primitives, its update) then find it there.
+inline void prefetch_row(const Field4& F, int j, int i0, int i1, bool for_writing) {
+  const Extent& e = F.ext;  // (the stored rows and columns only)
+  if (j < e.j0 - e.ng || j >= e.j0 + e.my + e.ng) return;
+  i0 = std::max(i0, e.i0 - e.ng), i1 = std::min(i1, e.i0 + e.mx + e.ng);
+  for (int k = 0; k < 4; ++k) {
+    const GlobalRow<const double> row = F.row(k, j);
+    for (int i = i0; i < i1; i += 8)  // a 64-byte line
+      for_writing ? __builtin_prefetch(row.at(i), 1, 2) : __builtin_prefetch(row.at(i), 0, 2);
+  }
+}
+
 // Per-thread scratch rows. Index k of an x-slope row holds cell k - 1 (cells -1..nx); r is the
 // residual row of the fused update. sx, sy: the slopes (toward the right or top face); sxl, syl:
 // those toward the left or bottom face, for a two-sided limiter only.
@@ -331,6 +345,11 @@ bool residual_rows(const Grid& grid, const Gas& gas, const Extent& e, Rows& W, F
   y_slopes<Limit>(W, j0, gas, s.sy[here], s.syl[here], c);
   y_face_fluxes<Flux>(W, j0, s.sy[below], bottom(here), gas, s.gy[0], c, s.halves);
   for (int j = j0; j < j1; ++j) {
+    // the rows the next iteration's conversion and update read, while this one computes
+    if constexpr (requires { W.U; })
+      if (j + 3 < j1 + 2) prefetch_row(*W.U, j + 3, c.i0 - e.ng, c.i1 + e.ng, false);
+    if (fused && j + 1 < j1)
+      prefetch_row(fused->save ? *fused->save : *fused->U0, j + 1, c.i0, c.i1, fused->save);
     W.load(j + 2);  // before the update of row j; rows j-2, j-1 are updated already
     y_slopes<Limit>(W, j + 1, gas, s.sy[below], s.syl[below], c);  // row j-1 is no longer needed
     y_face_fluxes<Flux>(W, j + 1, s.sy[here], bottom(below), gas, s.gy[1], c, s.halves);
