@@ -7,6 +7,7 @@
 //   build/bin/bench_row_sums_join [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 

@@ -342,8 +342,13 @@ MpiTeam::RowSums MpiTeam::row_sums(const thinfsi::fluid::Solver& solver, double 
                            std::to_string(got.rows.row_end()) + ") for the grid's " +
                            std::to_string(starts_.back()) + " rows");
   std::vector<double> words(std::size_t(size_), kOk);
-  for (std::size_t k = 0; k + 1 < got.failed.size(); k += 2)
-    words[std::size_t(got.failed[k])] = got.failed[k + 1];
+  for (std::size_t k = 0; k + 1 < got.failed.size(); k += 2) {
+    const double who = got.failed[k];
+    if (!(who >= 0 && who < size_))
+      throw std::logic_error("fluid ranks: the row sums name rank " + std::to_string(who) +
+                             " as failed, of " + std::to_string(size_));
+    words[std::size_t(who)] = got.failed[k + 1];
+  }
   RowSums sums{got.rows.sum(), got.least};
   settle(words, failure, failed);
   return sums;
