@@ -83,6 +83,10 @@ if(TARGET plate_run)
   cli_test(plate_run_bad_flux 2 "--flux: unknown numerical flux 'upwind'"
            $<TARGET_FILE:plate_run> --flux upwind)
   cli_test(plate_run_bad_start 2 "--start: .*exact" $<TARGET_FILE:plate_run> --start cold)
+  cli_test(plate_run_bad_limiter 2 "--limiter: unknown limiter 'minmod'"
+           $<TARGET_FILE:plate_run> --limiter minmod)
+  cli_test(plate_run_limiter 0 "^alpha 18.0 Mach 1.8 grid 17x10 flux roe limiter koren: lift"
+           $<TARGET_FILE:plate_run> --limiter koren --nx 17 --ny 10 --max-time 0.05 --threads 1)
   cli_test(plate_run_bad_nx 2 "--nx: must be a number >= 1. got '0'" $<TARGET_FILE:plate_run>
            --nx 0)
   cli_test(plate_run_bad_mach 2 "--mach: must be a supersonic Mach number.* got '0.8'"

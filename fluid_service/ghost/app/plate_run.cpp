@@ -85,6 +85,20 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
             return "";
           },
           "efm|godunov|roe|hllc"));
+  std::string limiter(thinfsi::fluid::limiter_name(s.limiter));
+  app.add_option("--limiter", limiter,
+                 "The MUSCL slopes' limiter: van_leer (the paper's), mc or koren "
+                 "(docs/fluid.md, \"Limiters\")")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            try {
+              (void)thinfsi::fluid::parse_limiter(v);
+            } catch (const std::invalid_argument& e) {
+              return e.what();
+            }
+            return "";
+          },
+          "van_leer|mc|koren"));
   app.add_option("--tol", s.tol, "Steady when the lift's relative change per unit time is below")
       ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--thickness", s.thickness_cells, "Plate thickness in cells")
@@ -142,6 +156,7 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
   }
   thinfsi::common::cli::parse(app, argc, argv);
   s.flux = thinfsi::fluid::parse_flux_kind(flux);
+  s.limiter = thinfsi::fluid::parse_limiter(limiter);
   s.exact_start = start == "exact";
 }
 
@@ -183,12 +198,13 @@ int main(int argc, char** argv) {
     return 3;
   }
   std::printf(
-      "alpha %.1f Mach %.3g grid %dx%d flux %s: lift %.5f (exact %.5f, error %.3f %%), p_w %.4f "
+      "alpha %.1f Mach %.3g grid %dx%d flux %s limiter %s: lift %.5f (exact %.5f, error %.3f %%), "
+      "p_w %.4f "
       "(exact %.4f), p_l %.4f (exact %.4f), t %.3f, %ld steps, rate %.2e (%s, tol %.1e), %.1f s\n",
       s.alpha_deg, s.mach, s.nx, s.ny, std::string(thinfsi::fluid::flux_name(s.flux)).c_str(),
-      r.lift, r.lift_exact, r.lift_error_pct, r.p_windward, r.exact.p_windward, r.p_leeward,
-      r.exact.p_leeward, r.time, r.steps, r.rate, r.steady ? "steady" : "max_time", s.tol,
-      r.wall_seconds);
+      thinfsi::fluid::limiter_name(s.limiter), r.lift, r.lift_exact, r.lift_error_pct, r.p_windward,
+      r.exact.p_windward, r.p_leeward, r.exact.p_leeward, r.time, r.steps, r.rate,
+      r.steady ? "steady" : "max_time", s.tol, r.wall_seconds);
   if (out.empty()) return 0;
   std::filesystem::create_directories(out);
   {
