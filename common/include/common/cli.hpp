@@ -15,7 +15,9 @@
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/version.hpp"
@@ -54,6 +56,22 @@ inline CLI::Validator at_least(double min) {
         return "";
       },
       ">= " + b);
+}
+
+// A check for a named choice that `parse(value)` reads (for instance fluid::parse_limiter): a
+// refusal is the std::invalid_argument message of the parser, which names the choices.
+template <class Parse>
+CLI::Validator parsed_by(Parse parse, std::string choices) {
+  return CLI::Validator(
+      [parse](std::string& value) -> std::string {
+        try {
+          (void)parse(value);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return "";
+      },
+      std::move(choices));
 }
 
 // A check for a process id of a parent (--parent-pid): a whole number > 1 (1 is init, which a

@@ -75,30 +75,13 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
   app.add_option("--ny", s.ny, "Cells along y on [0, 1]")->check(thinfsi::common::cli::at_least(1));
   std::string flux(thinfsi::fluid::flux_name(s.flux));
   app.add_option("--flux", flux, "Numerical flux: efm, godunov, roe or hllc")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            try {
-              (void)thinfsi::fluid::parse_flux_kind(v);
-            } catch (const std::invalid_argument& e) {
-              return e.what();
-            }
-            return "";
-          },
-          "efm|godunov|roe|hllc"));
+      ->check(
+          thinfsi::common::cli::parsed_by(thinfsi::fluid::parse_flux_kind, "efm|godunov|roe|hllc"));
   std::string limiter(thinfsi::fluid::limiter_name(s.limiter));
   app.add_option("--limiter", limiter,
                  "The MUSCL slopes' limiter: van_leer (the paper's), mc or koren "
                  "(docs/fluid.md, \"Limiters\")")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            try {
-              (void)thinfsi::fluid::parse_limiter(v);
-            } catch (const std::invalid_argument& e) {
-              return e.what();
-            }
-            return "";
-          },
-          "van_leer|mc|koren"));
+      ->check(thinfsi::common::cli::parsed_by(thinfsi::fluid::parse_limiter, "van_leer|mc|koren"));
   app.add_option("--tol", s.tol, "Steady when the lift's relative change per unit time is below")
       ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--thickness", s.thickness_cells, "Plate thickness in cells")
