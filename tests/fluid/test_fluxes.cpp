@@ -251,5 +251,32 @@ TEST(GodunovFlux, IsThePhysicalFluxOfTheExactSolutionOnTheFace) {
   }
 }
 
+// Toro's test 2 at its first step: the linearisation leaves the intermediate states with a
+// negative density (rho*L = 1 - 2 / c~), whose momentum is 0 in exact arithmetic. Their speed
+// once was that momentum's round-off over the density floor 1e-300, so states a few units in the
+// last place apart got fluxes of different sizes (the fix acting or not); now such a state takes
+// the vacuum tail's speed, and the flux moves with its states by round-off only.
+TEST(RoeFlux, AVacuumIntermediateStateLeavesNoRoundOffLottery) {
+  const Gas gas;
+  const RoeFlux roe;
+  const Conserved ref = roe({1.0, -2.0, 0.0, 0.4}, {1.0, 2.0, 0.0, 0.4}, gas);
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> ulps(-40, 40);
+  const auto nudge = [&](double x) {
+    for (int k = ulps(rng); k != 0; k += k > 0 ? -1 : 1)
+      x = std::nextafter(x, k > 0 ? INFINITY : -INFINITY);
+    return x;
+  };
+  double worst = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Primitive l{nudge(1.0), nudge(-2.0), 0.0, nudge(0.4)};
+    const Primitive r{nudge(1.0), nudge(2.0), 0.0, nudge(0.4)};
+    const Conserved f = roe(l, r, gas);
+    worst = std::max(
+        {worst, std::abs(f.rho - ref.rho), std::abs(f.mu - ref.mu), std::abs(f.E - ref.E)});
+  }
+  EXPECT_LT(worst, 1e-12) << "the flux jumps between states 40 units in the last place apart";
+}
+
 }  // namespace
 }  // namespace thinfsi::fluid

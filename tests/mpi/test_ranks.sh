@@ -222,11 +222,14 @@ EOF2
     [[ $status -eq 3 ]] || fail "close rods on 4x1: exit $status, not 3: $(tail -3 "$scratch/close4.txt")"
     got=$(grep -o "INVALID_ARGUMENT: .*" "$scratch/close4.txt" | sed 's/ at tcp:[^ ]* / /')
     [[ $got == "$expected" ]] || fail "close rods on 4x1: '$got', not '$expected'"
-    # Roe's flux fails next to the rod at the impulsive start (the case's comment): the first
-    # cell to fail (row 108, or 109 with the limiter of fewer divisions: the last bits decide) is in
-    # rank 1's rows 60-119 of 4 ranks, and rank 0 reports it as rank 1's error
+    # A Mach 9 stream started impulsively against the rod, moved down to y = 3.0-3.8 m: Roe's
+    # flux leaves a negative pressure behind its lower tip in the first step, in cell (50, 75) on
+    # one process, which is in rank 1's rows 60-119 of 4 ranks (the rod in no other rank's), and
+    # rank 0 reports it as rank 1's error
     set +e
-    run roe "${flexible[@]}" --max-steps 20 --ranks 4 --process-grid 1x4 --set numerics.flux=roe
+    run roe "${flexible[@]}" --max-steps 20 --ranks 4 --process-grid 1x4 --set numerics.flux=roe \
+      --set boundaries.left.state.u=3000 --set initial.uniform.u=3000 \
+      --set structure.geometry.straight.start.y=3.0 --set structure.geometry.straight.end.y=3.8
     status=$?
     set -e
     [[ $status -ne 0 ]] || fail "roe: the run did not fail"

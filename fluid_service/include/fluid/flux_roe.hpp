@@ -50,6 +50,17 @@ inline double sound_speed_of(double rho, double m, double n, double E, const Gas
   return std::sqrt(std::max(gas.gamma * p / r, 0.0));
 }
 
+// The speed of the tail of the exact rarefaction from a state of velocity u and sound speed c
+// into vacuum, u - side 2 c / (gamma - 1) (Toro section 4.6; side -1: the left wave, +1: the
+// right one), the fastest that tail can be. It stands for the speed of an intermediate state
+// that the linearisation leaves with no positive density (Toro's test 2: rho*L = 1 - 2 / c~ < 0
+// at the first step): its momentum is then 0 in exact arithmetic, and the floor on the density
+// used to turn m / rho into a quotient of m's round-off by 1e-300, so that whether the fix acted,
+// and Roe's flux stayed positive, was decided by the round-off's sign.
+inline double vacuum_tail(double u, double c, double side, const Gas& gas) {
+  return u - side * (c * (2.0 / (gas.gamma - 1.0)));
+}
+
 }  // namespace roe_detail
 
 // What the first half of Roe's flux hands to the second (RoeFlux::waves and from_waves), and its
@@ -116,12 +127,17 @@ struct RoeFlux {
     // Harten-Hyman: speeds on both sides of the acoustic waves, from Roe's intermediate states
     const double r1 = l.rho + a1, m1 = l.rho * l.u + a1 * (u - c), n1 = l.rho * l.v + a1 * v;
     const double E1 = k.El + a1 * (H - u * c);
+    // (Where the linearisation leaves U*L no positive density, as in Toro's test 2, it has no
+    // speed: the fix takes that of the tail of the exact rarefaction into vacuum instead,
+    // roe_detail::vacuum_tail.)
     const double lam1_plus =
-        m1 / std::max(r1, 1e-300) - roe_detail::sound_speed_of(r1, m1, n1, E1, gas);
+        r1 > 0.0 ? m1 / std::max(r1, 1e-300) - roe_detail::sound_speed_of(r1, m1, n1, E1, gas)
+                 : roe_detail::vacuum_tail(l.u, l.u - k.lam1_minus, -1.0, gas);
     const double r4 = r.rho - a4, m4 = r.rho * r.u - a4 * (u + c), n4 = r.rho * r.v - a4 * v;
     const double E4 = k.Er - a4 * (H + u * c);
     const double lam4_minus =
-        m4 / std::max(r4, 1e-300) + roe_detail::sound_speed_of(r4, m4, n4, E4, gas);
+        r4 > 0.0 ? m4 / std::max(r4, 1e-300) + roe_detail::sound_speed_of(r4, m4, n4, E4, gas)
+                 : roe_detail::vacuum_tail(r.u, k.lam4_plus - r.u, 1.0, gas);
     const double l1 = roe_detail::fixed_abs(u - c, k.lam1_minus, lam1_plus);
     const double l2 = std::abs(u);
     const double l4 = roe_detail::fixed_abs(u + c, lam4_minus, k.lam4_plus);
