@@ -12,10 +12,12 @@
 //   numerical flux, one x and one y face: 2 x F              2F
 //   residual (F_{i-1/2} - F_{i+1/2}) / dx + ..., 4 components   20
 //   stage update U0 + c dt R and the positivity check         15   (1 division)
-// with F = 183 for Roe with the Harten-Hyman fix in its two halves (flux_roe.hpp: the one-call form's 166,
-// plus u~^2 + v~^2 and the two states' energies computed again in from_waves(); 18 divisions, 7
-// square roots). In all, a Roe cell-update is about 1210 flops, of them 96 divisions and 32
-// square roots (the objdump's vdivpd and vsqrtpd: 1 + 2 x 5 + 2 x 18 + 1 divisions a stage).
+// with F = 183 for Roe with the Harten-Hyman fix in its two halves (flux_roe.hpp, since
+// 2026-12-18 with six divisions a face: waves() 69 flops, 2 divisions and 5 square roots;
+// from_waves() 114, 4 divisions and 2 square roots, the first half's energies reused in the
+// physical fluxes and the vacuum tails' speeds computed in every lane). In all, a Roe cell-update
+// is about 1210 flops, of them 48 divisions and 32 square roots (the objdump's vdivpd and
+// vsqrtpd: 1 + 2 x 5 + 2 x 6 + 1 divisions a stage; with 18 divisions a face, before, 96).
 // A cell-update is two stages: 2 x (239 + 2 F) flops; the halo's conversions (2 % at 400^2) and
 // the two extra x slopes a row are not counted. (Before the limiter's divisions were cut and the
 // flux split: 1052 flops, 114 divisions, 32 square roots, F = 166 and a slope 59.)
@@ -34,7 +36,7 @@ namespace thinfsi_bench {
 inline constexpr double kRoeFluxFlops = 183;
 inline constexpr double kSlopeFlops = 65;  // one limited_slope
 // The divider's work of a Roe cell-update (the objdump's vdivpd and vsqrtpd of the loops).
-inline constexpr double kRoeDivisions = 96, kRoeSqrts = 32;
+inline constexpr double kRoeDivisions = 48, kRoeSqrts = 32;
 inline constexpr double flops_per_cell_update(double flux_flops) {
   return 2 * (239 + 2 * flux_flops);
 }

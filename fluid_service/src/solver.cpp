@@ -4,8 +4,9 @@
 //   (a) y slopes of row j+1 and the y fluxes of face row j+1/2 (a rolling window of two rows),
 //   (b) x slopes and x fluxes of row j,
 //   (c) R_ij = (F_{i-1/2} - F_{i+1/2}) / dx + (G_{j-1/2} - G_{j+1/2}) / dy.
-// Without a stage hook, (d) the stage update U = U0 + c dt R of row j follows at once, from a
-// row of R in cache: no field of R, one pass over memory less. The sweep reads the primitives
+// Without a stage hook, (d) the stage update U = U0 + c dt R of row j follows at once, R made
+// from the face fluxes in cache where the update needs it: no field of R, one pass over memory
+// less. The sweep reads the primitives
 // W = (rho, u, v, p) of rows j-2..j+2, converted from U row by row into a window of five rows
 // just before the update of row j-2 could change them: no field of W either. A thread's chunk
 // converts the two rows below and above it (its neighbours' rows) before any thread updates,
@@ -124,16 +125,16 @@ inline void prefetch_row(const Field4& F, int j, int i0, int i1, bool for_writin
   }
 }
 
-// Per-thread scratch rows. Index k of an x-slope row holds cell k - 1 (cells -1..nx); r is the
-// residual row of the fused update. sx, sy: the slopes (toward the right or top face); sxl, syl:
-// those toward the left or bottom face, for a two-sided limiter only.
+// Per-thread scratch rows. Index k of an x-slope row holds cell k - 1 (cells -1..nx). sx, sy: the
+// slopes (toward the right or top face); sxl, syl: those toward the left or bottom face, for a
+// two-sided limiter only.
 struct Scratch {
-  Row4 sx, sxl, fx, sy[2], syl[2], gy[2], r;
+  Row4 sx, sxl, fx, sy[2], syl[2], gy[2];
   std::vector<double> halves;  // a flux's first half on a block of faces (face_fluxes)
   PrimWindow window;
   explicit Scratch(const Extent& e) : window(e) {
     const int nx = e.nx;
-    resize(sx, nx + 2), resize(sxl, nx + 2), resize(fx, nx + 1), resize(r, nx);
+    resize(sx, nx + 2), resize(sxl, nx + 2), resize(fx, nx + 1);
     for (int k = 0; k < 2; ++k)
       resize(sy[k], nx), resize(syl[k], nx), resize(gy[k], nx);
   }
@@ -271,36 +272,66 @@ THINFSI_FLATTEN void x_fluxes(const Rows& W, int j, const Gas& gas, Scratch& s, 
   face_fluxes<Flux>(c.i0, c.i1 + 1, gas, face, put, s.halves);
 }
 
+// The residual of a row: from its rows r[k] (a field of R, which a stage hook has corrected),
+// or, in the fused sweep, made from the face fluxes where the update needs it, (F_{i-1/2} -
+// F_{i+1/2}) / dx + (G_{j-1/2} - G_{j+1/2}) / dy, the same operations as the rows of R, so the
+// same bits. Component k: row(k)(i).
+struct ResidualRows {
+  std::array<GlobalRow<const double>, 4> r;
+  GlobalRow<const double> row(int k) const { return r[std::size_t(k)]; }
+};
+struct ResidualOfFluxes {
+  std::array<const double*, 4> fx, glo, ghi;  // x fluxes, y fluxes below and above (column 0)
+  double idx, idy;
+  struct Row {
+    const double *fx, *glo, *ghi;
+    double idx, idy;
+    double operator[](int i) const { return (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy; }
+  };
+  Row row(int k) const {
+    const std::size_t q = std::size_t(k);
+    return {fx[q], glo[q], ghi[q], idx, idy};
+  }
+};
+
 // The stage update of row j, U = U0 + c_dt R (b == 0) or U = a U0 + b (U + c_dt R), from the
-// residual rows r[k] (k = 0..3). With `save`, U0 is U itself: the row of U is copied into *save
-// first. Returns whether every cell of the row is physical (rho > 0, 0 < p < inf; NaN fails the
-// comparisons).
-bool update_row(Field4& U, const Field4* U0, Field4* save,
-                const std::array<GlobalRow<const double>, 4>& r, double c_dt, double a, double b,
-                double g1, int j, Cols c) {
-  for (int k = 0; k < 4; ++k) {
-    const GlobalRow<double> u = U.row(k, j);
-    if (save) std::copy(u.at(c.i0), u.at(c.i1), save->row(k, j).at(c.i0));  // U^n, in cache
-    const GlobalRow<const double> u0 = std::as_const(save ? *save : *U0).row(k, j);
-    const GlobalRow<const double> rk = r[std::size_t(k)];
-    if (b == 0) {
-#pragma omp simd
-      for (int i = c.i0; i < c.i1; ++i)
-        u[i] = u0[i] + c_dt * rk[i];
-    } else {
-#pragma omp simd
-      for (int i = c.i0; i < c.i1; ++i)
-        u[i] = a * u0[i] + b * (u[i] + c_dt * rk[i]);
+// residual r (ResidualRows or ResidualOfFluxes), in one pass over the row: the four components
+// and the positivity check of the values just made. With `save`, U0 is U itself: the row of U is
+// copied into *save first. Returns whether every cell of the row is physical (rho > 0, 0 < p <
+// inf; NaN fails the comparisons).
+template <class Residual>
+bool update_row(Field4& U, const Field4* U0, Field4* save, const Residual& r, double c_dt, double a,
+                double b, double g1, int j, Cols c) {
+  const GlobalRow<double> u0r = U.row(0, j), u1r = U.row(1, j), u2r = U.row(2, j),
+                          u3r = U.row(3, j);
+  const Field4& from = save ? *save : *U0;
+  const GlobalRow<const double> o0 = from.row(0, j), o1 = from.row(1, j), o2 = from.row(2, j),
+                                o3 = from.row(3, j);
+  if (save) {  // U^n, in cache
+    for (int k = 0; k < 4; ++k) {
+      const GlobalRow<double> u = U.row(k, j);
+      std::copy(u.at(c.i0), u.at(c.i1), save->row(k, j).at(c.i0));
     }
   }
-  // The positivity check rides along while the row is in cache.
-  const GlobalRow<const double> rho = U.row(0, j), mu = U.row(1, j), mv = U.row(2, j),
-                                E = U.row(3, j);
+  const auto r0 = r.row(0), r1 = r.row(1), r2 = r.row(2), r3 = r.row(3);
   int row_ok = 1;
 #pragma omp simd reduction(& : row_ok)
   for (int i = c.i0; i < c.i1; ++i) {
-    const double p = g1 * (E[i] - 0.5 * (mu[i] * mu[i] + mv[i] * mv[i]) / rho[i]);
-    row_ok &= (rho[i] > 0) & (p > 0) & (p < INFINITY);
+    double q[4];
+    if (b == 0) {
+      q[0] = o0[i] + c_dt * r0[i];
+      q[1] = o1[i] + c_dt * r1[i];
+      q[2] = o2[i] + c_dt * r2[i];
+      q[3] = o3[i] + c_dt * r3[i];
+    } else {
+      q[0] = a * o0[i] + b * (u0r[i] + c_dt * r0[i]);
+      q[1] = a * o1[i] + b * (u1r[i] + c_dt * r1[i]);
+      q[2] = a * o2[i] + b * (u2r[i] + c_dt * r2[i]);
+      q[3] = a * o3[i] + b * (u3r[i] + c_dt * r3[i]);
+    }
+    u0r[i] = q[0], u1r[i] = q[1], u2r[i] = q[2], u3r[i] = q[3];
+    const double p = g1 * (q[3] - 0.5 * (q[1] * q[1] + q[2] * q[2]) / q[0]);
+    row_ok &= (q[0] > 0) & (p > 0) & (p < INFINITY);
   }
   return row_ok != 0;
 }
@@ -354,18 +385,18 @@ bool residual_rows(const Grid& grid, const Gas& gas, const Extent& e, Rows& W, F
     y_slopes<Limit>(W, j + 1, gas, s.sy[below], s.syl[below], c);  // row j-1 is no longer needed
     y_face_fluxes<Flux>(W, j + 1, s.sy[here], bottom(below), gas, s.gy[1], c, s.halves);
     x_fluxes<Flux, Limit>(W, j, gas, s, c);
-    std::array<GlobalRow<const double>, 4> rows{};
+    ResidualOfFluxes res{{}, {}, {}, idx, idy};
     for (int k = 0; k < 4; ++k) {
       const double* fx = s.fx[std::size_t(k)].data();
       const double* glo = s.gy[0][std::size_t(k)].data();
       const double* ghi = s.gy[1][std::size_t(k)].data();
-      // (the scratch row holds every column of the grid)
-      const GlobalRow<double> r =
-          fused ? GlobalRow<double>{s.r[std::size_t(k)].data(), 0} : R.row(k, j);
-      rows[std::size_t(k)] = r;
+      res.fx[std::size_t(k)] = fx, res.glo[std::size_t(k)] = glo, res.ghi[std::size_t(k)] = ghi;
+      if (!fused) {  // a row of R for the hook; the fused update makes it from the fluxes
+        const GlobalRow<double> r = R.row(k, j);
 #pragma omp simd
-      for (int i = c.i0; i < c.i1; ++i)
-        r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
+        for (int i = c.i0; i < c.i1; ++i)
+          r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
+      }
       if (block) {  // the pieces; continue_row_sums adds them as the lines below do
         block->edges[8 * std::size_t(j) + std::size_t(k)] = fx[c.i0];
         block->edges[8 * std::size_t(j) + 4 + std::size_t(k)] = fx[c.i1];
@@ -385,7 +416,7 @@ bool residual_rows(const Grid& grid, const Gas& gas, const Extent& e, Rows& W, F
       boundary[4 * std::size_t(j) + std::size_t(k)] = out;
     }
     if (fused)
-      ok &= update_row(*fused->U, fused->U0, fused->save, rows, fused->c_dt, fused->a, fused->b,
+      ok &= update_row(*fused->U, fused->U0, fused->save, res, fused->c_dt, fused->a, fused->b,
                        fused->g1, j, c);
     std::swap(below, here);
     std::swap(s.gy[0], s.gy[1]);
@@ -589,7 +620,8 @@ bool Solver::update(const Field4& U0, const Field4& R, double c_dt, double a, do
   int bad = 0;
 #pragma omp parallel for num_threads(impl_->threads) schedule(static) reduction(| : bad)
   for (int j = row_begin_; j < row_end_; ++j) {
-    bad |= !update_row(U, &U0, save, {R.row(0, j), R.row(1, j), R.row(2, j), R.row(3, j)}, c_dt, a,
+    bad |= !update_row(U, &U0, save,
+                       ResidualRows{{R.row(0, j), R.row(1, j), R.row(2, j), R.row(3, j)}}, c_dt, a,
                        b, g1, j, Cols{col_begin_, col_end_});
   }
   return bad == 0;

@@ -42,12 +42,14 @@ inline double fixed_abs(double lam, double lam_minus, double lam_plus) {
   return transonic ? hh : std::abs(lam);
 }
 
-// Sound speed of a conserved state (rho, m, n, E), clipped at zero for Roe's intermediate
-// states, which may be non-physical in strong rarefactions (Einfeldt et al. 1991).
-inline double sound_speed_of(double rho, double m, double n, double E, const Gas& gas) {
-  const double r = std::max(rho, 1e-300);
-  const double p = (gas.gamma - 1.0) * (E - 0.5 * (m * m + n * n) / r);
-  return std::sqrt(std::max(gas.gamma * p / r, 0.0));
+// The characteristic speed m / rho + side c of one of Roe's intermediate states (rho, m, n, E),
+// with its one division 1 / rho (side -1: the left wave's u - c, +1: the right one's u + c), the
+// sound speed clipped at zero, for the states are not always physical in strong rarefactions
+// (Einfeldt et al. 1991).
+inline double state_speed(double rho, double m, double n, double E, double side, const Gas& gas) {
+  const double ir = 1.0 / std::max(rho, 1e-300);
+  const double p = (gas.gamma - 1.0) * (E - 0.5 * (m * m + n * n) * ir);
+  return m * ir + side * std::sqrt(std::max(gas.gamma * p * ir, 0.0));
 }
 
 // The speed of the tail of the exact rarefaction from a state of velocity u and sound speed c
@@ -92,29 +94,37 @@ struct RoeFlux {
   static constexpr bool resolves_contacts = true;
   using Waves = RoeWaves;
 
+  // Six divisions a face, not eighteen (the flux's time is its chains of divisions and square
+  // roots, docs/performance.md): 1/(gamma - 1) is a constant of the solver's loops; one division
+  // gives 1/sqrt(rho_L), 1/sqrt(rho_R) and 1/(sqrt(rho_L) + sqrt(rho_R)) (d = 1/(a b (a + b)),
+  // 1/a = b (a + b) d, ...), and with them sqrt(rho) H = (E + p) / sqrt(rho) and c =
+  // sqrt(gamma p) / sqrt(rho); one 1/c~^2 serves the three wave strengths; each intermediate
+  // state's speed takes one 1/rho (state_speed); the physical fluxes take the energies of the
+  // first half. The results differ from the quotients written out in their last bits only.
   static Waves waves(const Primitive& l, const Primitive& r, const Gas& gas) {
-    const double g = gas.gamma, gm1 = g - 1.0;
-    const double El = l.p / gm1 + 0.5 * l.rho * (l.u * l.u + l.v * l.v);
-    const double Er = r.p / gm1 + 0.5 * r.rho * (r.u * r.u + r.v * r.v);
-    const double Hl = (El + l.p) / l.rho, Hr = (Er + r.p) / r.rho;
-    const double cl = std::sqrt(g * l.p / l.rho), cr = std::sqrt(g * r.p / r.rho);
+    const double g = gas.gamma, gm1 = g - 1.0, igm1 = 1.0 / gm1;
+    const double El = l.p * igm1 + 0.5 * l.rho * (l.u * l.u + l.v * l.v);
+    const double Er = r.p * igm1 + 0.5 * r.rho * (r.u * r.u + r.v * r.v);
     // Roe averages (eq. 11.60)
-    const double sl = std::sqrt(l.rho), sr = std::sqrt(r.rho), w = 1.0 / (sl + sr);
+    const double sl = std::sqrt(l.rho), sr = std::sqrt(r.rho), ss = sl + sr, slr = sl * sr;
+    const double d = 1.0 / (slr * ss);
+    const double isl = (sr * ss) * d, isr = (sl * ss) * d, w = slr * d;
+    const double cl = std::sqrt(g * l.p) * isl, cr = std::sqrt(g * r.p) * isr;
     const double u = (sl * l.u + sr * r.u) * w, v = (sl * l.v + sr * r.v) * w;
-    const double H = (sl * Hl + sr * Hr) * w;
+    const double H = ((El + l.p) * isl + (Er + r.p) * isr) * w;
     const double q2 = u * u + v * v;
-    const double c2 = gm1 * (H - 0.5 * q2), c = std::sqrt(c2);
-    const double rho = sl * sr;
+    const double c2 = gm1 * (H - 0.5 * q2), c = std::sqrt(c2), ic2 = 1.0 / c2, h2 = 0.5 * ic2;
+    const double rho = slr;
     // wave strengths (eqs. 11.68-11.70)
     const double dr = r.rho - l.rho, du = r.u - l.u, dv = r.v - l.v, dp = r.p - l.p;
     return {u,
             v,
             H,
             c,
-            (dp - rho * c * du) / (2.0 * c2),
-            dr - dp / c2,
+            (dp - rho * c * du) * h2,
+            dr - dp * ic2,
             rho * dv,
-            (dp + rho * c * du) / (2.0 * c2),
+            (dp + rho * c * du) * h2,
             El,
             Er,
             l.u - cl,
@@ -130,20 +140,22 @@ struct RoeFlux {
     // (Where the linearisation leaves U*L no positive density, as in Toro's test 2, it has no
     // speed: the fix takes that of the tail of the exact rarefaction into vacuum instead,
     // roe_detail::vacuum_tail.)
-    const double lam1_plus =
-        r1 > 0.0 ? m1 / std::max(r1, 1e-300) - roe_detail::sound_speed_of(r1, m1, n1, E1, gas)
-                 : roe_detail::vacuum_tail(l.u, l.u - k.lam1_minus, -1.0, gas);
+    const double lam1_plus = r1 > 0.0 ? roe_detail::state_speed(r1, m1, n1, E1, -1.0, gas)
+                                      : roe_detail::vacuum_tail(l.u, l.u - k.lam1_minus, -1.0, gas);
     const double r4 = r.rho - a4, m4 = r.rho * r.u - a4 * (u + c), n4 = r.rho * r.v - a4 * v;
     const double E4 = k.Er - a4 * (H + u * c);
-    const double lam4_minus =
-        r4 > 0.0 ? m4 / std::max(r4, 1e-300) + roe_detail::sound_speed_of(r4, m4, n4, E4, gas)
-                 : roe_detail::vacuum_tail(r.u, k.lam4_plus - r.u, 1.0, gas);
+    const double lam4_minus = r4 > 0.0 ? roe_detail::state_speed(r4, m4, n4, E4, 1.0, gas)
+                                       : roe_detail::vacuum_tail(r.u, k.lam4_plus - r.u, 1.0, gas);
     const double l1 = roe_detail::fixed_abs(u - c, k.lam1_minus, lam1_plus);
     const double l2 = std::abs(u);
     const double l4 = roe_detail::fixed_abs(u + c, lam4_minus, k.lam4_plus);
     // F = (F_L + F_R)/2 - (1/2) sum |lambda_k| a_k K_k (eq. 11.29)
     const double b1 = l1 * a1, b2 = l2 * a2, b3 = l2 * a3, b4 = l4 * a4;
-    const Conserved fl = physical_flux(l, gas), fr = physical_flux(r, gas);
+    // the physical fluxes (gas.hpp's physical_flux), with the first half's energies
+    const auto flux_of = [](const Primitive& q, double E) -> Conserved {
+      return {q.rho * q.u, q.rho * q.u * q.u + q.p, q.rho * q.u * q.v, (E + q.p) * q.u};
+    };
+    const Conserved fl = flux_of(l, k.El), fr = flux_of(r, k.Er);
     // grouped in mirror pairs (b1 <-> -b4 under x -> -x) so that, without FMA contraction, the
     // flux is bitwise mirror-symmetric
     const double s14 = b1 + b4, d41 = b4 - b1, sum = s14 + b2;
