@@ -157,8 +157,11 @@ constexpr int kFaceBlock = 128;
 // the flux. A flux in two halves runs them as two loops over each block of kFaceBlock faces, the
 // first half's results in `halves` between them: the operations of one call, so the same bits.
 template <class Flux, class Face, class Put>
-THINFSI_FLATTEN void face_fluxes(int f_begin, int f_end, const Gas& gas, const Face& face,
+THINFSI_FLATTEN void face_fluxes(int f_begin, int f_end, const Gas& gas_in, const Face& face,
                                  const Put& put, std::vector<double>& halves) {
+  // A copy the loops' stores cannot alias, so that the constants of the gas (1/(gamma - 1), ...)
+  // are computed once, not in each iteration.
+  const Gas gas = gas_in;
   if constexpr (FluxInHalves<Flux>) {
     using Waves = typename Flux::Waves;
     constexpr int kRows = Waves::kRows;
@@ -174,10 +177,34 @@ THINFSI_FLATTEN void face_fluxes(int f_begin, int f_end, const Gas& gas, const F
         const FaceStates lr = face(f);
         Flux::waves(lr.left, lr.right, gas).store(rows, f - b);
       }
+      if constexpr (requires(const Primitive& w, const Waves& k, bool& ok) {
+                      Flux::from_waves(w, w, k, gas, ok);
+                      Flux::fallback(w, w, k, gas);
+                    }) {
+        // a flux with a fallback (Roe's: HLLE where the linearisation is not physical): the
+        // loop says whether any face of the block needs it, and only then are the block's faces
+        // asked one by one, those that need it made again
+        int any = 0;
+#pragma omp simd reduction(| : any)
+        for (int f = b; f < e; ++f) {
+          const FaceStates lr = face(f);
+          bool linear = true;
+          put(f, Flux::from_waves(lr.left, lr.right, Waves::load(rows, f - b), gas, linear));
+          any |= linear ? 0 : 1;
+        }
+        for (int f = b; any != 0 && f < e; ++f) {
+          const FaceStates lr = face(f);
+          const Waves k = Waves::load(rows, f - b);
+          bool linear = true;
+          Flux::from_waves(lr.left, lr.right, k, gas, linear);
+          if (!linear) put(f, Flux::fallback(lr.left, lr.right, k, gas));
+        }
+      } else {
 #pragma omp simd
-      for (int f = b; f < e; ++f) {
-        const FaceStates lr = face(f);
-        put(f, Flux::from_waves(lr.left, lr.right, Waves::load(rows, f - b), gas));
+        for (int f = b; f < e; ++f) {
+          const FaceStates lr = face(f);
+          put(f, Flux::from_waves(lr.left, lr.right, Waves::load(rows, f - b), gas));
+        }
       }
     }
   } else {

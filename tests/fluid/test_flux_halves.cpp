@@ -73,5 +73,32 @@ TEST(FluxHalves, RoeHalvesInTheSweepGiveTheBitsOfTheFunctor) {
   EXPECT_EQ(hook.differing, 0);
 }
 
+// The same where Roe's linearisation is not physical (Toro's test 2 along x, across a shear
+// layer): there the face loops' fallback (HLLE, made again for the flagged faces of a block) must
+// give the bits of the functor, which falls back face by face.
+TEST(FluxHalves, RoeFallbackInTheSweepGivesTheBitsOfTheFunctor) {
+  const Primitive l{1.0, -2.0, 0.0, 0.4}, r{1.0, 2.0, 0.0, 0.4};
+  bool linear = true;
+  RoeFlux::from_waves(l, r, RoeFlux::waves(l, r, Gas{}), Gas{}, linear);
+  ASSERT_FALSE(linear) << "the data must need the fallback";
+  Grid g;
+  g.nx = 300, g.ny = 20, g.dx = 1.0 / 300, g.dy = 1.0 / 20;
+  const SideBc out{BcKind::kOutflow, {}};
+  SolverOptions opt;
+  opt.threads = 1;
+  opt.flux = flux_kind<RoeFlux>;
+  Solver solver(g, Gas{}, {out, out, out, out}, opt);
+  solver.set_initial([](double x, double y) {
+    const double v = y > 0.5 ? 0.2 : -0.2;
+    return x < 0.61 ? Primitive{1.0, -2.0, v, 0.4} : Primitive{1.0, 2.0, v, 0.4};
+  });
+  RecomputingHook hook(solver);
+  solver.set_stage_hook(&hook);
+  for (int k = 0; k < 3; ++k)
+    solver.step(solver.stable_dt());
+  EXPECT_EQ(hook.cells, 6L * g.nx * g.ny);
+  EXPECT_EQ(hook.differing, 0);
+}
+
 }  // namespace
 }  // namespace thinfsi::fluid

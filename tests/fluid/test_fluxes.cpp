@@ -254,8 +254,8 @@ TEST(GodunovFlux, IsThePhysicalFluxOfTheExactSolutionOnTheFace) {
 // Toro's test 2 at its first step: the linearisation leaves the intermediate states with a
 // negative density (rho*L = 1 - 2 / c~), whose momentum is 0 in exact arithmetic. Their speed
 // once was that momentum's round-off over the density floor 1e-300, so states a few units in the
-// last place apart got fluxes of different sizes (the fix acting or not); now such a state takes
-// the vacuum tail's speed, and the flux moves with its states by round-off only.
+// last place apart got fluxes of different sizes (the fix acting or not); now the flux there is
+// HLLE's (RoeFlux::fallback), and it moves with its states by round-off only.
 TEST(RoeFlux, AVacuumIntermediateStateLeavesNoRoundOffLottery) {
   const Gas gas;
   const RoeFlux roe;
@@ -276,6 +276,32 @@ TEST(RoeFlux, AVacuumIntermediateStateLeavesNoRoundOffLottery) {
         {worst, std::abs(f.rho - ref.rho), std::abs(f.mu - ref.mu), std::abs(f.E - ref.E)});
   }
   EXPECT_LT(worst, 1e-12) << "the flux jumps between states 40 units in the last place apart";
+}
+
+// Where the intermediate states are not physical the flux is HLLE's, written out here from Toro
+// eq. 10.21 with Einfeldt's speeds; where they are, Roe's, which differs from it.
+TEST(RoeFlux, FallsBackToHlleWhereTheLinearisationIsNotPhysical) {
+  const Gas gas;
+  const auto hlle = [&](const Primitive& l, const Primitive& r) {
+    const Conserved ul = to_conserved(l, gas), ur = to_conserved(r, gas);
+    const Conserved fl = physical_flux(l, gas), fr = physical_flux(r, gas);
+    const double cl = gas.sound_speed(l.rho, l.p), cr = gas.sound_speed(r.rho, r.p);
+    const double sl = std::sqrt(l.rho), sr = std::sqrt(r.rho);
+    const double u = (sl * l.u + sr * r.u) / (sl + sr);
+    const double H = (sl * (ul.E + l.p) / l.rho + sr * (ur.E + r.p) / r.rho) / (sl + sr);
+    const double c = std::sqrt((gas.gamma - 1) * (H - 0.5 * u * u));
+    const double bl = std::min({l.u - cl, u - c, 0.0}), br = std::max({r.u + cr, u + c, 0.0});
+    return (1.0 / (br - bl)) * (br * fl - bl * fr + (bl * br) * (ur - ul));
+  };
+  const RoeFlux roe;
+  const Primitive l{1.0, -2.0, 0.0, 0.4}, r{1.0, 2.0, 0.0, 0.4};  // Toro 2: rho*L < 0
+  const Conserved got = roe(l, r, gas), want = hlle(l, r);
+  EXPECT_NEAR(got.rho, want.rho, 1e-13);
+  EXPECT_NEAR(got.mu, want.mu, 1e-13);
+  EXPECT_NEAR(got.mv, want.mv, 1e-13);
+  EXPECT_NEAR(got.E, want.E, 1e-13);
+  const Primitive sl{1.0, 0.75, 0.0, 1.0}, sr{0.125, 0.0, 0.0, 0.1};  // Sod: physical
+  EXPECT_GT(std::abs(roe(sl, sr, gas).E - hlle(sl, sr).E), 1e-3);
 }
 
 }  // namespace

@@ -93,13 +93,14 @@ TEST(FluidRun, AnUnknownOptionOrMissingCaseIsAUsageError) {
 
 TEST(FluidRun, ANonPhysicalStateExitsThreeNamingTheCell) {
   const fs::path out = fs::temp_directory_path() / "thinfsi_run_blowup";
-  // A strong double rarefaction near vacuum: Roe's linearisation is not positively conservative
-  // and gives a negative pressure at the centre in the first step.
-  const Result r = run(std::string(CASES_DIR) +
-                       "/sod_x.textproto --quiet --set numerics.cfl=0.9 "
-                       "--set 'initial.riemann.left={rho: 1 u: -10 p: 0.01}' "
-                       "--set 'initial.riemann.right={rho: 1 u: 10 p: 0.01}' --out " +
-                       out.string());
+  // A double rarefaction that opens a vacuum: with the exact Godunov flux the centre goes
+  // non-physical. (Roe's flux, with its HLLE fallback, runs through.)
+  const Result r =
+      run(std::string(CASES_DIR) +
+          "/sod_x.textproto --quiet --set numerics.cfl=0.9 --set numerics.flux=godunov "
+          "--set 'initial.riemann.left={rho: 1 u: -10 p: 0.01}' "
+          "--set 'initial.riemann.right={rho: 1 u: 10 p: 0.01}' --out " +
+          out.string());
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("non-physical state in cell (199, "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("in step "), std::string::npos) << r.output;

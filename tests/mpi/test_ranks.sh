@@ -222,20 +222,20 @@ EOF2
     [[ $status -eq 3 ]] || fail "close rods on 4x1: exit $status, not 3: $(tail -3 "$scratch/close4.txt")"
     got=$(grep -o "INVALID_ARGUMENT: .*" "$scratch/close4.txt" | sed 's/ at tcp:[^ ]* / /')
     [[ $got == "$expected" ]] || fail "close rods on 4x1: '$got', not '$expected'"
-    # A Mach 9 stream started impulsively against the rod, moved down to y = 3.0-3.8 m: Roe's
-    # flux leaves a negative pressure behind its lower tip in the first step, in cell (50, 75) on
+    # A Mach 9 stream started impulsively against the rod, moved down to y = 3.0-3.8 m: the exact
+    # Godunov flux leaves a negative pressure behind its lower tip at step 18, in cell (50, 76) on
     # one process, which is in rank 1's rows 60-119 of 4 ranks (the rod in no other rank's), and
-    # rank 0 reports it as rank 1's error
+    # rank 0 reports it as rank 1's error. (Roe's flux, with its HLLE fallback, runs through.)
     set +e
-    run roe "${flexible[@]}" --max-steps 20 --ranks 4 --process-grid 1x4 --set numerics.flux=roe \
+    run mach9 "${flexible[@]}" --max-steps 20 --ranks 4 --process-grid 1x4 --set numerics.flux=godunov \
       --set boundaries.left.state.u=3000 --set initial.uniform.u=3000 \
       --set structure.geometry.straight.start.y=3.0 --set structure.geometry.straight.end.y=3.8
     status=$?
     set -e
-    [[ $status -ne 0 ]] || fail "roe: the run did not fail"
+    [[ $status -ne 0 ]] || fail "godunov at Mach 9: the run did not fail"
     grep -Eq "fluid rank 1 of 4: non-physical state in cell \(50, (6[0-9]|[7-9][0-9]|1[01][0-9])\)" \
-      "$scratch/roe.txt" ||
-      fail "roe (status $status): $(tail -5 "$scratch/roe.txt")"
+      "$scratch/mach9.txt" ||
+      fail "godunov at Mach 9 (status $status): $(tail -5 "$scratch/mach9.txt")"
     # a rank killed mid-run: the run stops with the launcher naming the rank, no rank left over.
     # The case runs 20 times longer than its own end: history.csv gets its rows in blocks of 64 KB,
     # the first after about 140 of the case's 190 steps, and the kill must come before the end.

@@ -20,6 +20,10 @@
 //              lambda^-),
 // continuous with |lambda~| at lambda^- = 0 and at lambda^+ = 0.
 // It is selected by a ternary, so the function stays branch-free.
+// Positivity: Roe's flux is not positively conservative; where the linearisation's intermediate
+// states U_L + a1 K1 and U_R - a4 K4 are not physical (Toro's test 2 at its first step:
+// rho*L = 1 - 2 / c~ < 0; the expansion round a rod's tip), the flux is HLLE's instead, which is
+// (Einfeldt, Munz, Roe & Sjogreen, J. Comput. Phys. 92, 1991): RoeFlux::fallback.
 //
 #pragma once
 
@@ -44,23 +48,12 @@ inline double fixed_abs(double lam, double lam_minus, double lam_plus) {
 
 // The characteristic speed m / rho + side c of one of Roe's intermediate states (rho, m, n, E),
 // with its one division 1 / rho (side -1: the left wave's u - c, +1: the right one's u + c), the
-// sound speed clipped at zero, for the states are not always physical in strong rarefactions
-// (Einfeldt et al. 1991).
+// sound speed clipped at zero. (Where a state is not physical, the flux is not Roe's:
+// RoeFlux::fallback.)
 inline double state_speed(double rho, double m, double n, double E, double side, const Gas& gas) {
   const double ir = 1.0 / std::max(rho, 1e-300);
   const double p = (gas.gamma - 1.0) * (E - 0.5 * (m * m + n * n) * ir);
   return m * ir + side * std::sqrt(std::max(gas.gamma * p * ir, 0.0));
-}
-
-// The speed of the tail of the exact rarefaction from a state of velocity u and sound speed c
-// into vacuum, u - side 2 c / (gamma - 1) (Toro section 4.6; side -1: the left wave, +1: the
-// right one), the fastest that tail can be. It stands for the speed of an intermediate state
-// that the linearisation leaves with no positive density (Toro's test 2: rho*L = 1 - 2 / c~ < 0
-// at the first step): its momentum is then 0 in exact arithmetic, and the floor on the density
-// used to turn m / rho into a quotient of m's round-off by 1e-300, so that whether the fix acted,
-// and Roe's flux stayed positive, was decided by the round-off's sign.
-inline double vacuum_tail(double u, double c, double side, const Gas& gas) {
-  return u - side * (c * (2.0 / (gas.gamma - 1.0)));
 }
 
 }  // namespace roe_detail
@@ -131,21 +124,19 @@ struct RoeFlux {
             r.u + cr};
   }
 
+  // Roe's flux from the first half; `linear`: whether the linearisation's intermediate states
+  // are physical, where they are not the flux is fallback()'s (the solver's face loops ask for it
+  // only for those faces; from_waves without `linear` does it face by face).
   static Conserved from_waves(const Primitive& l, const Primitive& r, const Waves& k,
-                              const Gas& gas) {
+                              const Gas& gas, bool& linear) {
     const double u = k.u, v = k.v, H = k.H, c = k.c, a1 = k.a1, a2 = k.a2, a3 = k.a3, a4 = k.a4;
     // Harten-Hyman: speeds on both sides of the acoustic waves, from Roe's intermediate states
     const double r1 = l.rho + a1, m1 = l.rho * l.u + a1 * (u - c), n1 = l.rho * l.v + a1 * v;
     const double E1 = k.El + a1 * (H - u * c);
-    // (Where the linearisation leaves U*L no positive density, as in Toro's test 2, it has no
-    // speed: the fix takes that of the tail of the exact rarefaction into vacuum instead,
-    // roe_detail::vacuum_tail.)
-    const double lam1_plus = r1 > 0.0 ? roe_detail::state_speed(r1, m1, n1, E1, -1.0, gas)
-                                      : roe_detail::vacuum_tail(l.u, l.u - k.lam1_minus, -1.0, gas);
+    const double lam1_plus = roe_detail::state_speed(r1, m1, n1, E1, -1.0, gas);
     const double r4 = r.rho - a4, m4 = r.rho * r.u - a4 * (u + c), n4 = r.rho * r.v - a4 * v;
     const double E4 = k.Er - a4 * (H + u * c);
-    const double lam4_minus = r4 > 0.0 ? roe_detail::state_speed(r4, m4, n4, E4, 1.0, gas)
-                                       : roe_detail::vacuum_tail(r.u, k.lam4_plus - r.u, 1.0, gas);
+    const double lam4_minus = roe_detail::state_speed(r4, m4, n4, E4, 1.0, gas);
     const double l1 = roe_detail::fixed_abs(u - c, k.lam1_minus, lam1_plus);
     const double l2 = std::abs(u);
     const double l4 = roe_detail::fixed_abs(u + c, lam4_minus, k.lam4_plus);
@@ -161,7 +152,38 @@ struct RoeFlux {
     const double s14 = b1 + b4, d41 = b4 - b1, sum = s14 + b2;
     const Conserved d{sum, sum * u + d41 * c, sum * v + b3,
                       (s14 * H + d41 * (u * c)) + (b2 * (0.5 * (u * u + v * v)) + b3 * v)};
+    // the intermediate states physical: rho > 0 and p > 0, that is E rho > (m^2 + n^2) / 2
+    linear = (r1 > 0.0) & (E1 * r1 > 0.5 * (m1 * m1 + n1 * n1)) & (r4 > 0.0) &
+             (E4 * r4 > 0.5 * (m4 * m4 + n4 * n4));
     return 0.5 * (fl + fr - d);
+  }
+
+  // HLLE (Einfeldt 1988), the flux where Roe's linearisation is not physical: with the speeds
+  // S_L = min(u_L - c_L, u~ - c~) and S_R = max(u_R + c_R, u~ + c~), bounded by 0 (b_L = min(S_L,
+  // 0), b_R = max(S_R, 0)), F = (b_R F_L - b_L F_R + b_L b_R (U_R - U_L)) / (b_R - b_L)
+  // (Toro eq. 10.21). Positively conservative (Einfeldt et al. 1991), where Roe's flux is not.
+  static Conserved fallback(const Primitive& l, const Primitive& r, const Waves& k,
+                            const Gas& gas) {
+    const auto flux_of = [](const Primitive& q, double E) -> Conserved {
+      return {q.rho * q.u, q.rho * q.u * q.u + q.p, q.rho * q.u * q.v, (E + q.p) * q.u};
+    };
+    const Conserved fl = flux_of(l, k.El), fr = flux_of(r, k.Er);
+    const double bl = std::min(std::min(k.lam1_minus, k.u - k.c), 0.0);
+    const double br = std::max(std::max(k.lam4_plus, k.u + k.c), 0.0);
+    const double bb = bl * br, iw = 1.0 / std::max(br - bl, 1e-300);
+    const auto one = [&](double f_l, double f_r, double q_l, double q_r) {
+      return ((br * f_l - bl * f_r) + bb * (q_r - q_l)) * iw;
+    };
+    return {one(fl.rho, fr.rho, l.rho, r.rho), one(fl.mu, fr.mu, l.rho * l.u, r.rho * r.u),
+            one(fl.mv, fr.mv, l.rho * l.v, r.rho * r.v), one(fl.E, fr.E, k.El, k.Er)};
+  }
+
+  // Roe's flux, or HLLE where the linearisation is not physical.
+  static Conserved from_waves(const Primitive& l, const Primitive& r, const Waves& k,
+                              const Gas& gas) {
+    bool linear = true;
+    const Conserved f = from_waves(l, r, k, gas, linear);
+    return linear ? f : fallback(l, r, k, gas);
   }
 
   Conserved operator()(const Primitive& l, const Primitive& r, const Gas& gas) const {
