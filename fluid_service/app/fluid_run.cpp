@@ -76,18 +76,20 @@ bool is_coupled_case(const std::string& path) {
 }
 
 // L1 norm of the density error against the exact solution of the case's Riemann problem,
-// averaged over the domain: meaningful while no wave has reached a boundary.
+// averaged over the domain: meaningful while no wave has reached a boundary. Data that open a
+// vacuum are measured against the exact vacuum solution (Toro 4.6), as solve_riemann() samples
+// it. (The case's states were checked physical when it was read.)
 double riemann_l1_error(const thinfsi::fluid_app::RiemannProblem& r,
                         const thinfsi::fluid::Solver& s) {
   const thinfsi::fluid::Grid& g = s.grid();
   const thinfsi::fluid::Primitive L = r.along_x ? r.left : thinfsi::fluid::swap_uv(r.left);
   const thinfsi::fluid::Primitive R = r.along_x ? r.right : thinfsi::fluid::swap_uv(r.right);
-  const thinfsi::fluid::ExactRiemann exact(L, R, s.gas());
+  const thinfsi::fluid::RiemannSolution exact = thinfsi::fluid::solve_riemann(L, R, s.gas());
   double sum = 0;
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const double xi = (r.along_x ? g.xc(i) : g.yc(j)) - r.position;
-      sum += std::abs(s.primitive(i, j).rho - exact.sample(xi / s.time()).rho);
+      sum += std::abs(s.primitive(i, j).rho - exact.sample(xi / s.time(), s.gas()).rho);
     }
   return sum / (double(g.nx) * g.ny);
 }

@@ -91,6 +91,26 @@ TEST(FluidRun, AnUnknownOptionOrMissingCaseIsAUsageError) {
   EXPECT_NE(r.output.find("/nonexistent.textproto: cannot open"), std::string::npos) << r.output;
 }
 
+// The same data with Roe's flux, whose HLLE fallback keeps the centre physical: the run ends,
+// and its error is measured against the exact solution with the vacuum in it (before, the exact
+// solver refused such data after the run, exit 2).
+TEST(FluidRun, ARarefactionIntoVacuumRunsWithRoeAndIsMeasuredAgainstTheVacuum) {
+  const fs::path out = fs::temp_directory_path() / "thinfsi_run_vacuum";
+  fs::remove_all(out);
+  const Result r = run(std::string(CASES_DIR) +
+                       "/sod_x.textproto --set numerics.cfl=0.9 --set numerics.flux=roe "
+                       "--set 'initial.riemann.left={rho: 1 u: -10 p: 0.01}' "
+                       "--set 'initial.riemann.right={rho: 1 u: 10 p: 0.01}' --out " +
+                       out.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  const std::string key = "L1 density error against the exact Riemann solution: ";
+  const std::size_t at = r.output.find(key);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const double l1 = std::stod(r.output.substr(at + key.size()));
+  EXPECT_LT(l1, 1e-2) << r.output;  // 4.5e-4 measured; against the initial states it is O(1)
+  fs::remove_all(out);
+}
+
 TEST(FluidRun, ANonPhysicalStateExitsThreeNamingTheCell) {
   const fs::path out = fs::temp_directory_path() / "thinfsi_run_blowup";
   // A double rarefaction that opens a vacuum: with the exact Godunov flux the centre goes
