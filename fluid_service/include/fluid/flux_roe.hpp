@@ -56,6 +56,12 @@ inline double state_speed(double rho, double m, double n, double E, double side,
   return m * ir + side * std::sqrt(std::max(gas.gamma * p * ir, 0.0));
 }
 
+// The physical flux of gas.hpp's physical_flux, given the state's total energy per volume E
+// (the first half's, so that it is not computed again).
+inline Conserved flux_of(const Primitive& q, double E) {
+  return {q.rho * q.u, q.rho * q.u * q.u + q.p, q.rho * q.u * q.v, (E + q.p) * q.u};
+}
+
 }  // namespace roe_detail
 
 // What the first half of Roe's flux hands to the second (RoeFlux::waves and from_waves), and its
@@ -142,11 +148,7 @@ struct RoeFlux {
     const double l4 = roe_detail::fixed_abs(u + c, lam4_minus, k.lam4_plus);
     // F = (F_L + F_R)/2 - (1/2) sum |lambda_k| a_k K_k (eq. 11.29)
     const double b1 = l1 * a1, b2 = l2 * a2, b3 = l2 * a3, b4 = l4 * a4;
-    // the physical fluxes (gas.hpp's physical_flux), with the first half's energies
-    const auto flux_of = [](const Primitive& q, double E) -> Conserved {
-      return {q.rho * q.u, q.rho * q.u * q.u + q.p, q.rho * q.u * q.v, (E + q.p) * q.u};
-    };
-    const Conserved fl = flux_of(l, k.El), fr = flux_of(r, k.Er);
+    const Conserved fl = roe_detail::flux_of(l, k.El), fr = roe_detail::flux_of(r, k.Er);
     // grouped in mirror pairs (b1 <-> -b4 under x -> -x) so that, without FMA contraction, the
     // flux is bitwise mirror-symmetric
     const double s14 = b1 + b4, d41 = b4 - b1, sum = s14 + b2;
@@ -164,10 +166,7 @@ struct RoeFlux {
   // (Toro eq. 10.21). Positively conservative (Einfeldt et al. 1991), where Roe's flux is not.
   static Conserved fallback(const Primitive& l, const Primitive& r, const Waves& k,
                             const Gas& gas) {
-    const auto flux_of = [](const Primitive& q, double E) -> Conserved {
-      return {q.rho * q.u, q.rho * q.u * q.u + q.p, q.rho * q.u * q.v, (E + q.p) * q.u};
-    };
-    const Conserved fl = flux_of(l, k.El), fr = flux_of(r, k.Er);
+    const Conserved fl = roe_detail::flux_of(l, k.El), fr = roe_detail::flux_of(r, k.Er);
     const double bl = std::min(std::min(k.lam1_minus, k.u - k.c), 0.0);
     const double br = std::max(std::max(k.lam4_plus, k.u + k.c), 0.0);
     const double bb = bl * br, iw = 1.0 / std::max(br - bl, 1e-300);
