@@ -420,9 +420,10 @@ bool residual_rows(const Grid& grid, const Gas& gas, const Extent& e, Rows& W, F
       res.fx[std::size_t(k)] = fx, res.glo[std::size_t(k)] = glo, res.ghi[std::size_t(k)] = ghi;
       if (!fused) {  // a row of R for the hook; the fused update makes it from the fluxes
         const GlobalRow<double> r = R.row(k, j);
+        const ResidualOfFluxes::Row rk = res.row(k);
 #pragma omp simd
         for (int i = c.i0; i < c.i1; ++i)
-          r[i] = (fx[i] - fx[i + 1]) * idx + (glo[i] - ghi[i]) * idy;
+          r[i] = rk[i];
       }
       if (block) {  // the pieces; continue_row_sums adds them as the lines below do
         block->edges[8 * std::size_t(j) + std::size_t(k)] = fx[c.i0];

@@ -49,28 +49,35 @@ class RecomputingHook : public StageHook {
   const Solver& solver_;
 };
 
-TEST(FluxHalves, RoeHalvesInTheSweepGiveTheBitsOfTheFunctor) {
-  static_assert(FluxInHalves<RoeFlux>);
+// Three steps of Roe's sweep on an nx x ny grid of [0, 1]^2 from `initial`, each stage's R
+// recomputed face by face: checks every cell was seen and none differs.
+template <class Initial>
+void expect_sweep_bits_of_functor(int nx, int ny, const Initial& initial) {
   Grid g;
-  g.nx = 300, g.ny = 40, g.dx = 1.0 / 300, g.dy = 1.0 / 40;  // rows of 2 blocks and a part
+  g.nx = nx, g.ny = ny, g.dx = 1.0 / nx, g.dy = 1.0 / ny;
   const SideBc out{BcKind::kOutflow, {}};
   SolverOptions opt;
   opt.threads = 1;
   opt.flux = flux_kind<RoeFlux>;
   Solver solver(g, Gas{}, {out, out, out, out}, opt);
-  // A Sod-like tube along x with a transonic rarefaction (the left state moves right), crossed by
-  // a shear layer and a smooth bump along y.
-  solver.set_initial([](double x, double y) {
-    const double bump = 0.2 * std::exp(-50 * (y - 0.5) * (y - 0.5));
-    return x < 0.37 ? Primitive{1.0 + bump, 0.75, y > 0.6 ? 0.3 : -0.1, 1.0}
-                    : Primitive{0.125, 0.0, 0.05 * std::sin(9 * x), 0.1};
-  });
+  solver.set_initial(initial);
   RecomputingHook hook(solver);
   solver.set_stage_hook(&hook);
   for (int k = 0; k < 3; ++k)
     solver.step(solver.stable_dt());
   EXPECT_EQ(hook.cells, 6L * g.nx * g.ny);  // three steps of two stages
   EXPECT_EQ(hook.differing, 0);
+}
+
+TEST(FluxHalves, RoeHalvesInTheSweepGiveTheBitsOfTheFunctor) {
+  static_assert(FluxInHalves<RoeFlux>);
+  // 300 columns: rows of 2 blocks and a part. A Sod-like tube along x with a transonic
+  // rarefaction (the left state moves right), crossed by a shear layer and a smooth bump along y.
+  expect_sweep_bits_of_functor(300, 40, [](double x, double y) {
+    const double bump = 0.2 * std::exp(-50 * (y - 0.5) * (y - 0.5));
+    return x < 0.37 ? Primitive{1.0 + bump, 0.75, y > 0.6 ? 0.3 : -0.1, 1.0}
+                    : Primitive{0.125, 0.0, 0.05 * std::sin(9 * x), 0.1};
+  });
 }
 
 // The same where Roe's linearisation is not physical (Toro's test 2 along x, across a shear
@@ -81,23 +88,10 @@ TEST(FluxHalves, RoeFallbackInTheSweepGivesTheBitsOfTheFunctor) {
   bool linear = true;
   RoeFlux::from_waves(l, r, RoeFlux::waves(l, r, Gas{}), Gas{}, linear);
   ASSERT_FALSE(linear) << "the data must need the fallback";
-  Grid g;
-  g.nx = 300, g.ny = 20, g.dx = 1.0 / 300, g.dy = 1.0 / 20;
-  const SideBc out{BcKind::kOutflow, {}};
-  SolverOptions opt;
-  opt.threads = 1;
-  opt.flux = flux_kind<RoeFlux>;
-  Solver solver(g, Gas{}, {out, out, out, out}, opt);
-  solver.set_initial([](double x, double y) {
+  expect_sweep_bits_of_functor(300, 20, [](double x, double y) {
     const double v = y > 0.5 ? 0.2 : -0.2;
     return x < 0.61 ? Primitive{1.0, -2.0, v, 0.4} : Primitive{1.0, 2.0, v, 0.4};
   });
-  RecomputingHook hook(solver);
-  solver.set_stage_hook(&hook);
-  for (int k = 0; k < 3; ++k)
-    solver.step(solver.stable_dt());
-  EXPECT_EQ(hook.cells, 6L * g.nx * g.ny);
-  EXPECT_EQ(hook.differing, 0);
 }
 
 }  // namespace
