@@ -177,27 +177,27 @@ THINFSI_FLATTEN void face_fluxes(int f_begin, int f_end, const Gas& gas_in, cons
         const FaceStates lr = face(f);
         Flux::waves(lr.left, lr.right, gas).store(rows, f - b);
       }
-      if constexpr (requires(const Primitive& w, const Waves& k, bool& ok) {
-                      Flux::from_waves(w, w, k, gas, ok);
+      if constexpr (requires(const Primitive& w, const Waves& k, double& holds) {
+                      Flux::from_waves(w, w, k, gas, holds);
                       Flux::fallback(w, w, k, gas);
                     }) {
         // a flux with a fallback (Roe's: HLLE where the linearisation is not physical): the
-        // loop says whether any face of the block needs it, and only then are the block's faces
-        // asked one by one, those that need it made again
-        int any = 0;
-#pragma omp simd reduction(| : any)
+        // loop's min-reduction says whether any face of the block needs it, and only then are
+        // the block's faces asked one by one, those that need it made again
+        double least = 1;
+#pragma omp simd reduction(min : least)
         for (int f = b; f < e; ++f) {
           const FaceStates lr = face(f);
-          bool linear = true;
-          put(f, Flux::from_waves(lr.left, lr.right, Waves::load(rows, f - b), gas, linear));
-          any |= linear ? 0 : 1;
+          double holds = 1;
+          put(f, Flux::from_waves(lr.left, lr.right, Waves::load(rows, f - b), gas, holds));
+          least = std::min(least, holds);
         }
-        for (int f = b; any != 0 && f < e; ++f) {
+        for (int f = b; !(least > 0.0) && f < e; ++f) {
           const FaceStates lr = face(f);
           const Waves k = Waves::load(rows, f - b);
-          bool linear = true;
-          Flux::from_waves(lr.left, lr.right, k, gas, linear);
-          if (!linear) put(f, Flux::fallback(lr.left, lr.right, k, gas));
+          double holds = 1;
+          Flux::from_waves(lr.left, lr.right, k, gas, holds);
+          if (!(holds > 0.0)) put(f, Flux::fallback(lr.left, lr.right, k, gas));
         }
       } else {
 #pragma omp simd

@@ -85,9 +85,9 @@ TEST(FluxHalves, RoeHalvesInTheSweepGiveTheBitsOfTheFunctor) {
 // give the bits of the functor, which falls back face by face.
 TEST(FluxHalves, RoeFallbackInTheSweepGivesTheBitsOfTheFunctor) {
   const Primitive l{1.0, -2.0, 0.0, 0.4}, r{1.0, 2.0, 0.0, 0.4};
-  bool linear = true;
-  RoeFlux::from_waves(l, r, RoeFlux::waves(l, r, Gas{}), Gas{}, linear);
-  ASSERT_FALSE(linear) << "the data must need the fallback";
+  double holds = 1;
+  RoeFlux::from_waves(l, r, RoeFlux::waves(l, r, Gas{}), Gas{}, holds);
+  ASSERT_LE(holds, 0.0) << "the data must need the fallback";
   expect_sweep_bits_of_functor(300, 20, [](double x, double y) {
     const double v = y > 0.5 ? 0.2 : -0.2;
     return x < 0.61 ? Primitive{1.0, -2.0, v, 0.4} : Primitive{1.0, 2.0, v, 0.4};

@@ -24,10 +24,11 @@
 // halves as two loops over a block of faces: each loop's chain is half as long, and the CPU
 // overlaps more faces of it (docs/performance.md "Where the time goes"). The operations are
 // those of operator(), so the bits are too. RoeFlux (flux_roe.hpp) does. Such a flux may also
-// have a fallback for some faces, `static Conserved from_waves(left, right, waves, gas, bool& ok)`
-// (ok false where its own flux does not hold) and `static Conserved fallback(left, right, waves,
-// gas)`: the face loops then make again, with the fallback, the faces of a block that are not ok,
-// as operator() does face by face (Roe's: HLLE where its linearisation is not physical).
+// have a fallback for some faces, `static Conserved from_waves(left, right, waves, gas, double&
+// holds)` (holds > 0 where its own flux holds) and `static Conserved fallback(left, right, waves,
+// gas)`: the face loops then make again, with the fallback, the faces of a block whose holds is
+// not positive, as operator() does face by face (Roe's: HLLE where its linearisation is not
+// physical).
 #pragma once
 
 #include <concepts>

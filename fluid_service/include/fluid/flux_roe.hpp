@@ -48,12 +48,15 @@ inline double fixed_abs(double lam, double lam_minus, double lam_plus) {
 
 // The characteristic speed m / rho + side c of one of Roe's intermediate states (rho, m, n, E),
 // with its one division 1 / rho (side -1: the left wave's u - c, +1: the right one's u + c), the
-// sound speed clipped at zero. (Where a state is not physical, the flux is not Roe's:
-// RoeFlux::fallback.)
-inline double state_speed(double rho, double m, double n, double E, double side, const Gas& gas) {
+// sound speed clipped at zero. `holds`: min(rho, c^2), positive where the state is physical (rho
+// > 0 and p > 0); where it is not, the flux is not Roe's (RoeFlux::fallback).
+inline double state_speed(double rho, double m, double n, double E, double side, const Gas& gas,
+                          double& holds) {
   const double ir = 1.0 / std::max(rho, 1e-300);
   const double p = (gas.gamma - 1.0) * (E - 0.5 * (m * m + n * n) * ir);
-  return m * ir + side * std::sqrt(std::max(gas.gamma * p * ir, 0.0));
+  const double c2 = gas.gamma * p * ir;
+  holds = std::min(rho, c2);
+  return m * ir + side * std::sqrt(std::max(c2, 0.0));
 }
 
 // The physical flux of gas.hpp's physical_flux, given the state's total energy per volume E
@@ -130,19 +133,22 @@ struct RoeFlux {
             r.u + cr};
   }
 
-  // Roe's flux from the first half; `linear`: whether the linearisation's intermediate states
-  // are physical, where they are not the flux is fallback()'s (the solver's face loops ask for it
-  // only for those faces; from_waves without `linear` does it face by face).
+  // Roe's flux from the first half. `holds`: positive where the linearisation's two intermediate
+  // states are physical (the least of their rho and c^2); where it is not, the face's flux is
+  // fallback()'s (the solver's face loops make only those faces again; from_waves without
+  // `holds` does it face by face). A double, not a bool, so that the loops flag a block with a
+  // min-reduction: a bool's or-reduction cost the step 10 % (docs/performance.md).
   static Conserved from_waves(const Primitive& l, const Primitive& r, const Waves& k,
-                              const Gas& gas, bool& linear) {
+                              const Gas& gas, double& holds) {
     const double u = k.u, v = k.v, H = k.H, c = k.c, a1 = k.a1, a2 = k.a2, a3 = k.a3, a4 = k.a4;
     // Harten-Hyman: speeds on both sides of the acoustic waves, from Roe's intermediate states
     const double r1 = l.rho + a1, m1 = l.rho * l.u + a1 * (u - c), n1 = l.rho * l.v + a1 * v;
     const double E1 = k.El + a1 * (H - u * c);
-    const double lam1_plus = roe_detail::state_speed(r1, m1, n1, E1, -1.0, gas);
+    double holds1 = 1, holds4 = 1;
+    const double lam1_plus = roe_detail::state_speed(r1, m1, n1, E1, -1.0, gas, holds1);
     const double r4 = r.rho - a4, m4 = r.rho * r.u - a4 * (u + c), n4 = r.rho * r.v - a4 * v;
     const double E4 = k.Er - a4 * (H + u * c);
-    const double lam4_minus = roe_detail::state_speed(r4, m4, n4, E4, 1.0, gas);
+    const double lam4_minus = roe_detail::state_speed(r4, m4, n4, E4, 1.0, gas, holds4);
     const double l1 = roe_detail::fixed_abs(u - c, k.lam1_minus, lam1_plus);
     const double l2 = std::abs(u);
     const double l4 = roe_detail::fixed_abs(u + c, lam4_minus, k.lam4_plus);
@@ -154,9 +160,7 @@ struct RoeFlux {
     const double s14 = b1 + b4, d41 = b4 - b1, sum = s14 + b2;
     const Conserved d{sum, sum * u + d41 * c, sum * v + b3,
                       (s14 * H + d41 * (u * c)) + (b2 * (0.5 * (u * u + v * v)) + b3 * v)};
-    // the intermediate states physical: rho > 0 and p > 0, that is E rho > (m^2 + n^2) / 2
-    linear = (r1 > 0.0) & (E1 * r1 > 0.5 * (m1 * m1 + n1 * n1)) & (r4 > 0.0) &
-             (E4 * r4 > 0.5 * (m4 * m4 + n4 * n4));
+    holds = std::min(holds1, holds4);
     return 0.5 * (fl + fr - d);
   }
 
@@ -165,7 +169,7 @@ struct RoeFlux {
   // 0), b_R = max(S_R, 0)), F = (b_R F_L - b_L F_R + b_L b_R (U_R - U_L)) / (b_R - b_L)
   // (Toro eq. 10.21). Positively conservative (Einfeldt et al. 1991), where Roe's flux is not.
   static Conserved fallback(const Primitive& l, const Primitive& r, const Waves& k,
-                            const Gas& gas) {
+                            const Gas& /*gas*/) {
     const Conserved fl = roe_detail::flux_of(l, k.El), fr = roe_detail::flux_of(r, k.Er);
     const double bl = std::min(std::min(k.lam1_minus, k.u - k.c), 0.0);
     const double br = std::max(std::max(k.lam4_plus, k.u + k.c), 0.0);
@@ -180,9 +184,9 @@ struct RoeFlux {
   // Roe's flux, or HLLE where the linearisation is not physical.
   static Conserved from_waves(const Primitive& l, const Primitive& r, const Waves& k,
                               const Gas& gas) {
-    bool linear = true;
-    const Conserved f = from_waves(l, r, k, gas, linear);
-    return linear ? f : fallback(l, r, k, gas);
+    double holds = 1;
+    const Conserved f = from_waves(l, r, k, gas, holds);
+    return holds > 0.0 ? f : fallback(l, r, k, gas);
   }
 
   Conserved operator()(const Primitive& l, const Primitive& r, const Gas& gas) const {
