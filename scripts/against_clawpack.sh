@@ -22,7 +22,8 @@
 # integrator (its simulated time per second scales with the CFL at the same cost a step).
 #
 # This script holds no Clawpack code and neither fetches nor builds Clawpack. PATH is a program
-# the user builds around Clawpack's claw2 (docs/performance.md "Against Clawpack" says how):
+# the user builds around Clawpack's claw2 (bench/clawpack/: our driver, its Makefile, and the
+# Clawpack files it needs; docs/performance.md "Against Clawpack"):
 #   PATH bench N STEPS   the problem of bench_fluid on N^2 cells, 5 untimed steps, then STEPS timed
 #                        ones; prints a tab-separated header line and one line with at least the
 #                        columns cpu_s, cell_updates_per_s, sim_time_per_s, mean_courant
