@@ -155,14 +155,7 @@ program claw_bench
     xlower = 0.d0; ylower = 0.d0
     dx = 1.d0 / mx; dy = 1.d0 / my
     mthbc = 1          ! extrapolation on every side
-    do j = 1, my
-      do i = 1, mx
-        x = xlower + (i - 0.5d0) * dx
-        y = ylower + (j - 0.5d0) * dy
-        call quadrants(x, y, rho, u, v, p)
-        call cons(rho, u, v, p, q(:, i, j))
-      end do
-    end do
+    call fill(quadrants)
     t = 0.d0
     do k = 1, 5
       call one_step()
@@ -186,14 +179,7 @@ program claw_bench
     xlower = -5.d0; ylower = -5.d0
     dx = 10.d0 / mx; dy = 10.d0 / my
     mthbc = 2          ! periodic
-    do j = 1, my
-      do i = 1, mx
-        x = xlower + (i - 0.5d0) * dx
-        y = ylower + (j - 0.5d0) * dy
-        call vortex(x, y, rho, u, v, p)
-        call cons(rho, u, v, p, q(:, i, j))
-      end do
-    end do
+    call fill(vortex)
     t = 0.d0
     tend = 10.d0
     call cpu_time(c0)
@@ -225,6 +211,24 @@ program claw_bench
   ! (no STOP here: gfortran's STOP prints a note on signalling IEEE flags, e.g. denormals)
 
 contains
+
+  ! q at the cell centres from init(x, y, rho, u, v, p)
+  subroutine fill(init)
+    interface
+      subroutine init(x, y, rho, u, v, p)
+        double precision, intent(in) :: x, y
+        double precision, intent(out) :: rho, u, v, p
+      end subroutine init
+    end interface
+    do j = 1, my
+      do i = 1, mx
+        x = xlower + (i - 0.5d0) * dx
+        y = ylower + (j - 0.5d0) * dy
+        call init(x, y, rho, u, v, p)
+        call cons(rho, u, v, p, q(:, i, j))
+      end do
+    end do
+  end subroutine fill
 
   ! one claw2 call in single-step mode (tend < tstart); the next dt carried from the last
   subroutine one_step()
