@@ -197,7 +197,7 @@ THINFSI_FLATTEN void face_fluxes(int f_begin, int f_end, const Gas& gas_in, cons
           const Waves k = Waves::load(rows, f - b);
           double holds = 1;
           Flux::from_waves(lr.left, lr.right, k, gas, holds);
-          if (!(holds > 0.0)) put(f, Flux::fallback(lr.left, lr.right, k, gas));
+          if (holds <= 0.0) put(f, Flux::fallback(lr.left, lr.right, k, gas));
         }
       } else {
 #pragma omp simd

@@ -25,9 +25,9 @@
 // overlaps more faces of it (docs/performance.md "Where the time goes"). The operations are
 // those of operator(), so the bits are too. RoeFlux (flux_roe.hpp) does. Such a flux may also
 // have a fallback for some faces, `static Conserved from_waves(left, right, waves, gas, double&
-// holds)` (holds > 0 where its own flux holds) and `static Conserved fallback(left, right, waves,
-// gas)`: the face loops then make again, with the fallback, the faces of a block whose holds is
-// not positive, as operator() does face by face (Roe's: HLLE where its linearisation is not
+// holds)` (holds <= 0 where its own flux does not hold) and `static Conserved fallback(left,
+// right, waves, gas)`: the face loops then make again, with the fallback, the faces of a block
+// with holds <= 0, as operator() does face by face (Roe's: HLLE where its linearisation is not
 // physical).
 #pragma once
 

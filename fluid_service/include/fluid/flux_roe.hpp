@@ -137,7 +137,9 @@ struct RoeFlux {
   // states are physical (the least of their rho and c^2); where it is not, the face's flux is
   // fallback()'s (the solver's face loops make only those faces again; from_waves without
   // `holds` does it face by face). A double, not a bool, so that the loops flag a block with a
-  // min-reduction: a bool's or-reduction cost the step 10 % (docs/performance.md).
+  // min-reduction: a bool's or-reduction cost the step 10 % (docs/performance.md). The test is
+  // holds <= 0: a NaN (from NaN data) keeps Roe's flux, NaN, which the update's check reports,
+  // the same in the face loops, whose min-reduction may or may not carry a NaN.
   static Conserved from_waves(const Primitive& l, const Primitive& r, const Waves& k,
                               const Gas& gas, double& holds) {
     const double u = k.u, v = k.v, H = k.H, c = k.c, a1 = k.a1, a2 = k.a2, a3 = k.a3, a4 = k.a4;
@@ -186,7 +188,7 @@ struct RoeFlux {
                               const Gas& gas) {
     double holds = 1;
     const Conserved f = from_waves(l, r, k, gas, holds);
-    return holds > 0.0 ? f : fallback(l, r, k, gas);
+    return holds <= 0.0 ? fallback(l, r, k, gas) : f;
   }
 
   Conserved operator()(const Primitive& l, const Primitive& r, const Gas& gas) const {
