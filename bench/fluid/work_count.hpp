@@ -15,7 +15,8 @@
 // with F = 183 for Roe with the Harten-Hyman fix in its two halves (flux_roe.hpp, since
 // 2026-12-18 with six divisions a face: waves() 69 flops, 2 divisions and 5 square roots;
 // from_waves() 114, 4 divisions and 2 square roots, the first half's energies reused in the
-// physical fluxes and the vacuum tails' speeds computed in every lane). In all, a Roe cell-update
+// physical fluxes; the HLLE fallback's test is min and comparisons, 0, and the fallback itself
+// runs only for the rare blocks that need it, not counted). In all, a Roe cell-update
 // is about 1210 flops, of them 48 divisions and 32 square roots (the objdump's vdivpd and
 // vsqrtpd: 1 + 2 x 5 + 2 x 6 + 1 divisions a stage; with 18 divisions a face, before, 96).
 // A cell-update is two stages: 2 x (239 + 2 F) flops; the halo's conversions (2 % at 400^2) and

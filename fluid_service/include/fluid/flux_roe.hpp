@@ -23,7 +23,8 @@
 // Positivity: Roe's flux is not positively conservative; where the linearisation's intermediate
 // states U_L + a1 K1 and U_R - a4 K4 are not physical (Toro's test 2 at its first step:
 // rho*L = 1 - 2 / c~ < 0; the expansion round a rod's tip), the flux is HLLE's instead, which is
-// (Einfeldt, Munz, Roe & Sjogreen, J. Comput. Phys. 92, 1991): RoeFlux::fallback.
+// positively conservative (Einfeldt, Munz, Roe & Sjogreen, J. Comput. Phys. 92, 1991):
+// RoeFlux::fallback.
 //
 #pragma once
 
