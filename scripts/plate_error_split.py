@@ -4,60 +4,75 @@
 Usage: scripts/plate_error_split.py [--cells E1,E2,...] RUN_DIR [RUN_DIR ...]
 
 Reads faces.csv of each plate_run --out folder (the face pressures the lift is integrated from,
-at equally spaced points of the chord, two a cell) and prints, in percent of the exact lift, the
+two points a cell; with --refine-levels the points are closer on the refined levels, and each
+counts with its share of the chord) and prints, in percent of the exact lift, the
 error of the leading-edge 5 % of the chord, of the middle 90 % and of the trailing-edge 5 %, each
 split into its windward and leeward parts.
 
 --cells E1,E2,...: instead, the error by distance from the leading edge in cells, in the bins
-[0, E1), [E1, E2), ... and [En, the trailing edge]: a part of the error that lies at the same
+[0, E1), [E1, E2), ... and [En, the trailing edge] (cells of the base grid): a part of the error that lies at the same
 distance in cells on every grid (a feature the scheme spreads over a number of cells) falls by
 half with each halving of h (first order); one that converges at second order, by four.
 """
 import csv
+import math
 import os
 import sys
 
 
 def load(run):
+    """The rows of faces.csv, the exact pressure difference, each row's share of the chord, and
+    the rod's length in cells of the base grid."""
     with open(os.path.join(run, "faces.csv")) as f:
         rows = list(csv.DictReader(f))
     if not rows:
         sys.exit(f"plate_error_split: {run}/faces.csv has no rows")
     exact = sum(float(r["p_windward_exact"]) - float(r["p_leeward_exact"]) for r in rows) / len(rows)
-    return rows, exact
+    s = [float(r["s"]) for r in rows]
+    n = len(s)
+    # each point's share: from the midpoint to its left neighbour to the one to its right (1 / n
+    # for the equally spaced points of a run without refinement)
+    cuts = [0.0] + [0.5 * (a + b) for a, b in zip(s, s[1:])] + [1.0]
+    weights = [b - a for a, b in zip(cuts, cuts[1:])]
+    cells = n // 2
+    if any(int(r.get("level", "0") or 0) > 0 for r in rows):
+        with open(os.path.join(run, "summary.csv")) as f:
+            summary = next(csv.DictReader(f))
+        h = max(1.7 / float(summary["nx"]), 1.0 / float(summary["ny"]))
+        length = 1.0 / math.cos(math.radians(float(summary["alpha"])))
+        cells = math.ceil(length / h)
+    return rows, exact, weights, cells
 
 
 def errors(r):
-    """(windward, leeward) contributions of one point to the lift error, before the 1/n."""
+    """(windward, leeward) contributions of one point to the lift error, per unit weight."""
     return (float(r["p_windward"]) - float(r["p_windward_exact"]),
             -(float(r["p_leeward"]) - float(r["p_leeward_exact"])))
 
 
 def split(run):
-    rows, exact = load(run)
-    n = len(rows)
+    rows, exact, weights, _ = load(run)
     parts = {"le": [0.0, 0.0], "mid": [0.0, 0.0], "te": [0.0, 0.0]}
-    for r in rows:
+    for r, wt in zip(rows, weights):
         s = float(r["s"])
         key = "le" if s < 0.05 else ("te" if s > 0.95 else "mid")
         w, l = errors(r)
-        parts[key][0] += w / n
-        parts[key][1] += l / n
+        parts[key][0] += w * wt
+        parts[key][1] += l * wt
     return {k: (100 * w / exact, 100 * l / exact) for k, (w, l) in parts.items()}
 
 
 def by_cells(run, edges):
-    """The error in bins of distance from the leading edge, in cells (two points a cell)."""
-    rows, exact = load(run)
-    n = len(rows)
+    """The error in bins of distance from the leading edge, in cells of the base grid."""
+    rows, exact, weights, cells = load(run)
     bins = [[0.0, 0.0] for _ in range(len(edges) + 1)]
-    for i, r in enumerate(rows):
-        d = (i + 0.5) / 2
+    for r, wt in zip(rows, weights):
+        d = float(r["s"]) * cells
         k = next((j for j, e in enumerate(edges) if d < e), len(edges))
         w, l = errors(r)
-        bins[k][0] += w / n
-        bins[k][1] += l / n
-    return n // 2, [(100 * w / exact, 100 * l / exact) for w, l in bins]
+        bins[k][0] += w * wt
+        bins[k][1] += l * wt
+    return cells, [(100 * w / exact, 100 * l / exact) for w, l in bins]
 
 
 def main():

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include "common/cli.hpp"
@@ -121,6 +122,27 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
   tip_option("--tip-constant", s.tip_constant_cells,
              "Order 2: the constant ghost values of order 1 within this many cells of a tip",
              thinfsi::ghost::kTipCells);
+  app.add_option("--refine-levels", s.refinement.levels,
+                 "Refined levels around each tip, spacing h / 2^k (0: none; -1: as many as keep " +
+                     std::to_string(int(s.refinement.min_cells)) +
+                     " cells of a level in its half-width). Only the steady state counts: the "
+                     "levels step locally")
+      ->type_name("K")
+      ->check(thinfsi::common::cli::at_least(-1));
+  app.add_option("--refine-size", s.refinement.size,
+                 "Half-width of level 1's square around each tip, in chords")
+      ->type_name("D")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--refine-shrink", s.refinement.shrink,
+                 "Each level's half-width over the next one's (4: the spacing goes like the "
+                 "square root of the distance from the tip)")
+      ->check(thinfsi::common::cli::at_least(2));
+  static std::vector<double> refine_at;
+  app.add_option("--refine-at", refine_at,
+                 "Centre the levels' squares at X Y instead of the two tips (an experiment: "
+                 "docs/validation.md, \"Refinement at the tips\")")
+      ->type_name("X Y")
+      ->expected(2);
   app.add_flag("--reverse-nodes", s.reverse_nodes,
                "Give the rod from the trailing edge to the leading edge (the same plate)");
   app.add_option("--out", out,
@@ -141,6 +163,7 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
   s.flux = thinfsi::fluid::parse_flux_kind(flux);
   s.limiter = thinfsi::fluid::parse_limiter(limiter);
   s.exact_start = start == "exact";
+  if (refine_at.size() == 2) s.refinement.centres = {{refine_at[0], refine_at[1]}};
 }
 
 }  // namespace
@@ -175,6 +198,9 @@ int main(int argc, char** argv) {
   thinfsi::ghost::PlateResult r;
   try {
     r = thinfsi::ghost::run_plate(s);
+  } catch (const std::invalid_argument& e) {  // the setup's, before the run starts
+    std::fprintf(stderr, "plate_run: bad input: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plate_run: the run at alpha %g, Mach %g on %dx%d failed: %s\n",
                  s.alpha_deg, s.mach, s.nx, s.ny, e.what());
@@ -188,13 +214,17 @@ int main(int argc, char** argv) {
       thinfsi::fluid::limiter_name(s.limiter), r.lift, r.lift_exact, r.lift_error_pct, r.p_windward,
       r.exact.p_windward, r.p_leeward, r.exact.p_leeward, r.time, r.steps, r.rate,
       r.steady ? "steady" : "max_time", s.tol, r.wall_seconds);
+  if (r.levels > 0)
+    std::printf("refined: %d levels around each tip, finest spacing %.4g, %zu cells in patches\n",
+                r.levels, r.finest_h, r.refined_cells);
   if (out.empty()) return 0;
   std::filesystem::create_directories(out);
   {
     std::ofstream f(out + "/summary.csv");
     f << "alpha,nx,ny,flux,thickness_cells,lift,lift_exact,lift_error_pct,p_windward,"
          "p_windward_exact,p_leeward,p_leeward_exact,time,steps,rate,tol,steady,wall_s,band_s,"
-         "mach,exact_reference,ghost_order,tip_cells,tip_window_cells\n";
+         "mach,exact_reference,ghost_order,tip_cells,tip_window_cells,levels,finest_h,refined_"
+         "cells\n";
     f.precision(10);
     f << s.alpha_deg << ',' << s.nx << ',' << s.ny << ',' << thinfsi::fluid::flux_name(s.flux)
       << ',' << s.thickness_cells << ',' << r.lift << ',' << r.lift_exact << ',' << r.lift_error_pct
@@ -202,7 +232,8 @@ int main(int argc, char** argv) {
       << r.exact.p_leeward << ',' << r.time << ',' << r.steps << ',' << r.rate << ',' << s.tol
       << ',' << (r.steady ? 1 : 0) << ',' << r.wall_seconds << ',' << r.band_seconds << ','
       << s.mach << ',' << (r.exact.attached ? 1 : 0) << ',' << s.ghost_order << ',' << s.tip_cells
-      << ',' << r.tip_window_cells << '\n';
+      << ',' << r.tip_window_cells << ',' << r.levels << ',' << r.finest_h << ',' << r.refined_cells
+      << '\n';
   }
   for (const thinfsi::ghost::Profile& p : r.profiles) {
     std::ofstream f(out + "/profile_" + p.name + ".csv");
@@ -215,11 +246,12 @@ int main(int argc, char** argv) {
   {
     std::ofstream f(out + "/faces.csv");
     f.precision(10);
-    f << "s,p_windward,p_leeward,p_windward_exact,p_leeward_exact,sample_windward,sample_leeward\n";
+    f << "s,p_windward,p_leeward,p_windward_exact,p_leeward_exact,sample_windward,sample_leeward,"
+         "level\n";
     for (std::size_t i = 0; i < r.face_s.size(); ++i)
       f << r.face_s[i] << ',' << r.face_p_windward[i] << ',' << r.face_p_leeward[i] << ','
         << r.exact.p_windward << ',' << r.exact.p_leeward << ',' << r.face_sample_windward[i] << ','
-        << r.face_sample_leeward[i] << '\n';
+        << r.face_sample_leeward[i] << ',' << r.face_level[i] << '\n';
   }
   {
     std::ofstream f(out + "/field.csv");

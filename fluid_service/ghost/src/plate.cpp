@@ -4,11 +4,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <numbers>
 #include <utility>
 
 #include "fluid/solver.hpp"
 #include "ghost/ghost_fluid.hpp"
+#include "ghost/tip_refinement.hpp"
 
 namespace thinfsi::ghost {
 namespace {
@@ -20,34 +23,46 @@ double deg(double a) {
 struct Loads {
   double lift = 0, p_windward = 0, p_leeward = 0;
   std::vector<double> s, pw, pl, sw, sl;  // sw, sl: the samples without the tip treatment
+  std::vector<int> level;                 // the refinement level each sample comes from
 };
 
-// Lift = integral over the rod of (p_minus - p_plus) n_y ds, midpoint rule with two points per
-// cell along each segment; plateaus: mean p over the middle half of the chord, on the windward
-// face `windward` (+1: the rod's + face) and the other one.
-Loads plate_loads(const GhostFluid& gf, double h, double p_inf, int windward) {
+using LoadPoint = TipRefinement::LoadPoint;
+
+// The base grid's quadrature: two points per cell along each segment.
+std::vector<LoadPoint> uniform_points(const GhostFluid& gf, double h) {
   const Rod& rod = gf.rod();
-  Loads L;
-  double sum_w = 0, sum_l = 0;
-  int count = 0;
+  std::vector<LoadPoint> pts;
   for (std::size_t k = 0; k < rod.segments(); ++k) {
     const double len = norm(rod.points[k + 1] - rod.points[k]);
     const int m = std::max(4, 2 * int(std::ceil(len / h)));
-    const Vec2 n = rod.normal(k);
     for (int q = 0; q < m; ++q) {
       const double s = (q + 0.5) / m;
-      const FacePressures fp = gf.load_pressures(rod.point_at(k, s), n);
-      L.lift += (fp.p_minus - fp.p_plus) * n.y * len / m;
-      const double pw = windward > 0 ? fp.p_plus : fp.p_minus;
-      const double pl = windward > 0 ? fp.p_minus : fp.p_plus;
-      L.s.push_back(s), L.pw.push_back(pw / p_inf), L.pl.push_back(pl / p_inf);
-      const FacePressures raw = gf.face_pressures(rod.point_at(k, s), n);
-      L.sw.push_back((windward > 0 ? raw.p_plus : raw.p_minus) / p_inf);
-      L.sl.push_back((windward > 0 ? raw.p_minus : raw.p_plus) / p_inf);
-      if (s > 0.25 && s < 0.75) sum_w += pw, sum_l += pl, ++count;
+      pts.push_back({rod.point_at(k, s), rod.normal(k), len / m, s, &gf, 0});
     }
   }
-  L.p_windward = sum_w / count / p_inf, L.p_leeward = sum_l / count / p_inf;
+  return pts;
+}
+
+// Lift = integral over the rod of (p_minus - p_plus) n_y ds by the midpoint rule at `pts`;
+// plateaus: mean p over the middle half of the chord, on the windward face `windward` (+1: the
+// rod's + face) and the other one.
+Loads plate_loads(const std::vector<LoadPoint>& pts, double p_inf, int windward) {
+  Loads L;
+  double sum_w = 0, sum_l = 0, weight = 0;
+  for (const LoadPoint& q : pts) {
+    const FacePressures fp = q.ghost->load_pressures(q.x, q.n);
+    L.lift += (fp.p_minus - fp.p_plus) * q.n.y * q.weight;
+    const double pw = windward > 0 ? fp.p_plus : fp.p_minus;
+    const double pl = windward > 0 ? fp.p_minus : fp.p_plus;
+    L.s.push_back(q.s), L.pw.push_back(pw / p_inf), L.pl.push_back(pl / p_inf);
+    L.level.push_back(q.level);
+    const FacePressures raw = q.ghost->face_pressures(q.x, q.n);
+    L.sw.push_back((windward > 0 ? raw.p_plus : raw.p_minus) / p_inf);
+    L.sl.push_back((windward > 0 ? raw.p_minus : raw.p_plus) / p_inf);
+    if (q.s > 0.25 && q.s < 0.75)
+      sum_w += pw * q.weight, sum_l += pl * q.weight, weight += q.weight;
+  }
+  L.p_windward = sum_w / weight / p_inf, L.p_leeward = sum_l / weight / p_inf;
   return L;
 }
 
@@ -106,22 +121,37 @@ PlateResult run_plate(const PlateSetup& s) {
   r.exact = thinfsi::fluid::plate_reference(s.mach, s.gamma, rod.points[0].x, rod.points[0].y,
                                             rod.points[1].x, rod.points[1].y);
   r.exact_start = s.exact_start && r.exact.attached;  // no exact waves to start from otherwise
-  if (r.exact_start) {
-    solver.set_initial([&](double x, double y) {
-      const thinfsi::fluid::PlateExact::State q = r.exact.state(x, y);
-      return thinfsi::fluid::Primitive{q.rho, q.u, q.v, q.p};
-    });
-  } else {
-    solver.set_initial([&](double, double) { return inflow; });
-  }
+  const std::function<thinfsi::fluid::Primitive(double, double)> initial = [&](double x, double y) {
+    if (!r.exact_start) return inflow;
+    const thinfsi::fluid::PlateExact::State q = r.exact.state(x, y);
+    return thinfsi::fluid::Primitive{q.rho, q.u, q.v, q.p};
+  };
+  solver.set_initial(initial);
   GhostOptions gopt = ghost_options_of_order(s.ghost_order);
   gopt.band_cells = s.band_cells;
   if (s.tip_cells >= 0) gopt.tip_cells = s.tip_cells;
   if (s.tip_growth_cells >= 0) gopt.tip_growth_cells = s.tip_growth_cells;
   if (s.tip_constant_cells >= 0) gopt.tip_constant_cells = s.tip_constant_cells;
+  const bool refined = s.refinement.levels != 0;
+  if (refined) gopt.tip_cells = 0;  // the levels resolve the tips instead
   GhostFluid gf(solver, rod, gopt);
   solver.set_stage_hook(&gf);
   const double h = std::max(grid.dx, grid.dy);
+  std::unique_ptr<TipRefinement> amr;
+  if (refined) {
+    TipRefinementOptions ro = s.refinement;
+    ro.thickness_cells = s.thickness_cells;
+    amr = std::make_unique<TipRefinement>(solver, gf, rod, gopt, ro, initial);
+    r.levels = amr->levels(), r.finest_h = amr->finest_spacing();
+    r.refined_cells = amr->refined_cells();
+  }
+  auto refresh = [&] {
+    if (amr)
+      amr->refresh();
+    else
+      gf.refresh(solver.state());
+  };
+  auto points = [&] { return amr ? amr->load_points() : uniform_points(gf, h); };
   r.tip_window_cells = gf.tip_window() / h;
   r.lift_exact = r.exact.lift;  // NaN without an attached-shock reference
 
@@ -131,10 +161,13 @@ PlateResult run_plate(const PlateSetup& s) {
   Loads loads;
   while (solver.time() < s.max_time) {
     const double dt = std::min(solver.stable_dt(), t_check - solver.time() + 1e-14);
-    solver.step(dt);
+    if (amr)
+      amr->step(dt);
+    else
+      solver.step(dt);
     if (solver.time() + 1e-12 >= t_check) {
-      gf.refresh(solver.state());
-      loads = plate_loads(gf, h, p_inf, r.exact.windward_face);
+      refresh();
+      loads = plate_loads(points(), p_inf, r.exact.windward_face);
       const double t = solver.time();
       r.lift_history_t.push_back(t), r.lift_history.push_back(loads.lift);
       r.windward_history.push_back(loads.p_windward);
@@ -154,17 +187,20 @@ PlateResult run_plate(const PlateSetup& s) {
       }
     }
   }
-  gf.refresh(solver.state());
-  loads = plate_loads(gf, h, p_inf, r.exact.windward_face);
+  refresh();
+  loads = plate_loads(points(), p_inf, r.exact.windward_face);
   r.lift = loads.lift;
   r.lift_error_pct = 100.0 * std::abs(r.lift - r.lift_exact) / std::abs(r.lift_exact);
   r.p_windward = loads.p_windward, r.p_leeward = loads.p_leeward;
   r.face_s = loads.s, r.face_p_windward = loads.pw, r.face_p_leeward = loads.pl;
   r.face_sample_windward = loads.sw, r.face_sample_leeward = loads.sl;
+  r.face_level = loads.level;
   r.steps = solver.steps(), r.time = solver.time();
   r.band_size = gf.band().size(), r.corrected = gf.corrected_cells(),
   r.covered = gf.covered_cells();
   r.band_seconds = gf.timers().extrapolate + gf.timers().fluxes + gf.timers().build;
+  if (amr) r.band_seconds += amr->band_seconds();
+  amr.reset();  // the base's own hook back
   r.profiles.push_back(row_profile(solver, gf, r.exact, "center", 0.5, p_inf));
   r.profiles.push_back(row_profile(solver, gf, r.exact, "above_le", rod.points[0].y + h, p_inf));
   r.profiles.push_back(row_profile(solver, gf, r.exact, "below_te", rod.points[1].y - h, p_inf));

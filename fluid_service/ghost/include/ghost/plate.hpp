@@ -14,6 +14,7 @@
 #include "fluid/fluxes.hpp"
 #include "fluid/solver.hpp"
 #include "ghost/interface.hpp"
+#include "ghost/tip_refinement.hpp"
 
 namespace thinfsi::ghost {
 
@@ -37,6 +38,10 @@ struct PlateSetup {
   double tip_cells = -1;           // GhostOptions::tip_cells; < 0: that of ghost_options_of_order
   double tip_growth_cells = -1;    // GhostOptions::tip_growth_cells; < 0: the same
   double tip_constant_cells = -1;  // GhostOptions::tip_constant_cells; < 0: the same
+  // Static nested refinement around the two tips (ghost/tip_refinement.hpp; levels 0: none).
+  // With it the tip treatment of the load is off (the levels resolve the tips instead) and the
+  // time stepping is local (only the steady state counts); its thickness_cells is this one's.
+  TipRefinementOptions refinement;
   // Steady criterion: the relative change of the lift per unit flow time over a window T_w,
   //   |L(t) - L(t - T_w)| / (|L(t)| T_w) < tol,  T_w = window,
   // checked every check_interval, at `checks` consecutive checks and after t >= min_time; or stop
@@ -78,10 +83,14 @@ struct PlateResult {
   double wall_seconds = 0, band_seconds = 0;
   std::size_t band_size = 0, corrected = 0, covered = 0;
   double tip_window_cells = 0;  // the tip treatment's window in cells (GhostFluid::tip_window)
+  int levels = 0;               // refined levels (setup.refinement), their finest spacing, cells
+  double finest_h = 0;
+  std::size_t refined_cells = 0;
   std::vector<Profile> profiles;
   std::vector<double> face_s, face_p_windward, face_p_leeward;  // along the chord, p / p_inf
   // the face samples themselves, without the tip treatment (GhostFluid::face_pressures)
   std::vector<double> face_sample_windward, face_sample_leeward;
+  std::vector<int> face_level;  // the refinement level of each face sample (0: the base grid)
   std::vector<double> lift_history_t, lift_history;
   // the plateaus (p / p_inf, as p_windward, p_leeward) at the same times as lift_history
   std::vector<double> windward_history, leeward_history;
