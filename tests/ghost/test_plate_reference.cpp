@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "ghost/plate.hpp"
 
@@ -62,4 +63,26 @@ TEST(PlateOrientation, PastDetachmentTheRunCompletesWithoutReference) {
   EXPECT_NEAR(r.time, 0.2, 1e-9);
   EXPECT_GT(r.lift, 0.5);  // the stream pushes the nose-up plate up
   EXPECT_TRUE(std::isfinite(r.lift));
+}
+
+// The plate turned with its stream (PlateSetup::aligned): along the grid line y = 0.5, the stream
+// at 15 degrees. The same exact reference, turned; the lift within 0.1 % of it at Mach 3 on
+// 85 x 50 (the plate across the grid: 0.34 %, docs/validation.md), and the nose-down plate its
+// mirror image.
+TEST(PlateOrientation, TheAlignedPlateIsTheSamePlate) {
+  thinfsi::ghost::PlateSetup s = short_run(15);
+  s.mach = 3, s.ghost_order = 2, s.max_time = s.min_time = 4;
+  s.aligned = true;
+  const thinfsi::ghost::PlateResult up = thinfsi::ghost::run_plate(s);
+  const thinfsi::ghost::Rod rod = thinfsi::ghost::plate_rod(s);
+  EXPECT_EQ(rod.points[0].y, rod.points[1].y);
+  EXPECT_NEAR(rod.points[1].x - rod.points[0].x, 1 / std::cos(15 * std::numbers::pi / 180), 1e-14);
+  EXPECT_TRUE(up.exact_start);
+  EXPECT_NEAR(up.lift_exact, 1.823892, 1e-6);
+  EXPECT_LT(up.lift_error_pct, 0.1);
+  EXPECT_NEAR(up.p_windward / up.exact.p_windward, 1.0, 1e-3);
+  EXPECT_NEAR(up.p_leeward / up.exact.p_leeward, 1.0, 3e-3);
+  s.alpha_deg = -15;
+  const thinfsi::ghost::PlateResult down = thinfsi::ghost::run_plate(s);
+  EXPECT_NEAR(down.lift, -up.lift, 1e-9);
 }

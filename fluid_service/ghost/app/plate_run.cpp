@@ -143,6 +143,9 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
                  "docs/validation.md, \"Refinement at the tips\")")
       ->type_name("X Y")
       ->expected(2);
+  app.add_flag("--aligned", s.aligned,
+               "Turn the plate and the stream by alpha: the plate along the grid line y = 0.5, "
+               "the stream at alpha (a diagnostic; docs/validation.md, \"The tail\")");
   app.add_flag("--reverse-nodes", s.reverse_nodes,
                "Give the rod from the trailing edge to the leading edge (the same plate)");
   app.add_option("--out", out,
@@ -172,9 +175,7 @@ int main(int argc, char** argv) {
   thinfsi::ghost::PlateSetup s;
   std::string out;
   parse(argc, argv, s, out);
-  const thinfsi::ghost::Rod rod = thinfsi::ghost::plate_rod(s);
-  const thinfsi::fluid::PlateReference ref = thinfsi::fluid::plate_reference(
-      s.mach, s.gamma, rod.points[0].x, rod.points[0].y, rod.points[1].x, rod.points[1].y);
+  const thinfsi::fluid::PlateReference ref = thinfsi::ghost::plate_reference_of(s);
   if (!ref.attached)
     std::fprintf(stderr,
                  "plate_run: no attached-shock reference: %s; the run starts from the free "

@@ -46,12 +46,14 @@ std::vector<LoadPoint> uniform_points(const GhostFluid& gf, double h) {
 // Lift = integral over the rod of (p_minus - p_plus) n_y ds by the midpoint rule at `pts`;
 // plateaus: mean p over the middle half of the chord, on the windward face `windward` (+1: the
 // rod's + face) and the other one.
-Loads plate_loads(const std::vector<LoadPoint>& pts, double p_inf, int windward) {
+// `normal_to_stream`: the lift's direction, (0, 1) for the horizontal stream.
+Loads plate_loads(const std::vector<LoadPoint>& pts, double p_inf, int windward,
+                  Vec2 normal_to_stream = {0, 1}) {
   Loads L;
   double sum_w = 0, sum_l = 0, weight = 0;
   for (const LoadPoint& q : pts) {
     const FacePressures fp = q.ghost->load_pressures(q.x, q.n);
-    L.lift += (fp.p_minus - fp.p_plus) * q.n.y * q.weight;
+    L.lift += (fp.p_minus - fp.p_plus) * dot(q.n, normal_to_stream) * q.weight;
     const double pw = windward > 0 ? fp.p_plus : fp.p_minus;
     const double pl = windward > 0 ? fp.p_minus : fp.p_plus;
     L.s.push_back(q.s), L.pw.push_back(pw / p_inf), L.pl.push_back(pl / p_inf);
@@ -67,8 +69,8 @@ Loads plate_loads(const std::vector<LoadPoint>& pts, double p_inf, int windward)
 }
 
 Profile row_profile(const thinfsi::fluid::Solver& solver, const GhostFluid& gf,
-                    const thinfsi::fluid::PlateReference& ex, const std::string& name, double y,
-                    double p_inf) {
+                    const std::function<double(double, double)>& p_exact, const std::string& name,
+                    double y, double p_inf) {
   const thinfsi::fluid::Grid& g = solver.grid();
   Profile pr;
   pr.name = name;
@@ -79,13 +81,43 @@ Profile row_profile(const thinfsi::fluid::Solver& solver, const GhostFluid& gf,
     const bool cov = b >= 0 && gf.band().cells()[std::size_t(b)].covered();
     pr.x.push_back(g.xc(i));
     pr.p.push_back(solver.primitive(i, j).p / p_inf);
-    pr.p_exact.push_back(ex.attached ? ex.pressure(g.xc(i), pr.y) : std::nan(""));
+    pr.p_exact.push_back(p_exact(g.xc(i), pr.y));
     pr.covered.push_back(cov ? 1 : 0);
   }
   return pr;
 }
 
+// The aligned plate's frame (PlateSetup::aligned): the plate of the reference turned by alpha
+// about its leading edge, so that it lies along the x axis and the stream comes at alpha.
+struct Frame {
+  bool aligned = false;
+  double c = 1, s = 0;  // cos, sin of alpha
+  Vec2 le, le_ref;      // the leading edge here and in the reference's frame
+  Vec2 to_reference(double x, double y) const {
+    if (!aligned) return {x, y};
+    const double dx = x - le.x, dy = y - le.y;
+    return {le_ref.x + c * dx + s * dy, le_ref.y - s * dx + c * dy};
+  }
+  thinfsi::fluid::Primitive from_reference(const thinfsi::fluid::PlateExact::State& q) const {
+    if (!aligned) return {q.rho, q.u, q.v, q.p};
+    return {q.rho, c * q.u - s * q.v, s * q.u + c * q.v, q.p};
+  }
+};
+
+// The plate as PlateSetup gives it before any turning (nose up or down in a horizontal stream).
+Rod reference_rod(const PlateSetup& s) {
+  PlateSetup t = s;
+  t.aligned = false;
+  return plate_rod(t);
+}
+
 }  // namespace
+
+thinfsi::fluid::PlateReference plate_reference_of(const PlateSetup& s) {
+  const Rod rod = reference_rod(s);
+  return thinfsi::fluid::plate_reference(s.mach, s.gamma, rod.points[0].x, rod.points[0].y,
+                                         rod.points[1].x, rod.points[1].y);
+}
 
 Rod plate_rod(const PlateSetup& s) {
   const double t = std::tan(deg(s.alpha_deg));
@@ -93,6 +125,8 @@ Rod plate_rod(const PlateSetup& s) {
   Rod rod;
   const double dy = s.shift_y * h;
   rod.points = {{0.35, 0.5 + 0.5 * t + dy}, {1.35, 0.5 - 0.5 * t + dy}};
+  if (s.aligned)  // the same plate along the x axis: its length is the chord / cos(alpha)
+    rod.points = {{0.35, 0.5 + dy}, {0.35 + 1.0 / std::cos(deg(s.alpha_deg)), 0.5 + dy}};
   if (s.reverse_nodes) std::swap(rod.points[0], rod.points[1]);
   rod.velocity = {{0, 0}, {0, 0}};
   rod.thickness = s.thickness_cells * h;
@@ -109,22 +143,39 @@ PlateResult run_plate(const PlateSetup& s) {
   thinfsi::fluid::Gas gas;
   gas.gamma = s.gamma;
   const double p_inf = 1.0 / s.gamma;
-  const thinfsi::fluid::Primitive inflow{1.0, s.mach, 0.0, p_inf};
+  const double a = deg(s.alpha_deg);
+  Frame frame;
+  if (s.aligned) frame.aligned = true, frame.c = std::cos(a), frame.s = std::sin(a);
+  const thinfsi::fluid::Primitive inflow{1.0, s.mach * frame.c, s.mach * frame.s, p_inf};
   thinfsi::fluid::Boundaries bc;
   bc.left.kind = thinfsi::fluid::BcKind::kInflow, bc.left.inflow = inflow;
   bc.right.kind = bc.bottom.kind = bc.top.kind = thinfsi::fluid::BcKind::kOutflow;
+  if (s.aligned && s.alpha_deg != 0) {  // the stream also enters through the bottom or the top
+    thinfsi::fluid::SideBc& in = s.alpha_deg > 0 ? bc.bottom : bc.top;
+    in.kind = thinfsi::fluid::BcKind::kInflow, in.inflow = inflow;
+  }
   thinfsi::fluid::SolverOptions opt;
   opt.flux = s.flux, opt.cfl = s.cfl, opt.threads = s.threads;
   opt.limiter = s.limiter, opt.time_integrator = s.integrator;
   thinfsi::fluid::Solver solver(grid, gas, bc, opt);
   const Rod rod = plate_rod(s);
-  r.exact = thinfsi::fluid::plate_reference(s.mach, s.gamma, rod.points[0].x, rod.points[0].y,
-                                            rod.points[1].x, rod.points[1].y);
+  r.exact = plate_reference_of(s);
+  {
+    const Rod ref = reference_rod(s);
+    const bool le_first = !s.reverse_nodes;
+    frame.le = le_first ? rod.points[0] : rod.points[1];
+    frame.le_ref = le_first ? ref.points[0] : ref.points[1];
+  }
   r.exact_start = s.exact_start && r.exact.attached;  // no exact waves to start from otherwise
   const std::function<thinfsi::fluid::Primitive(double, double)> initial = [&](double x, double y) {
     if (!r.exact_start) return inflow;
-    const thinfsi::fluid::PlateExact::State q = r.exact.state(x, y);
-    return thinfsi::fluid::Primitive{q.rho, q.u, q.v, q.p};
+    const Vec2 xr = frame.to_reference(x, y);
+    return frame.from_reference(r.exact.state(xr.x, xr.y));
+  };
+  const std::function<double(double, double)> p_exact = [&](double x, double y) {
+    if (!r.exact.attached) return std::nan("");
+    const Vec2 xr = frame.to_reference(x, y);
+    return r.exact.pressure(xr.x, xr.y);
   };
   solver.set_initial(initial);
   GhostOptions gopt = ghost_options_of_order(s.ghost_order);
@@ -152,6 +203,9 @@ PlateResult run_plate(const PlateSetup& s) {
       gf.refresh(solver.state());
   };
   auto points = [&] { return amr ? amr->load_points() : uniform_points(gf, h); };
+  // the lift: the force normal to the stream, per unit of the chord's projection on the stream
+  // (along x for the horizontal stream); the aligned plate's projection is its length cos alpha
+  const Vec2 lift_dir{-frame.s, frame.c};
   r.tip_window_cells = gf.tip_window() / h;
   r.lift_exact = r.exact.lift;  // NaN without an attached-shock reference
 
@@ -167,7 +221,7 @@ PlateResult run_plate(const PlateSetup& s) {
       solver.step(dt);
     if (solver.time() + 1e-12 >= t_check) {
       refresh();
-      loads = plate_loads(points(), p_inf, r.exact.windward_face);
+      loads = plate_loads(points(), p_inf, r.exact.windward_face, lift_dir);
       const double t = solver.time();
       r.lift_history_t.push_back(t), r.lift_history.push_back(loads.lift);
       r.windward_history.push_back(loads.p_windward);
@@ -188,7 +242,7 @@ PlateResult run_plate(const PlateSetup& s) {
     }
   }
   refresh();
-  loads = plate_loads(points(), p_inf, r.exact.windward_face);
+  loads = plate_loads(points(), p_inf, r.exact.windward_face, lift_dir);
   r.lift = loads.lift;
   r.lift_error_pct = 100.0 * std::abs(r.lift - r.lift_exact) / std::abs(r.lift_exact);
   r.p_windward = loads.p_windward, r.p_leeward = loads.p_leeward;
@@ -201,9 +255,9 @@ PlateResult run_plate(const PlateSetup& s) {
   r.band_seconds = gf.timers().extrapolate + gf.timers().fluxes + gf.timers().build;
   if (amr) r.band_seconds += amr->band_seconds();
   amr.reset();  // the base's own hook back
-  r.profiles.push_back(row_profile(solver, gf, r.exact, "center", 0.5, p_inf));
-  r.profiles.push_back(row_profile(solver, gf, r.exact, "above_le", rod.points[0].y + h, p_inf));
-  r.profiles.push_back(row_profile(solver, gf, r.exact, "below_te", rod.points[1].y - h, p_inf));
+  r.profiles.push_back(row_profile(solver, gf, p_exact, "center", 0.5, p_inf));
+  r.profiles.push_back(row_profile(solver, gf, p_exact, "above_le", rod.points[0].y + h, p_inf));
+  r.profiles.push_back(row_profile(solver, gf, p_exact, "below_te", rod.points[1].y - h, p_inf));
   for (int j = 0; j < grid.ny; ++j)
     for (int i = 0; i < s.nx; ++i) {
       const thinfsi::fluid::Primitive w = solver.primitive(i, j);

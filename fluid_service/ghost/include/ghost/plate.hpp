@@ -27,6 +27,12 @@ struct PlateSetup {
   double shift_y = 0;  // move the plate up by shift_y * h (tests the tip's place in its cell)
   // Give the rod from the trailing edge to the leading edge (its + face is then the lower one).
   bool reverse_nodes = false;
+  // The same plate and stream turned by alpha about the leading edge: the plate lies along the
+  // grid line y = 0.5 (+ shift_y h) from x = 0.35, and the stream comes at alpha to the x axis
+  // (inflow on the left and, for alpha > 0, the bottom; the top for alpha < 0). The exact
+  // reference is turned with it. A diagnostic of the grid's part in the errors (the ghost fluid
+  // on a face along the grid against one across it): docs/validation.md, "The tail".
+  bool aligned = false;
   double mach = 1.8, gamma = 1.4;
   thinfsi::fluid::FluxKind flux = thinfsi::fluid::flux_kind<thinfsi::fluid::RoeFlux>;
   double cfl = 0.5;
@@ -98,6 +104,8 @@ struct PlateResult {
 };
 
 Rod plate_rod(const PlateSetup& s);
+// The exact reference of the plate of `s` (in the horizontal stream, before any turning).
+thinfsi::fluid::PlateReference plate_reference_of(const PlateSetup& s);
 PlateResult run_plate(const PlateSetup& s);
 
 struct PistonSetup {
