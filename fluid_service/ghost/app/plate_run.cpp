@@ -143,9 +143,10 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
                  "docs/validation.md, \"Refinement at the tips\")")
       ->type_name("X Y")
       ->expected(2);
-  app.add_flag("--aligned", s.aligned,
-               "Turn the plate and the stream by alpha: the plate along the grid line y = 0.5, "
-               "the stream at alpha (a diagnostic; docs/validation.md, \"The tail\")");
+  app.add_flag(
+      "--aligned", s.aligned,
+      "Turn the plate and the stream by alpha: the plate along the grid line y = 0.5, "
+      "the stream at alpha (a diagnostic; docs/validation.md, \"The plate along the grid\")");
   app.add_flag("--reverse-nodes", s.reverse_nodes,
                "Give the rod from the trailing edge to the leading edge (the same plate)");
   app.add_option("--out", out,

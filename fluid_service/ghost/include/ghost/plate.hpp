@@ -31,7 +31,8 @@ struct PlateSetup {
   // grid line y = 0.5 (+ shift_y h) from x = 0.35, and the stream comes at alpha to the x axis
   // (inflow on the left and, for alpha > 0, the bottom; the top for alpha < 0). The exact
   // reference is turned with it. A diagnostic of the grid's part in the errors (the ghost fluid
-  // on a face along the grid against one across it): docs/validation.md, "The tail".
+  // on a face along the grid against one across it): docs/validation.md, "The plate along the
+  // grid".
   bool aligned = false;
   double mach = 1.8, gamma = 1.4;
   thinfsi::fluid::FluxKind flux = thinfsi::fluid::flux_kind<thinfsi::fluid::RoeFlux>;
