@@ -137,7 +137,7 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
                  "Each level's half-width over the next one's (4: the spacing goes like the "
                  "square root of the distance from the tip)")
       ->check(thinfsi::common::cli::at_least(2));
-  static std::vector<double> refine_at;
+  std::vector<double> refine_at;  // read below, once CLI11 has parsed into it
   app.add_option("--refine-at", refine_at,
                  "Centre the levels' squares at X Y instead of the two tips (an experiment: "
                  "docs/validation.md, \"Refinement at the tips\")")

@@ -159,7 +159,7 @@ struct TipRefinement::Reflux final : public thinfsi::fluid::StageHook {
 };
 
 struct TipRefinement::Patch {
-  int level = 0, tip = 0;
+  int level = 0;
   Solver* parent = nullptr;
   GhostFluid* parent_ghost = nullptr;
   int I0 = 0, I1 = 0, J0 = 0, J1 = 0;  // the parent's cells the patch covers
@@ -194,7 +194,7 @@ int auto_levels(const TipRefinementOptions& o, double h) {
 TipRefinement::TipRefinement(Solver& base, GhostFluid& base_ghost, const Rod& rod,
                              const GhostOptions& ghost, const TipRefinementOptions& options,
                              const std::function<Primitive(double, double)>& initial)
-    : base_(base), base_ghost_(base_ghost), rod_(rod), options_(options) {
+    : base_(base), base_ghost_(base_ghost), rod_(rod) {
   if (options.margin < 2 || options.margin % 2 != 0)
     throw std::invalid_argument("tip refinement: margin " + std::to_string(options.margin) +
                                 " must be even and at least 2 (cells of the patch)");
@@ -217,7 +217,7 @@ TipRefinement::TipRefinement(Solver& base, GhostFluid& base_ghost, const Rod& ro
   for (int level = 1; level <= levels_; ++level, half /= options.shrink) {
     for (std::size_t tip = 0; tip < ntips; ++tip) {
       auto p = std::make_unique<Patch>();
-      p->level = level, p->tip = int(tip), p->m = m;
+      p->level = level, p->m = m;
       Patch* up = level == 1 ? nullptr : patches_[patches_.size() - ntips].get();
       p->parent = up ? up->solver.get() : &base;
       p->parent_ghost = up ? up->ghost.get() : &base_ghost;
@@ -283,6 +283,7 @@ void TipRefinement::build_fill(Patch& p) {
   // the fill: the margin ring and the halo
   p.fill.parent = p.parent_ghost, p.fill.gas = base_.gas();
   const thinfsi::fluid::Extent& ext = p.solver->state().ext;
+  const Band& pb = p.parent_ghost->band();
   for (int j = -ng; j < g.ny + ng; ++j)
     for (int i = -ng; i < g.nx + ng; ++i) {
       if (i >= m && i < g.nx - m && j >= m && j < g.ny - m) continue;
@@ -294,7 +295,6 @@ void TipRefinement::build_fill(Patch& p) {
       const double fx = (x.x - pg.x0) / pg.dx - 0.5, fy = (x.y - pg.y0) / pg.dy - 0.5;
       c.i0 = int(std::floor(fx)), c.j0 = int(std::floor(fy));
       c.ax = fx - c.i0, c.ay = fy - c.j0, c.n = ext.idx(i, j);
-      const Band& pb = p.parent_ghost->band();
       for (int q = 0; q < 4; ++q)
         c.side[q] = read_side(pb, c.i0 + q % 2, c.j0 + q / 2, x, side);
       p.fill.cells.push_back(c);
@@ -409,10 +409,6 @@ const Solver& TipRefinement::patch(std::size_t k) const {
 
 Solver& TipRefinement::patch(std::size_t k) {
   return *patches_.at(k)->solver;
-}
-
-int TipRefinement::patch_level(std::size_t k) const {
-  return patches_.at(k)->level;
 }
 
 void TipRefinement::refresh() {

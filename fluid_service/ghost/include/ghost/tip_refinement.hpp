@@ -88,7 +88,6 @@ class TipRefinement {
   std::size_t patches() const;
   const thinfsi::fluid::Solver& patch(std::size_t k) const;  // level by level, centre by centre
   thinfsi::fluid::Solver& patch(std::size_t k);
-  int patch_level(std::size_t k) const;
   std::size_t refined_cells() const;  // interior cells of all patches, margins included
   double finest_spacing() const;
   double band_seconds() const;  // the patches' ghost fluid timers, summed
@@ -102,7 +101,6 @@ class TipRefinement {
   thinfsi::fluid::Solver& base_;
   GhostFluid& base_ghost_;
   Rod rod_;
-  TipRefinementOptions options_;
   int levels_ = 0;
   std::vector<std::unique_ptr<Patch>> patches_;  // level by level, tip by tip within a level
   std::unique_ptr<Reflux> base_reflux_;
