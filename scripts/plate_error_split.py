@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Split of a plate run's lift error along the chord (docs/validation.md, "What limits the rate").
 
-Usage: scripts/plate_error_split.py [--cells E1,E2,...] RUN_DIR [RUN_DIR ...]
+Usage: scripts/plate_error_split.py [--mean] [--cells E1,E2,...] RUN_DIR [RUN_DIR ...]
 
 Reads faces.csv of each plate_run --out folder (the face pressures the lift is integrated from,
 two points a cell; with --refine-levels the points are closer on the refined levels, and each
@@ -13,6 +13,9 @@ split into its windward and leeward parts.
 [0, E1), [E1, E2), ... and [En, the trailing edge] (cells of the base grid): a part of the error that lies at the same
 distance in cells on every grid (a feature the scheme spreads over a number of cells) falls by
 half with each halving of h (first order); one that converges at second order, by four.
+
+--mean: the time means of the face pressures (the mean_* columns of a run with plate_run
+--average-from T) instead of those at the run's last time: for a flow that does not settle.
 """
 import csv
 import math
@@ -44,10 +47,13 @@ def load(run):
     return rows, exact, weights, cells
 
 
+PREFIX = ""  # "mean_" with --mean: the time-mean columns
+
+
 def errors(r):
     """(windward, leeward) contributions of one point to the lift error, per unit weight."""
-    return (float(r["p_windward"]) - float(r["p_windward_exact"]),
-            -(float(r["p_leeward"]) - float(r["p_leeward_exact"])))
+    return (float(r[PREFIX + "p_windward"]) - float(r["p_windward_exact"]),
+            -(float(r[PREFIX + "p_leeward"]) - float(r["p_leeward_exact"])))
 
 
 def split(run):
@@ -80,8 +86,12 @@ def main():
     if not args or args[0] in ("-h", "--help"):
         print(__doc__.strip())
         sys.exit(0 if args else 2)
+    global PREFIX
+    if args[0] == "--mean":
+        PREFIX = "mean_"
+        args = args[1:]
     edges = None
-    if args[0] == "--cells":
+    if args and args[0] == "--cells":
         try:
             edges = [float(e) for e in args[1].split(",")]
         except (IndexError, ValueError):
@@ -93,10 +103,19 @@ def main():
         args = args[2:]
         if not args:
             sys.exit("plate_error_split: no RUN_DIR after --cells")
+    if not args:
+        sys.exit("plate_error_split: no RUN_DIR given")
     for run in args:
-        if not os.path.exists(os.path.join(run, "faces.csv")):
+        path = os.path.join(run, "faces.csv")
+        if not os.path.exists(path):
             sys.exit(f"plate_error_split: {run} has no faces.csv (is it a plate_run --out "
                      "folder of a run that has ended?)")
+        if PREFIX:
+            with open(path) as f:
+                first = next(csv.DictReader(f), {})
+            if math.isnan(float(first.get("mean_p_windward", "nan") or "nan")):
+                sys.exit(f"plate_error_split: --mean: {path} has no time means (run plate_run "
+                         "with --average-from T)")
     if edges:
         names = [f"{a:g}-{b:g}" for a, b in zip([0.0] + edges, edges)] + [f"{edges[-1]:g}-end"]
         print("| run | cells | " + " | ".join(f"{b} cells (windward leeward)" for b in names) +

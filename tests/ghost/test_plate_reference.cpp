@@ -1,6 +1,6 @@
 // The plate driver against its exact reference in every orientation: the rod given from the
 // trailing edge, a nose-down plate (negative lift) and an angle past detachment (no reference;
-// the run still completes).
+// the run still completes); the time means of a run that does not settle.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,4 +85,39 @@ TEST(PlateOrientation, TheAlignedPlateIsTheSamePlate) {
   s.alpha_deg = -15;
   const thinfsi::ghost::PlateResult down = thinfsi::ghost::run_plate(s);
   EXPECT_NEAR(down.lift, -up.lift, 1e-9);
+}
+
+// The time means of PlateSetup::average_from are over the same checks as the histories, from
+// that time on: the mean lift and plateaus are the means of the histories there, and the mean
+// face pressures give the mean plateau (the plateau is linear in them). None without it.
+TEST(PlateTimeMeans, AreTheMeansOfTheChecksFromTheGivenTime) {
+  thinfsi::ghost::PlateSetup s = short_run(15);
+  s.mach = 3, s.ghost_order = 2, s.max_time = s.min_time = 1.0;
+  const thinfsi::ghost::PlateResult none = thinfsi::ghost::run_plate(s);
+  EXPECT_EQ(none.averaged_checks, 0);
+  EXPECT_TRUE(std::isnan(none.lift_mean));
+  EXPECT_TRUE(none.face_mean_p_windward.empty());
+  s.average_from = 0.5;
+  const thinfsi::ghost::PlateResult r = thinfsi::ghost::run_plate(s);
+  EXPECT_EQ(r.lift, none.lift);  // averaging does not touch the run
+  double lift = 0, pw = 0, pl = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < r.lift_history.size(); ++k)
+    if (r.lift_history_t[k] >= 0.5 - 1e-12)
+      ++n, lift += r.lift_history[k], pw += r.windward_history[k], pl += r.leeward_history[k];
+  ASSERT_EQ(r.averaged_checks, n);
+  EXPECT_EQ(n, 11);  // t = 0.5, 0.55, ..., 1.0
+  EXPECT_NEAR(r.lift_mean, lift / n, 1e-12);
+  EXPECT_NEAR(r.p_windward_mean, pw / n, 1e-12);
+  EXPECT_NEAR(r.p_leeward_mean, pl / n, 1e-12);
+  EXPECT_GT(std::abs(r.lift_mean - r.lift), 1e-7);  // the lift still moves: a real mean
+  ASSERT_EQ(r.face_mean_p_windward.size(), r.face_s.size());
+  double mw = 0, ml = 0;
+  int m = 0;
+  for (std::size_t i = 0; i < r.face_s.size(); ++i)
+    if (r.face_s[i] > 0.25 && r.face_s[i] < 0.75)
+      ++m, mw += r.face_mean_p_windward[i], ml += r.face_mean_p_leeward[i];
+  EXPECT_NEAR(mw / m, r.p_windward_mean, 1e-10);
+  EXPECT_NEAR(ml / m, r.p_leeward_mean, 1e-10);
+  EXPECT_EQ(r.face_mean_sample_leeward.size(), r.face_s.size());
 }

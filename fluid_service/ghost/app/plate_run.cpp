@@ -7,7 +7,8 @@
 //   (plate_run --help lists every option; with no option at all it prints the usage, exit 2)
 //
 // Files in --out: summary.csv (one row), profile_<name>.csv (x, p, p_exact, covered),
-// faces.csv (s, p_windward, p_leeward, exact values, the samples without the tip treatment),
+// faces.csv (s, p_windward, p_leeward, exact values, the samples without the tip treatment, and
+// with --average-from their time means, mean_*; nan without),
 // history.csv (t, lift and the plateaus every check).
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -89,6 +90,12 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
       ->type_name("CELLS")
       ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--max-time", s.max_time, "Stop at this time if not steady")
+      ->type_name("T")
+      ->check(thinfsi::common::cli::at_least(0));
+  app.add_option("--average-from", s.average_from,
+                 "Also the time means of the lift and the face pressures over the checks from "
+                 "this time on (summary.csv: lift_mean; faces.csv: mean_*), for a flow that does "
+                 "not settle (docs/validation.md, \"The windward shock's limit cycle\")")
       ->type_name("T")
       ->check(thinfsi::common::cli::at_least(0));
   app.add_option("--threads", s.threads, "OpenMP threads (0: all cores)")
@@ -216,6 +223,10 @@ int main(int argc, char** argv) {
       thinfsi::fluid::limiter_name(s.limiter), r.lift, r.lift_exact, r.lift_error_pct, r.p_windward,
       r.exact.p_windward, r.p_leeward, r.exact.p_leeward, r.time, r.steps, r.rate,
       r.steady ? "steady" : "max_time", s.tol, r.wall_seconds);
+  if (s.average_from >= 0)
+    std::printf("time mean over %d checks from t = %g: lift %.6f (signed error %+.4f %%)\n",
+                r.averaged_checks, s.average_from, r.lift_mean,
+                100.0 * (r.lift_mean - r.lift_exact) / std::abs(r.lift_exact));
   if (r.levels > 0)
     std::printf("refined: %d levels around each tip, finest spacing %.4g, %zu cells in patches\n",
                 r.levels, r.finest_h, r.refined_cells);
@@ -226,7 +237,7 @@ int main(int argc, char** argv) {
     f << "alpha,nx,ny,flux,thickness_cells,lift,lift_exact,lift_error_pct,p_windward,"
          "p_windward_exact,p_leeward,p_leeward_exact,time,steps,rate,tol,steady,wall_s,band_s,"
          "mach,exact_reference,ghost_order,tip_cells,tip_window_cells,levels,finest_h,refined_"
-         "cells\n";
+         "cells,average_from,averaged_checks,lift_mean,p_windward_mean,p_leeward_mean\n";
     f.precision(10);
     f << s.alpha_deg << ',' << s.nx << ',' << s.ny << ',' << thinfsi::fluid::flux_name(s.flux)
       << ',' << s.thickness_cells << ',' << r.lift << ',' << r.lift_exact << ',' << r.lift_error_pct
@@ -235,7 +246,8 @@ int main(int argc, char** argv) {
       << ',' << (r.steady ? 1 : 0) << ',' << r.wall_seconds << ',' << r.band_seconds << ','
       << s.mach << ',' << (r.exact.attached ? 1 : 0) << ',' << s.ghost_order << ',' << s.tip_cells
       << ',' << r.tip_window_cells << ',' << r.levels << ',' << r.finest_h << ',' << r.refined_cells
-      << '\n';
+      << ',' << s.average_from << ',' << r.averaged_checks << ',' << r.lift_mean << ','
+      << r.p_windward_mean << ',' << r.p_leeward_mean << '\n';
   }
   for (const thinfsi::ghost::Profile& p : r.profiles) {
     std::ofstream f(out + "/profile_" + p.name + ".csv");
@@ -249,11 +261,18 @@ int main(int argc, char** argv) {
     std::ofstream f(out + "/faces.csv");
     f.precision(10);
     f << "s,p_windward,p_leeward,p_windward_exact,p_leeward_exact,sample_windward,sample_leeward,"
-         "level\n";
+         "level,mean_p_windward,mean_p_leeward,mean_sample_windward,mean_sample_leeward\n";
+    const bool means = r.averaged_checks > 0;
+    auto mean_of = [means](const std::vector<double>& v, std::size_t i) {
+      return means ? v[i] : std::nan("");
+    };
     for (std::size_t i = 0; i < r.face_s.size(); ++i)
       f << r.face_s[i] << ',' << r.face_p_windward[i] << ',' << r.face_p_leeward[i] << ','
         << r.exact.p_windward << ',' << r.exact.p_leeward << ',' << r.face_sample_windward[i] << ','
-        << r.face_sample_leeward[i] << ',' << r.face_level[i] << '\n';
+        << r.face_sample_leeward[i] << ',' << r.face_level[i] << ','
+        << mean_of(r.face_mean_p_windward, i) << ',' << mean_of(r.face_mean_p_leeward, i) << ','
+        << mean_of(r.face_mean_sample_windward, i) << ',' << mean_of(r.face_mean_sample_leeward, i)
+        << '\n';
   }
   {
     std::ofstream f(out + "/field.csv");

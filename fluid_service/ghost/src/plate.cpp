@@ -133,6 +133,36 @@ Rod plate_rod(const PlateSetup& s) {
   return rod;
 }
 
+namespace {
+
+// Sums of the loads over the checks, for PlateSetup::average_from.
+struct LoadMeans {
+  int n = 0;
+  double lift = 0, pw = 0, pl = 0;
+  std::vector<double> fpw, fpl, fsw, fsl;
+  void add(const Loads& L) {
+    if (n == 0) fpw.assign(L.pw.size(), 0.0), fpl = fsw = fsl = fpw;
+    ++n, lift += L.lift, pw += L.p_windward, pl += L.p_leeward;
+    for (std::size_t i = 0; i < fpw.size(); ++i)
+      fpw[i] += L.pw[i], fpl[i] += L.pl[i], fsw[i] += L.sw[i], fsl[i] += L.sl[i];
+  }
+  void finish(PlateResult& r) const {
+    r.averaged_checks = n;
+    if (n == 0) return;
+    const double inv = 1.0 / n;
+    r.lift_mean = lift * inv, r.p_windward_mean = pw * inv, r.p_leeward_mean = pl * inv;
+    auto scaled = [inv](std::vector<double> v) {
+      for (double& x : v)
+        x *= inv;
+      return v;
+    };
+    r.face_mean_p_windward = scaled(fpw), r.face_mean_p_leeward = scaled(fpl);
+    r.face_mean_sample_windward = scaled(fsw), r.face_mean_sample_leeward = scaled(fsl);
+  }
+};
+
+}  // namespace
+
 PlateResult run_plate(const PlateSetup& s) {
   const auto t0 = std::chrono::steady_clock::now();
   PlateResult r;
@@ -213,6 +243,7 @@ PlateResult run_plate(const PlateSetup& s) {
   const std::size_t lag = std::size_t(std::max(1.0, std::round(s.window / s.check_interval)));
   int quiet = 0;
   Loads loads;
+  LoadMeans mean;
   while (solver.time() < s.max_time) {
     const double dt = std::min(solver.stable_dt(), t_check - solver.time() + 1e-14);
     if (amr)
@@ -226,6 +257,7 @@ PlateResult run_plate(const PlateSetup& s) {
       r.lift_history_t.push_back(t), r.lift_history.push_back(loads.lift);
       r.windward_history.push_back(loads.p_windward);
       r.leeward_history.push_back(loads.p_leeward);
+      if (s.average_from >= 0 && t + 1e-12 >= s.average_from) mean.add(loads);
       if (s.on_check) s.on_check(t, loads.lift, loads.p_windward, loads.p_leeward);
       const std::size_t n = r.lift_history.size();
       if (n > lag) {
@@ -249,6 +281,7 @@ PlateResult run_plate(const PlateSetup& s) {
   r.face_s = loads.s, r.face_p_windward = loads.pw, r.face_p_leeward = loads.pl;
   r.face_sample_windward = loads.sw, r.face_sample_leeward = loads.sl;
   r.face_level = loads.level;
+  mean.finish(r);
   r.steps = solver.steps(), r.time = solver.time();
   r.band_size = gf.band().size(), r.corrected = gf.corrected_cells(),
   r.covered = gf.covered_cells();

@@ -6,6 +6,7 @@
 // nondimensional lift is the force normal to the stream divided by the chord c (= 1 here).
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -57,6 +58,11 @@ struct PlateSetup {
   // 1 / 1.8.
   double tol = 1e-3, check_interval = 0.05, window = 0.5, min_time = 2.0, max_time = 40.0;
   int checks = 3;
+  // From this flow time on, also the time means of the loads over the checks (PlateResult's
+  // lift_mean and face_mean_*): the measure of a flow that does not settle (the Mach 3 plate's
+  // windward shock keeps a limit cycle, docs/validation.md "The windward shock's limit cycle").
+  // < 0: none.
+  double average_from = -1;
   int threads = 0;
   // Start from the exact leading-edge wave solution instead of the free stream everywhere. An
   // impulsive start at 18 degrees (M = 1.08 behind the shock) leaves a detached bow shock that
@@ -98,6 +104,12 @@ struct PlateResult {
   // the face samples themselves, without the tip treatment (GhostFluid::face_pressures)
   std::vector<double> face_sample_windward, face_sample_leeward;
   std::vector<int> face_level;  // the refinement level of each face sample (0: the base grid)
+  // With setup.average_from >= 0: the means over the checks at t >= average_from (their number:
+  // averaged_checks; 0 and NaN or empty when none) of the lift, the plateaus and the face values.
+  int averaged_checks = 0;
+  double lift_mean = std::nan(""), p_windward_mean = std::nan(""), p_leeward_mean = std::nan("");
+  std::vector<double> face_mean_p_windward, face_mean_p_leeward;
+  std::vector<double> face_mean_sample_windward, face_mean_sample_leeward;
   std::vector<double> lift_history_t, lift_history;
   // the plateaus (p / p_inf, as p_windward, p_leeward) at the same times as lift_history
   std::vector<double> windward_history, leeward_history;
