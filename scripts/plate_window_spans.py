@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""The plate's lift with the tip treatment refitted over other spans (docs/validation.md, "The
+windward shock's limit cycle, and the rate from long time means").
+
+Usage: scripts/plate_window_spans.py [--mean] RUN_DIR [RUN_DIR ...]
+
+Reads faces.csv and summary.csv of plate_run --out folders of uniform runs (no --refine-levels)
+and redoes the tip treatment of GhostFluid::load_pressures offline: within the window a = W h of
+each tip (W = 12 + G log2(L / (50 h)) cells, L the rod's length, at most L / 4) each face takes
+the fit through five points equally spaced over [a, K a], its samples interpolated linearly there:
+a line (degree 1, the code's with K = 2) or a constant (degree 0). It prints, for each degree,
+span K and growth G, the signed lift error of each run (percent of the exact lift) and the rates
+between successive runs ("-": the error changes sign or grows; "*": the span passes the middle
+of the rod). The code's own law (degree 1, K = 2, G = 4) reproduces the runs' lifts.
+
+--mean: the time-mean samples (mean_sample_*, plate_run --average-from T) instead of those at
+the run's last time.
+"""
+import csv
+import math
+import os
+import sys
+
+FIT_POINTS = 5
+
+
+def load(run, prefix):
+    faces, summary = os.path.join(run, "faces.csv"), os.path.join(run, "summary.csv")
+    if not (os.path.exists(faces) and os.path.exists(summary)):
+        sys.exit(f"plate_window_spans: {run} lacks faces.csv or summary.csv (a plate_run --out "
+                 "folder of a run that has ended?)")
+    with open(faces) as f:
+        rows = list(csv.DictReader(f))
+    with open(summary) as f:
+        info = next(csv.DictReader(f))
+    if prefix and math.isnan(float(rows[0].get("mean_sample_windward", "nan") or "nan")):
+        sys.exit(f"plate_window_spans: --mean: {faces} has no time means (run plate_run with "
+                 "--average-from T)")
+    s = [float(r["s"]) for r in rows]
+    pw = [float(r[prefix + "sample_windward"]) for r in rows]
+    pl = [float(r[prefix + "sample_leeward"]) for r in rows]
+    nx, ny = float(info["nx"]), float(info["ny"])
+    h = max(1.7 / nx, 1.0 / ny)
+    length = 1.0 / math.cos(math.radians(float(info["alpha"])))
+    exact = (float(rows[0]["p_windward_exact"]), float(rows[0]["p_leeward_exact"]))
+    return s, pw, pl, h, length, exact
+
+
+def interp(s, p, x):
+    """p at the fraction x of the rod, linear between the samples."""
+    if x <= s[0]:
+        return p[0]
+    for i in range(len(s) - 1):
+        if x <= s[i + 1]:
+            t = (x - s[i]) / (s[i + 1] - s[i])
+            return p[i] * (1 - t) + p[i + 1] * t
+    return p[-1]
+
+
+def fit(s, p, a, span, degree, from_first):
+    """The fit through FIT_POINTS samples over [a, span a] from one tip (fractions of the rod)."""
+    r = [a * (1 + (span - 1) * k / (FIT_POINTS - 1)) for k in range(FIT_POINTS)]
+    q = [interp(s, p, x if from_first else 1 - x) for x in r]
+    rm, qm = sum(r) / FIT_POINTS, sum(q) / FIT_POINTS
+    if degree == 0:
+        return lambda d: qm
+    slope = sum((x - rm) * (y - qm) for x, y in zip(r, q)) / sum((x - rm) ** 2 for x in r)
+    return lambda d: qm + slope * (d - rm)
+
+
+def lift_error(run, prefix, growth, span, degree):
+    """The signed lift error (%), and whether the fit's span passes the rod's middle."""
+    s, pw, pl, h, length, (ew, el) = load(run, prefix)
+    cells = 12 + growth * max(0.0, math.log2(length / (50 * h)))
+    a = min(cells * h, 0.25 * length) / length  # the window as a fraction of the rod
+    total = 0.0
+    for p, e, sign in ((pw, ew, 1), (pl, el, -1)):
+        first, last = fit(s, p, a, span, degree, True), fit(s, p, a, span, degree, False)
+        for x, q in zip(s, p):
+            v = first(x) if x < a else (last(1 - x) if x > 1 - a else q)
+            total += sign * (v - e)
+    return 100 * total / len(s) / (ew - el), span * a > 0.5
+
+
+def main():
+    args = sys.argv[1:]
+    if not args or args[0] in ("-h", "--help"):
+        print(__doc__.strip())
+        sys.exit(0 if args else 2)
+    prefix = ""
+    if args[0] == "--mean":
+        prefix, args = "mean_", args[1:]
+    if not args:
+        sys.exit("plate_window_spans: no RUN_DIR given")
+    for r in args:
+        load(r, prefix)  # every folder checked before the table starts
+    names = " | ".join(os.path.basename(r.rstrip("/")) for r in args)
+    print(f"| fit | span K | growth G | {names} | rates |")
+    print("|---" * (len(args) + 4) + "|")
+    for degree in (1, 0):
+        for span in (2, 3, 4, 6):
+            for growth in (4, 8):
+                res = [lift_error(r, prefix, growth, span, degree) for r in args]
+                e = [x for x, _ in res]
+                rates = [f"{math.log2(a / b):.2f}" if a * b > 0 and abs(b) < abs(a) else "-"
+                         for a, b in zip(e, e[1:])]
+                print(f"| {'line' if degree else 'constant'} | {span} | {growth} | " +
+                      " | ".join(f"{x:+.4f}{' *' if far else ''}" for x, far in res) +
+                      f" | {', '.join(rates)} |")
+    print("(*: the fit's span passes the middle of the rod, into the other tip's half)")
+
+
+if __name__ == "__main__":
+    main()
