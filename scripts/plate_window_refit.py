@@ -13,7 +13,8 @@ the run's grid; n is the rod's length in cells.
 
 The fit uses every sample in [W, 2 W] (the code's tip treatment, GhostFluid::load_pressures, fits
 five points interpolated over the same interval), so the "log +4" row is close to, not the same as,
-the runs' own lifts.
+the runs' own lifts. scripts/plate_window_spans.py fits as the code does (and reproduces the
+runs' lifts), over other spans and from the time means of plate_run --average-from.
 """
 import csv
 import math

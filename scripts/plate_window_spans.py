@@ -33,6 +33,8 @@ def load(run, prefix):
         rows = list(csv.DictReader(f))
     with open(summary) as f:
         info = next(csv.DictReader(f))
+    if any(int(r.get("level", "0") or 0) > 0 for r in rows):
+        sys.exit(f"plate_window_spans: {run} is a refined run; give uniform runs")
     if prefix and math.isnan(float(rows[0].get("mean_sample_windward", "nan") or "nan")):
         sys.exit(f"plate_window_spans: --mean: {faces} has no time means (run plate_run with "
                  "--average-from T)")
