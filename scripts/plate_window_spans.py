@@ -6,12 +6,18 @@ Usage: scripts/plate_window_spans.py [--mean] RUN_DIR [RUN_DIR ...]
 
 Reads faces.csv and summary.csv of plate_run --out folders of uniform runs (no --refine-levels)
 and redoes the tip treatment of GhostFluid::load_pressures offline: within the window a = W h of
-each tip (W = 12 + G log2(L / (50 h)) cells, L the rod's length, at most L / 4) each face takes
-the fit through five points equally spaced over [a, K a], its samples interpolated linearly there:
-a line (degree 1, the code's with K = 2) or a constant (degree 0). It prints, for each degree,
-span K and growth G, the signed lift error of each run (percent of the exact lift) and the rates
-between successive runs ("-": the error changes sign or grows; "*": the span passes the middle
-of the rod). The code's own law (degree 1, K = 2, G = 4) reproduces the runs' lifts.
+each tip (W cells, at most L / 4, L the rod's length) each face takes the fit through five points
+equally spaced over [a, K a], its samples interpolated linearly there: a line (degree 1, the
+code's with K = 2), a constant (degree 0) or a parabola (degree 2). It prints the signed lift
+error of each run (percent of the exact lift) and the rates between successive runs ("-": the
+error changes sign or grows; "*": the span passes the middle of the rod), in two tables:
+  - windows that grow by G cells per halving of h, W = 12 + G log2(n / 50) with n = L / h, for
+    each degree 0 and 1, span K and growth G (the code's law until 2026-12-18: a line, K = 2,
+    G = 4);
+  - windows that grow as a power of the cells, W = 12 max(1, n / 50)^P, a line or a parabola
+    with K = 2 (the code's law from 2026-12-18: a line, P = 1/2).
+The code's own law reproduces the runs' lifts (the treatment acts on the loads only, so a refit
+of a run made with another law is the run with this one).
 
 --mean: the time-mean samples (mean_sample_*, plate_run --average-from T) instead of those at
 the run's last time.
@@ -66,14 +72,42 @@ def fit(s, p, a, span, degree, from_first):
     rm, qm = sum(r) / FIT_POINTS, sum(q) / FIT_POINTS
     if degree == 0:
         return lambda d: qm
+    if degree == 2:
+        return parabola(r, q)
     slope = sum((x - rm) * (y - qm) for x, y in zip(r, q)) / sum((x - rm) ** 2 for x in r)
     return lambda d: qm + slope * (d - rm)
 
 
-def lift_error(run, prefix, growth, span, degree):
-    """The signed lift error (%), and whether the fit's span passes the rod's middle."""
+def solve(m, b):
+    """The solution of the small linear system m x = b (Gaussian elimination, partial pivoting)."""
+    n = len(b)
+    a = [row[:] + [v] for row, v in zip(m, b)]
+    for c in range(n):
+        p = max(range(c, n), key=lambda i: abs(a[i][c]))
+        a[c], a[p] = a[p], a[c]
+        for i in range(c + 1, n):
+            f = a[i][c] / a[c][c]
+            a[i] = [x - f * y for x, y in zip(a[i], a[c])]
+    x = [0.0] * n
+    for i in reversed(range(n)):
+        x[i] = (a[i][n] - sum(a[i][j] * x[j] for j in range(i + 1, n))) / a[i][i]
+    return x
+
+
+def parabola(r, q):
+    """The least-squares parabola through the points (r, q), as a function."""
+    rm = sum(r) / len(r)
+    t = [(x - rm) / rm for x in r]  # centred and scaled: a well-conditioned system
+    m = [[sum(x ** (i + j) for x in t) for j in range(3)] for i in range(3)]
+    c = solve(m, [sum(y * x ** i for x, y in zip(t, q)) for i in range(3)])
+    return lambda d: c[0] + c[1] * (d - rm) / rm + c[2] * ((d - rm) / rm) ** 2
+
+
+def lift_error(run, prefix, window, span, degree):
+    """The signed lift error (%), and whether the fit's span passes the rod's middle; window(n)
+    is the window in cells on a rod of n cells."""
     s, pw, pl, h, length, (ew, el) = load(run, prefix)
-    cells = 12 + growth * max(0.0, math.log2(length / (50 * h)))
+    cells = window(length / h)
     a = min(cells * h, 0.25 * length) / length  # the window as a fraction of the rod
     total = 0.0
     for p, e, sign in ((pw, ew, 1), (pl, el, -1)):
@@ -97,18 +131,29 @@ def main():
     for r in args:
         load(r, prefix)  # every folder checked before the table starts
     names = " | ".join(os.path.basename(r.rstrip("/")) for r in args)
-    print(f"| fit | span K | growth G | {names} | rates |")
-    print("|---" * (len(args) + 4) + "|")
+
+    def row(label, window, span, degree):
+        res = [lift_error(r, prefix, window, span, degree) for r in args]
+        e = [x for x, _ in res]
+        rates = [f"{math.log2(a / b):.2f}" if a * b > 0 and abs(b) < abs(a) else "-"
+                 for a, b in zip(e, e[1:])]
+        print(f"| {('constant', 'line', 'parabola')[degree]} | {label} | " +
+              " | ".join(f"{x:+.4f}{' *' if far else ''}" for x, far in res) +
+              f" | {', '.join(rates)} |")
+
+    print(f"| fit | span K, growth G | {names} | rates |")
+    print("|---" * (len(args) + 3) + "|")
     for degree in (1, 0):
         for span in (2, 3, 4, 6):
             for growth in (4, 8):
-                res = [lift_error(r, prefix, growth, span, degree) for r in args]
-                e = [x for x, _ in res]
-                rates = [f"{math.log2(a / b):.2f}" if a * b > 0 and abs(b) < abs(a) else "-"
-                         for a, b in zip(e, e[1:])]
-                print(f"| {'line' if degree else 'constant'} | {span} | {growth} | " +
-                      " | ".join(f"{x:+.4f}{' *' if far else ''}" for x, far in res) +
-                      f" | {', '.join(rates)} |")
+                row(f"{span}, {growth}", lambda n, g=growth: 12 + g * max(0.0, math.log2(n / 50)),
+                    span, degree)
+    print()
+    print(f"| fit | W = 12 (n / 50)^P, P | {names} | rates |")
+    print("|---" * (len(args) + 3) + "|")
+    for degree in (1, 2):
+        for power, label in ((1 / 3, "1/3"), (0.4, "2/5"), (0.5, "1/2"), (2 / 3, "2/3")):
+            row(label, lambda n, p=power: 12 * max(1.0, n / 50) ** p, 2, degree)
     print("(*: the fit's span passes the middle of the rod, into the other tip's half)")
 
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <tuple>
 
 #include "fluid/solver.hpp"
 #include "ghost/ghost_fluid.hpp"
@@ -157,7 +158,7 @@ TEST(SecondOrder, TipWindowsTakeTheLineThroughTheNextWindow) {
   rod.thickness = 0.5 / n;
   thinfsi::ghost::GhostOptions opt = thinfsi::ghost::ghost_options_of_order(2);
   EXPECT_EQ(opt.tip_cells, thinfsi::ghost::kTipCells);
-  opt.tip_growth_cells = 0;  // the window of tip_cells cells (its growth: the next test)
+  opt.tip_growth_power = 0, opt.tip_growth_cells = 0;  // tip_cells cells (growth: the next test)
   thinfsi::ghost::GhostFluid gf(*s, rod, opt);
   const double a = thinfsi::ghost::kTipCells / n;
   EXPECT_DOUBLE_EQ(gf.tip_window(), a);
@@ -196,20 +197,29 @@ TEST(SecondOrder, TipWindowsTakeTheLineThroughTheNextWindow) {
             plain.face_pressures({0.21, 0.5}, up).p_plus);
 }
 
-// The window grows by kTipGrowthCells cells for each halving of h below kTipReferenceCells cells
-// along the rod (12, 16, 20, 24 cells at 50, 100, 200, 400 cells a rod), and stays at tip_cells
-// on coarser grids; at most a quarter of the rod.
-TEST(SecondOrder, TipWindowGrowsByFourCellsForEachHalvingOfTheCell) {
+// The window grows as the square root of the cells along the rod above kTipReferenceCells (12,
+// 16.97, 24, 33.94 cells at 50, 100, 200, 400 cells a rod), and stays at tip_cells on coarser
+// grids; at most a quarter of the rod. The law before 2026-12-18 (power 0, 4 cells per halving of
+// h: 12, 16, 20, 24) is still there to compare with.
+TEST(SecondOrder, TipWindowGrowsAsTheSquareRootOfTheCellsAlongTheRod) {
   const thinfsi::ghost::GhostOptions opt = thinfsi::ghost::ghost_options_of_order(2);
+  EXPECT_EQ(opt.tip_growth_power, thinfsi::ghost::kTipGrowthPower);
   EXPECT_EQ(opt.tip_growth_cells, thinfsi::ghost::kTipGrowthCells);
+  EXPECT_EQ(thinfsi::ghost::ghost_options_of_order(1).tip_growth_power, 0.0);
   EXPECT_EQ(thinfsi::ghost::ghost_options_of_order(1).tip_growth_cells, 0.0);
-  for (const auto& [n, cells] : {std::pair{100, 12.0}, {200, 16.0}, {400, 20.0}, {800, 24.0}}) {
+  thinfsi::ghost::GhostOptions before = opt;
+  before.tip_growth_power = 0, before.tip_growth_cells = 4;
+  for (const auto& [n, cells, cells_before] : {std::tuple{100, 12.0, 12.0},
+                                               {200, 12 * std::sqrt(2.0), 16.0},
+                                               {400, 24.0, 20.0},
+                                               {800, 24 * std::sqrt(2.0), 24.0}}) {
     auto s = solver(n);
     thinfsi::ghost::Rod rod;
     rod.points = {{0.25, 0.5}, {0.75, 0.5}};  // L = 0.5: 50 cells a rod on 100 x 100
     rod.thickness = 0.5 / n;
-    const thinfsi::ghost::GhostFluid gf(*s, rod, opt);
-    EXPECT_NEAR(gf.tip_window() * n, cells, 1e-9) << n << " cells";
+    EXPECT_NEAR(thinfsi::ghost::GhostFluid(*s, rod, opt).tip_window() * n, cells, 1e-9) << n;
+    EXPECT_NEAR(thinfsi::ghost::GhostFluid(*s, rod, before).tip_window() * n, cells_before, 1e-9)
+        << n;
   }
   auto coarse = solver(40);  // 20 cells a rod: tip_cells, which is more than a quarter of it
   thinfsi::ghost::Rod rod;

@@ -126,6 +126,12 @@ void parse(int argc, char** argv, thinfsi::ghost::PlateSetup& s, std::string& ou
   tip_option("--tip-growth", s.tip_growth_cells,
              "The tip window's cells added per halving of h below 50 cells along the rod",
              thinfsi::ghost::kTipGrowthCells);
+  app.add_option("--tip-power", s.tip_growth_power,
+                 "The tip window: --tip-cells times (n / 50)^P cells on a rod of n > 50 cells (-1: "
+                 "0 with order 1, 0.5 with order 2; 0 and --tip-growth 4: the law before "
+                 "2026-12-18)")
+      ->type_name("P")
+      ->check(thinfsi::common::cli::at_least(-1));
   tip_option("--tip-constant", s.tip_constant_cells,
              "Order 2: the constant ghost values of order 1 within this many cells of a tip",
              thinfsi::ghost::kTipCells);

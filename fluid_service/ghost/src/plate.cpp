@@ -212,6 +212,7 @@ PlateResult run_plate(const PlateSetup& s) {
   gopt.band_cells = s.band_cells;
   if (s.tip_cells >= 0) gopt.tip_cells = s.tip_cells;
   if (s.tip_growth_cells >= 0) gopt.tip_growth_cells = s.tip_growth_cells;
+  if (s.tip_growth_power >= 0) gopt.tip_growth_power = s.tip_growth_power;
   if (s.tip_constant_cells >= 0) gopt.tip_constant_cells = s.tip_constant_cells;
   const bool refined = s.refinement.levels != 0;
   if (refined) gopt.tip_cells = 0;  // the levels resolve the tips instead

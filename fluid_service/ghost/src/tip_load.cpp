@@ -4,13 +4,14 @@
 // the tip are off by O(1) over O(h) of the rod: an O(h) error of the integrated load whatever the
 // order of the ghost values. Along each face, though, the exact pressure is smooth up to the tip
 // (the waves leave the tip at an angle to the face). So within a window of arc length
-//   a = min(w h, L / 4),  w = tip_cells + tip_growth_cells max(0, log2(L / (50 h)))
-// from a tip (L the rod's length) each face takes the straight line fitted, by least squares, to
-// its pressures at kFitPoints points equally spaced over [a, 2 a] from that tip, where the tip's
-// smearing no longer reaches: a one-sided linear reconstruction along the face, whose error is
-// O(a^2) over a length a, O(h^3 log^3 h) in the load. The smearing decays exponentially in cells,
-// so the window's cells grow by tip_growth_cells per halving of h (tip_window()): what is left of
-// it at the fit's start then falls like h, and its share of the load like h^2.
+//   a = min(w h, L / 4),  w = tip_cells n^p + tip_growth_cells log2(n),  n = max(1, L / (50 h))
+// from a tip (L the rod's length; p = tip_growth_power) each face takes the straight line fitted,
+// by least squares, to its pressures at kFitPoints points equally spaced over [a, 2 a] from that
+// tip: a one-sided linear reconstruction along the face, whose own error is O(a^3) in the load.
+// The tip's smearing is the same function of the distance in cells on every grid, with a tail
+// that falls like a power q = 2.4-3 of the cells (docs/validation.md, "Windows that grow as a
+// power of the cells"), so what the fit takes in of it is O(h w^(1-q)) in the load: the default
+// p = 1/2 balances that against O(a^3) (orders (q + 1) / 2 and 3 / 2; kTipGrowthPower).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -47,9 +48,9 @@ double GhostFluid::tip_window() const {
   for (std::size_t k = 0; k < rod.segments(); ++k)
     total += norm(rod.points[k + 1] - rod.points[k]);
   const double h = std::max(band_.grid().dx, band_.grid().dy);
-  const double cells =
-      options_.tip_cells +
-      options_.tip_growth_cells * std::max(0.0, std::log2(total / (kTipReferenceCells * h)));
+  const double n = std::max(1.0, total / (kTipReferenceCells * h));  // 50-cell rods halved n times
+  const double cells = options_.tip_cells * std::pow(n, options_.tip_growth_power) +
+                       options_.tip_growth_cells * std::log2(n);
   return std::min(cells * h, 0.25 * total);
 }
 

@@ -35,9 +35,11 @@ struct GhostOptions {
   // Tip treatment of the load (docs/method.md section 3, "Tip treatment of the load"): within a
   // window of arc length from a tip (at most a quarter of the rod), load_pressures() gives each
   // face the least-squares line through its pressures over the next window, extended to the tip.
-  // The window is tip_cells cells on a grid of kTipReferenceCells cells along the rod or coarser,
-  // and tip_growth_cells more for each halving of h below that (tip_window()); tip_cells 0: none.
+  // The window is tip_cells cells on a grid of kTipReferenceCells cells along the rod or coarser;
+  // on a finer one, of n cells along the rod, tip_cells (n / kTipReferenceCells)^tip_growth_power
+  // cells, plus tip_growth_cells for each halving of h below it (tip_window()); tip_cells 0: none.
   double tip_cells = 0;
+  double tip_growth_power = 0;
   double tip_growth_cells = 0;
   // Order 2 only: within this many cells of arc length from a tip (at most a quarter of the rod)
   // the normal derivative is zero, so the ghost values there are the constant ones of order 1: the
@@ -51,17 +53,21 @@ struct GhostOptions {
 // waves of a sharp tip disturbs the face pressures (docs/validation.md), and the constant ghost
 // values over the same cells.
 inline constexpr double kTipCells = 12.0;
-// The capture's disturbance along a face decays exponentially in cells, halving about every 4
-// cells (docs/validation.md, "The order at other attached cases"), so the fit's start moves out by
-// 4 cells for each halving of h: what it leaves of the disturbance then falls like h, and the
-// window's error like h^2. A small excess further out, the same in cells on every grid, is not
-// removed (first order: docs/validation.md, "Past 340 cells").
-inline constexpr double kTipGrowthCells = 4.0;
+// The capture's disturbance along a face is the same function F of the distance in cells on every
+// grid (for a tip at the same place in its cell), and its tail falls like a power of the cells,
+// F ~ x^-q with q = 2.4-3 on the plate (docs/validation.md, "Windows that grow as a power of the
+// cells"). What a window of W cells leaves of it is O(h W^(1-q)) in the load, and the line's own
+// error on a curved face O((W h)^3): W ~ n^(1/2) makes them O(h^((q+1)/2)) and O(h^(3/2)).
+// (Until 2026-12-18 the window grew by kTipGrowthCells = 4 cells per halving of h, on the reading
+// that F decays exponentially; that leaves O(h / log^(q-1)), first order in effect.)
+inline constexpr double kTipGrowthPower = 0.5;
+inline constexpr double kTipGrowthCells = 0.0;
 inline constexpr double kTipReferenceCells = 50.0;  // the paper's coarsest plate: 50 cells a chord
 inline GhostOptions ghost_options_of_order(int order) {
   GhostOptions o;
   o.order = order;
   o.tip_cells = order == 2 ? kTipCells : 0.0;
+  o.tip_growth_power = order == 2 ? kTipGrowthPower : 0.0;
   o.tip_growth_cells = order == 2 ? kTipGrowthCells : 0.0;
   o.tip_constant_cells = order == 2 ? kTipCells : 0.0;
   return o;
@@ -107,7 +113,8 @@ class GhostFluid final : public thinfsi::fluid::StageHook {
   // GhostOptions::tip_cells (tip_load.cpp). The same as face_pressures() when tip_cells is 0.
   FacePressures load_pressures(Vec2 xq, Vec2 n) const;
   // The arc length of the tip treatment's window, min(w h, L / 4) with
-  // w = tip_cells + tip_growth_cells max(0, log2(L / (kTipReferenceCells h))); 0 without it.
+  // w = tip_cells max(1, n / 50)^tip_growth_power + tip_growth_cells max(0, log2(n / 50)) with
+  // n = L / h and 50 = kTipReferenceCells; 0 without it.
   double tip_window() const;
   // Force per unit span on the rod, integral of (p_minus - p_plus) n ds by the midpoint rule with
   // `per_cell` points per cell length on each segment (call refresh() first).

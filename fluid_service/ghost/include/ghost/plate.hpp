@@ -45,6 +45,7 @@ struct PlateSetup {
   int ghost_order = 1;             // GhostOptions::order
   double tip_cells = -1;           // GhostOptions::tip_cells; < 0: that of ghost_options_of_order
   double tip_growth_cells = -1;    // GhostOptions::tip_growth_cells; < 0: the same
+  double tip_growth_power = -1;    // GhostOptions::tip_growth_power; < 0: the same
   double tip_constant_cells = -1;  // GhostOptions::tip_constant_cells; < 0: the same
   // Static nested refinement around the two tips (ghost/tip_refinement.hpp; levels 0: none).
   // With it the tip treatment of the load is off (the levels resolve the tips instead) and the
