@@ -2,7 +2,7 @@
 """The plate's lift with the tip treatment refitted over other spans (docs/validation.md, "The
 windward shock's limit cycle, and the rate from long time means").
 
-Usage: scripts/plate_window_spans.py [--mean] RUN_DIR [RUN_DIR ...]
+Usage: scripts/plate_window_spans.py [--mean] [--split P] RUN_DIR [RUN_DIR ...]
 
 Reads faces.csv and summary.csv of plate_run --out folders of uniform runs (no --refine-levels)
 and redoes the tip treatment of GhostFluid::load_pressures offline: within the window a = W h of
@@ -21,6 +21,10 @@ of a run made with another law is the run with this one).
 
 --mean: the time-mean samples (mean_sample_*, plate_run --average-from T) instead of those at
 the run's last time.
+
+--split P: instead of the tables, the error of the line over [a, 2 a] with the window
+W = 12 max(1, n / 50)^P (P = 0: the law before, 12 + 4 log2(n / 50)) split by distance from the
+nearer tip in cells, in the bins 0-12, 12-24, 24-48, 48-96 and 96 on, windward / leeward.
 """
 import csv
 import math
@@ -103,19 +107,52 @@ def parabola(r, q):
     return lambda d: c[0] + c[1] * (d - rm) / rm + c[2] * ((d - rm) / rm) ** 2
 
 
-def lift_error(run, prefix, window, span, degree):
-    """The signed lift error (%), and whether the fit's span passes the rod's middle; window(n)
-    is the window in cells on a rod of n cells."""
+BINS = (0, 12, 24, 48, 96)  # cells from the nearer tip, for --split
+
+
+def contributions(run, prefix, window, span, degree):
+    """Each sample's share of the signed lift error (%) as (face, cells from the nearer tip,
+    share), and the window as a fraction of the rod; window(n) is the window in cells on a rod
+    of n cells."""
     s, pw, pl, h, length, (ew, el) = load(run, prefix)
-    cells = window(length / h)
-    a = min(cells * h, 0.25 * length) / length  # the window as a fraction of the rod
-    total = 0.0
-    for p, e, sign in ((pw, ew, 1), (pl, el, -1)):
+    n = length / h
+    a = min(window(n) * h, 0.25 * length) / length  # the window as a fraction of the rod
+    out = []
+    for p, e, sign, face in ((pw, ew, 1, "windward"), (pl, el, -1, "leeward")):
         first, last = fit(s, p, a, span, degree, True), fit(s, p, a, span, degree, False)
         for x, q in zip(s, p):
             v = first(x) if x < a else (last(1 - x) if x > 1 - a else q)
-            total += sign * (v - e)
-    return 100 * total / len(s) / (ew - el), span * a > 0.5
+            out.append((face, min(x, 1 - x) * n, 100 * sign * (v - e) / len(s) / (ew - el)))
+    return out, a
+
+
+def lift_error(run, prefix, window, span, degree):
+    """The signed lift error (%), and whether the fit's span passes the rod's middle."""
+    out, a = contributions(run, prefix, window, span, degree)
+    return sum(c for _, _, c in out), span * a > 0.5
+
+
+def split(runs, prefix, power):
+    """The --split table."""
+    if power > 0:
+        window = lambda n: 12 * max(1.0, n / 50) ** power
+    else:
+        window = lambda n: 12 + 4 * max(0.0, math.log2(n / 50))
+    edges = list(BINS) + [math.inf]
+    names = [f"{a}-{b}" if b < math.inf else f"{a} on" for a, b in zip(edges, edges[1:])]
+    print(f"| run | window (cells) | {' | '.join(names)} | total |")
+    print("|---" * (len(names) + 3) + "|")
+    for r in runs:
+        out, a = contributions(r, prefix, window, 2, 1)
+        cells = []
+        for lo, hi in zip(edges, edges[1:]):
+            part = {f: sum(c for g, d, c in out if g == f and lo <= d < hi)
+                    for f in ("windward", "leeward")}
+            cells.append(f"{part['windward']:+.4f} / {part['leeward']:+.4f}")
+        h, length = load(r, prefix)[3:5]
+        print(f"| {os.path.basename(r.rstrip('/'))} | {a * length / h:.1f} | " + " | ".join(cells) +
+              f" | {sum(c for _, _, c in out):+.4f} |")
+    print("(windward / leeward, signed % of the exact lift, by cells from the nearer tip)")
 
 
 def main():
@@ -123,13 +160,25 @@ def main():
     if not args or args[0] in ("-h", "--help"):
         print(__doc__.strip())
         sys.exit(0 if args else 2)
-    prefix = ""
-    if args[0] == "--mean":
-        prefix, args = "mean_", args[1:]
+    prefix, power = "", None
+    while args and args[0] in ("--mean", "--split"):
+        if args[0] == "--mean":
+            prefix, args = "mean_", args[1:]
+            continue
+        try:
+            power = float(args[1])
+        except (IndexError, ValueError):
+            sys.exit("plate_window_spans: --split needs the window's power P (0: the law before)")
+        if not power >= 0:
+            sys.exit(f"plate_window_spans: --split {args[1]}: P must be 0 or more")
+        args = args[2:]
     if not args:
         sys.exit("plate_window_spans: no RUN_DIR given")
     for r in args:
         load(r, prefix)  # every folder checked before the table starts
+    if power is not None:
+        split(args, prefix, power)
+        return
     names = " | ".join(os.path.basename(r.rstrip("/")) for r in args)
 
     def row(label, window, span, degree):
