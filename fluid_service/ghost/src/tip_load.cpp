@@ -9,9 +9,10 @@
 // by least squares, to its pressures at kFitPoints points equally spaced over [a, 2 a] from that
 // tip: a one-sided linear reconstruction along the face, whose own error is O(a^3) in the load.
 // The tip's smearing is the same function of the distance in cells on every grid, with a tail
-// that falls like a power q = 2.4-3 of the cells (docs/validation.md, "Windows that grow as a
-// power of the cells"), so what the fit takes in of it is O(h w^(1-q)) in the load: the default
-// p = 1/2 balances that against O(a^3) (orders (q + 1) / 2 and 3 / 2; kTipGrowthPower).
+// that falls like a power q = 2-3 of the cells (docs/validation.md, "The tip's place in its cell,
+// and a window that grows as the square root of its cells"), so the fit leaves of it
+// O(h w^(1-q)) in the load; the default p = 1/2 (kTipGrowthPower) balances that against O(a^3):
+// orders (q + 1) / 2 and 3 / 2.
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -55,11 +55,11 @@ struct GhostOptions {
 inline constexpr double kTipCells = 12.0;
 // The capture's disturbance along a face is the same function F of the distance in cells on every
 // grid (for a tip at the same place in its cell), and its tail falls like a power of the cells,
-// F ~ x^-q with q = 2.4-3 on the plate (docs/validation.md, "Windows that grow as a power of the
-// cells"). What a window of W cells leaves of it is O(h W^(1-q)) in the load, and the line's own
-// error on a curved face O((W h)^3): W ~ n^(1/2) makes them O(h^((q+1)/2)) and O(h^(3/2)).
-// (Until 2026-12-18 the window grew by kTipGrowthCells = 4 cells per halving of h, on the reading
-// that F decays exponentially; that leaves O(h / log^(q-1)), first order in effect.)
+// F ~ x^-q with q = 2-3 on the plate (docs/validation.md, "The tip's place in its cell, and a
+// window that grows as the square root of its cells"). A window of W cells leaves of it
+// O(h W^(1-q)) in the load, and the line's own error on a curved face is O((W h)^3); W ~ n^(1/2)
+// makes them O(h^((q+1)/2)) and O(h^(3/2)). (Until 2026-12-18 the window grew by 4 cells per
+// halving of h, on the reading that F decays exponentially; that leaves O(h / log^(q-1)).)
 inline constexpr double kTipGrowthPower = 0.5;
 inline constexpr double kTipGrowthCells = 0.0;
 inline constexpr double kTipReferenceCells = 50.0;  // the paper's coarsest plate: 50 cells a chord
