@@ -110,10 +110,21 @@ def parabola(r, q):
 BINS = (0, 12, 24, 48, 96)  # cells from the nearer tip, for --split
 
 
+def log_window(growth):
+    """W = 12 + growth log2(n / 50) cells on a rod of n cells (the code's law until 2026-12-18
+    with growth 4)."""
+    return lambda n: 12 + growth * max(0.0, math.log2(n / 50))
+
+
+def power_window(power):
+    """W = 12 max(1, n / 50)^power cells on a rod of n cells (the code's law with power 1/2)."""
+    return lambda n: 12 * max(1.0, n / 50) ** power
+
+
 def contributions(run, prefix, window, span, degree):
     """Each sample's share of the signed lift error (%) as (face, cells from the nearer tip,
-    share), and the window as a fraction of the rod; window(n) is the window in cells on a rod
-    of n cells."""
+    share), the window as a fraction of the rod, and the rod's length in cells; window(n) is the
+    window in cells on a rod of n cells."""
     s, pw, pl, h, length, (ew, el) = load(run, prefix)
     n = length / h
     a = min(window(n) * h, 0.25 * length) / length  # the window as a fraction of the rod
@@ -123,34 +134,30 @@ def contributions(run, prefix, window, span, degree):
         for x, q in zip(s, p):
             v = first(x) if x < a else (last(1 - x) if x > 1 - a else q)
             out.append((face, min(x, 1 - x) * n, 100 * sign * (v - e) / len(s) / (ew - el)))
-    return out, a
+    return out, a, n
 
 
 def lift_error(run, prefix, window, span, degree):
     """The signed lift error (%), and whether the fit's span passes the rod's middle."""
-    out, a = contributions(run, prefix, window, span, degree)
+    out, a, _ = contributions(run, prefix, window, span, degree)
     return sum(c for _, _, c in out), span * a > 0.5
 
 
 def split(runs, prefix, power):
     """The --split table."""
-    if power > 0:
-        window = lambda n: 12 * max(1.0, n / 50) ** power
-    else:
-        window = lambda n: 12 + 4 * max(0.0, math.log2(n / 50))
+    window = power_window(power) if power > 0 else log_window(4)
     edges = list(BINS) + [math.inf]
     names = [f"{a}-{b}" if b < math.inf else f"{a} on" for a, b in zip(edges, edges[1:])]
     print(f"| run | window (cells) | {' | '.join(names)} | total |")
     print("|---" * (len(names) + 3) + "|")
     for r in runs:
-        out, a = contributions(r, prefix, window, 2, 1)
+        out, a, n = contributions(r, prefix, window, 2, 1)
         cells = []
         for lo, hi in zip(edges, edges[1:]):
             part = {f: sum(c for g, d, c in out if g == f and lo <= d < hi)
                     for f in ("windward", "leeward")}
             cells.append(f"{part['windward']:+.4f} / {part['leeward']:+.4f}")
-        h, length = load(r, prefix)[3:5]
-        print(f"| {os.path.basename(r.rstrip('/'))} | {a * length / h:.1f} | " + " | ".join(cells) +
+        print(f"| {os.path.basename(r.rstrip('/'))} | {a * n:.1f} | " + " | ".join(cells) +
               f" | {sum(c for _, _, c in out):+.4f} |")
     print("(windward / leeward, signed % of the exact lift, by cells from the nearer tip)")
 
@@ -195,14 +202,13 @@ def main():
     for degree in (1, 0):
         for span in (2, 3, 4, 6):
             for growth in (4, 8):
-                row(f"{span}, {growth}", lambda n, g=growth: 12 + g * max(0.0, math.log2(n / 50)),
-                    span, degree)
+                row(f"{span}, {growth}", log_window(growth), span, degree)
     print()
     print(f"| fit | W = 12 (n / 50)^P, P | {names} | rates |")
     print("|---" * (len(args) + 3) + "|")
     for degree in (1, 2):
         for power, label in ((1 / 3, "1/3"), (0.4, "2/5"), (0.5, "1/2"), (2 / 3, "2/3")):
-            row(label, lambda n, p=power: 12 * max(1.0, n / 50) ** p, 2, degree)
+            row(label, power_window(power), 2, degree)
     print("(*: the fit's span passes the middle of the rod, into the other tip's half)")
 
 

@@ -49,7 +49,7 @@ double GhostFluid::tip_window() const {
   for (std::size_t k = 0; k < rod.segments(); ++k)
     total += norm(rod.points[k + 1] - rod.points[k]);
   const double h = std::max(band_.grid().dx, band_.grid().dy);
-  const double n = std::max(1.0, total / (kTipReferenceCells * h));  // 50-cell rods halved n times
+  const double n = std::max(1.0, total / (kTipReferenceCells * h));  // rod cells / 50, at least 1
   const double cells = options_.tip_cells * std::pow(n, options_.tip_growth_power) +
                        options_.tip_growth_cells * std::log2(n);
   return std::min(cells * h, 0.25 * total);
